@@ -1,0 +1,38 @@
+# The README's two commands: `make run` (the default study, end to end, into results/) and
+# `make test` (the test suite). Both create .venv and install the package when needed.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.stochsep-installed
+CORES  ?= $(shell nproc 2>/dev/null || echo 2)
+CONFIG ?= config/config.yaml
+SNAKE  := $(BIN)/snakemake --snakefile Snakefile --configfile $(CONFIG)
+
+.PHONY: run test report lint bench clean-results
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(SNAKE) --cores $(CORES) --workflow-profile workflow/profiles/default
+	$(SNAKE) --cores 1 --report results/report.html
+	@echo "results: results/summary.md, results/report.html"
+
+test: $(STAMP)
+	$(BIN)/pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check stochsep tests workflow benchmarks
+	$(BIN)/ruff format --check stochsep tests workflow benchmarks
+	$(BIN)/mypy stochsep
+	$(BIN)/snakefmt --check Snakefile workflow/rules
+	$(SNAKE) --lint
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/engine.py
+
+clean-results:
+	rm -rf results/* .snakemake && touch results/.gitkeep

@@ -1,0 +1,217 @@
+"""Loading and validating a study configuration.
+
+The JSON Schema (draft 2020-12) in ``stochsep/data/config.schema.yaml`` is the single source of
+truth for keys, types, ranges and defaults; ``workflow/schemas/config.schema.yaml`` is the same
+file, used by Snakemake's ``validate`` before any job runs.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from collections.abc import Mapping
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from stochsep.errors import ConfigError
+
+__all__ = ["load_config", "schema", "config_sha256", "get_key", "set_key"]
+
+#: Marker key set on a validated configuration (ignored by the schema check on reload).
+_LOADED = "_stochsep_validated"
+
+
+@lru_cache(maxsize=1)
+def schema() -> dict[str, Any]:
+    """Return the configuration JSON Schema as a dictionary."""
+    text = resources.files("stochsep").joinpath("data/config.schema.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+def _fill_defaults(instance: dict[str, Any], sch: Mapping[str, Any]) -> None:
+    """Fill ``default`` values of ``sch``'s properties into ``instance``, recursively."""
+    for key, sub in sch.get("properties", {}).items():
+        if key not in instance and "default" in sub:
+            instance[key] = copy.deepcopy(sub["default"])
+        if isinstance(instance.get(key), dict) and sub.get("type") == "object":
+            _fill_defaults(instance[key], sub)
+    extra = sch.get("additionalProperties")
+    if isinstance(extra, Mapping) and extra.get("type") == "object":
+        for key, value in instance.items():
+            if key not in sch.get("properties", {}) and isinstance(value, dict):
+                _fill_defaults(value, extra)
+
+
+def _dotted(path: Any) -> str:
+    parts: list[str] = []
+    for p in path:
+        if isinstance(p, int):
+            parts.append(f"[{p}]")
+        else:
+            parts.append(("." if parts else "") + str(p))
+    return "".join(parts) or "<top level>"
+
+
+def _allowed(err: jsonschema.ValidationError) -> str:
+    """Describe in words what ``err``'s schema allows."""
+    s = err.schema if isinstance(err.schema, Mapping) else {}
+    v = err.validator
+    if v == "enum":
+        return "one of " + ", ".join(repr(x) for x in s["enum"])
+    if v in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "type"):
+        lo = s.get("minimum", s.get("exclusiveMinimum"))
+        hi = s.get("maximum", s.get("exclusiveMaximum"))
+        lo_b = "[" if "minimum" in s else "("
+        hi_b = "]" if "maximum" in s else ")"
+        kind = s.get("type", "value")
+        kind = " or ".join(kind) if isinstance(kind, list) else kind
+        if lo is None and hi is None:
+            return f"{'an' if kind[0] in 'aeiou' else 'a'} {kind}"
+        lo_s = "-inf" if lo is None else f"{lo:g}"
+        hi_s = "inf" if hi is None else f"{hi:g}"
+        art = "an" if kind[0] in "aeiou" else "a"
+        return f"{art} {kind} in {lo_b}{lo_s}, {hi_s}{hi_b}"
+    if v == "additionalProperties":
+        return "only the keys " + ", ".join(sorted(s.get("properties", {})))
+    if v in ("minItems", "maxItems"):
+        return f"a list of {s.get('minItems', 0)} to {s.get('maxItems', 'any')} items"
+    if v == "pattern":
+        return f"a string matching {s['pattern']}"
+    if v == "required":
+        return "the keys " + ", ".join(s.get("required", []))
+    return err.message
+
+
+def _raise_first(errors: list[jsonschema.ValidationError]) -> None:
+    err = min(errors, key=lambda e: (len(e.path), _dotted(e.path)))
+    key = _dotted(err.path)
+    if err.validator == "additionalProperties":
+        known = set(err.schema.get("properties", {}))
+        unknown = sorted(set(err.instance) - known)
+        where = f"config key '{key}'" if err.path else "config"
+        raise ConfigError(
+            f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; "
+            f"allowed: {_allowed(err)}"
+        )
+    if err.validator == "required":
+        raise ConfigError(f"config key '{key}': {err.message}")
+    raise ConfigError(f"config key '{key}': {err.instance!r} is not allowed; expected {_allowed(err)}")
+
+
+def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
+    tail = cfg["aircraft"]["tail"]
+    if tail.get("height") is not None:
+        tail["leading_edge"] = [tail["leading_edge"][0], float(tail["height"])]
+        tail["trailing_edge"] = [tail["trailing_edge"][0], float(tail["height"])]
+    if tail["leading_edge"] == tail["trailing_edge"]:
+        raise ConfigError(
+            "config key 'aircraft.tail.trailing_edge': equals aircraft.tail.leading_edge "
+            f"{tail['leading_edge']!r}; the tail chord must have a positive length"
+        )
+    if tail["trailing_edge"][0] >= tail["leading_edge"][0]:
+        raise ConfigError(
+            f"config key 'aircraft.tail.trailing_edge': x = {tail['trailing_edge'][0]!r} m must lie "
+            f"aft of (be less than) the leading edge x = {tail['leading_edge'][0]!r} m"
+        )
+    aero = cfg["aero"]
+    if aero["model"] == "tabulated":
+        if not aero.get("table"):
+            raise ConfigError(
+                "config key 'aero.table': null is not allowed with aero.model 'tabulated'; "
+                "expected the path of a CSV or NetCDF table of cl, cd over alpha (deg)"
+            )
+        path = Path(aero["table"])
+        if not path.is_absolute() and base is not None and not path.exists():
+            if (base / path).exists():
+                path = base / path
+        if not path.exists():
+            raise ConfigError(f"config key 'aero.table': file {str(aero['table'])!r} does not exist")
+        aero["table"] = str(path.resolve())
+
+
+def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Load, validate and complete a study configuration.
+
+    Parameters
+    ----------
+    source : str, Path, Mapping or None
+        Path of a YAML file, a mapping (e.g. Snakemake's ``config``), an already loaded
+        configuration, or None for the built-in defaults.
+
+    Returns
+    -------
+    dict
+        A new nested dictionary with every default filled in. Units are SI, angles degrees.
+
+    Raises
+    ------
+    ConfigError
+        If the file cannot be read, or a key is unknown, missing, of the wrong type or out of
+        range; the message names the key (dotted path), the bad value and what is allowed.
+    """
+    base: Path | None = None
+    if source is None:
+        raw: Any = {}
+    elif isinstance(source, Mapping):
+        raw = copy.deepcopy(dict(source))
+    else:
+        path = Path(source)
+        base = path.parent
+        try:
+            raw = yaml.safe_load(path.read_text())
+        except FileNotFoundError:
+            raise ConfigError(f"config file {str(path)!r} does not exist") from None
+        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+            first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise ConfigError(f"config file {str(path)!r} is not readable YAML: {first}") from None
+        if raw is None:
+            raw = {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"config: expected a mapping of keys at the top level, got {type(raw).__name__}")
+    raw.pop(_LOADED, None)
+    validator = jsonschema.Draft202012Validator(schema())
+    errors = list(validator.iter_errors(raw))
+    if errors:
+        _raise_first(errors)
+    _fill_defaults(raw, schema())
+    errors = list(validator.iter_errors(raw))
+    if errors:
+        _raise_first(errors)
+    _semantic_checks(raw, base)
+    raw[_LOADED] = True
+    return raw
+
+
+def config_sha256(cfg: Mapping[str, Any]) -> str:
+    """SHA-256 of the canonical JSON form of a (loaded) configuration."""
+    clean = {k: v for k, v in cfg.items() if k != _LOADED}
+    return hashlib.sha256(json.dumps(clean, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def get_key(cfg: Mapping[str, Any], dotted: str) -> Any:
+    """Return the value at a dotted key path such as ``'aircraft.tail.thickness'``."""
+    node: Any = cfg
+    for part in dotted.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            raise ConfigError(f"config key '{dotted}': no such key")
+        node = node[part]
+    return node
+
+
+def set_key(cfg: Mapping[str, Any], dotted: str, value: Any) -> dict[str, Any]:
+    """Return a deep copy of ``cfg`` with the value at a dotted key path replaced."""
+    new = copy.deepcopy(dict(cfg))
+    node: Any = new
+    parts = dotted.split(".")
+    for part in parts[:-1]:
+        if not isinstance(node, dict) or part not in node:
+            raise ConfigError(f"config key '{dotted}': no such key")
+        node = node[part]
+    node[parts[-1]] = value
+    return new

@@ -1,0 +1,312 @@
+"""Reproducible, per-sample random streams usable inside numba kernels.
+
+Every Monte Carlo sample draws its random numbers from its own stream, keyed like a
+:class:`numpy.random.SeedSequence` by ``(study seed, spawn key)``. Building a Python
+``SeedSequence`` per sample costs microseconds, so this module re-implements, bit for bit and in
+numba, the part of it that matters:
+
+``seedsequence_state(seed_words(seed), spawn_words, n)``
+    equals ``np.random.SeedSequence(seed, spawn_key=spawn).generate_state(n, np.uint32)``.
+
+The stream itself is xoshiro256** (Blackman & Vigna, https://prng.di.unimi.it/xoshiro256starstar.c)
+whose 4 x uint64 state is ``generate_state(8, np.uint32)`` viewed as 4 little-endian uint64 words
+(exactly what ``generate_state(4, np.uint64)`` returns). A state is a ``np.uint64`` array of
+length 4 that the ``next_*`` functions mutate in place.
+
+Assumptions
+-----------
+* Each element of a spawn key is ``< 2**32`` so that it is one uint32 word (numpy would split a
+  larger element into several words; :func:`seedsequence_state` takes the words as given, so a
+  caller with larger elements must split them itself, low word first).
+* The SeedSequence pool size is numpy's default, 4 words.
+"""
+
+from __future__ import annotations
+
+import operator
+
+import numpy as np
+from numba import njit
+
+from stochsep.errors import InputError
+
+__all__ = [
+    "POOL_SIZE",
+    "init_stream",
+    "next_double",
+    "next_normal_pair",
+    "next_uint64",
+    "seed_words",
+    "seedsequence_state",
+    "xoshiro_state_from_words",
+]
+
+#: Number of uint32 words in numpy's SeedSequence entropy pool (its default ``pool_size``).
+POOL_SIZE = 4
+
+# numpy/random/bit_generator.pyx constants (all arithmetic mod 2**32; done here in uint64 and
+# masked, which keeps numba's integer typing unambiguous).
+_M32 = np.uint64(0xFFFFFFFF)
+_INIT_A = np.uint64(0x43B0D7E5)
+_MULT_A = np.uint64(0x931E8875)
+_INIT_B = np.uint64(0x8B51F9DD)
+_MULT_B = np.uint64(0x58F38DED)
+_MIX_MULT_L = np.uint64(0xCA01F9DD)
+_MIX_MULT_R = np.uint64(0x4973F715)
+_XSHIFT = np.uint64(16)
+_SHIFT32 = np.uint64(32)
+
+# xoshiro256** constants
+_U5 = np.uint64(5)
+_U9 = np.uint64(9)
+_U7 = np.uint64(7)
+_U57 = np.uint64(57)
+_U17 = np.uint64(17)
+_U45 = np.uint64(45)
+_U19 = np.uint64(19)
+_U11 = np.uint64(11)
+_TWO_M53 = 1.0 / 9007199254740992.0  # 2**-53
+# Replacement state if a seed ever hashes to all zeros (xoshiro's one forbidden state);
+# the words are splitmix64 outputs of 0, as the reference implementation recommends.
+_NONZERO_STATE = (
+    np.uint64(0xE220A8397B1DCDAF),
+    np.uint64(0x6E789E6AA1B965F4),
+    np.uint64(0x06C45D188009454F),
+    np.uint64(0xF88BB8A8724C81EC),
+)
+
+
+def seed_words(seed: int) -> np.ndarray:
+    """Coerce a non-negative integer seed into uint32 words, as numpy's SeedSequence does.
+
+    Parameters
+    ----------
+    seed : int
+        Study seed, ``>= 0``, of any size (Python int or numpy integer).
+
+    Returns
+    -------
+    numpy.ndarray
+        1-D ``uint32`` array, shape ``(max(1, ceil(bits/32)),)``: the little-endian 32-bit words
+        of ``seed`` (least significant first); ``seed == 0`` gives ``[0]``. Identical to
+        ``numpy.random.bit_generator._coerce_to_uint32_array(seed)``.
+
+    Raises
+    ------
+    InputError
+        If ``seed`` is not an integer or is negative.
+    """
+    if isinstance(seed, bool | np.bool_):
+        raise InputError(f"seed must be a non-negative integer, got bool {seed!r}")
+    try:
+        n = operator.index(seed)
+    except TypeError:
+        raise InputError(
+            f"seed must be a non-negative integer, got {seed!r} of type {type(seed).__name__}"
+        ) from None
+    if n < 0:
+        raise InputError(f"seed must be a non-negative integer, got {n}")
+    if n == 0:
+        return np.zeros(1, dtype=np.uint32)
+    words = []
+    while n > 0:
+        words.append(n & 0xFFFFFFFF)
+        n >>= 32
+    return np.array(words, dtype=np.uint32)
+
+
+@njit(cache=True)
+def _hashmix(value, hash_const):
+    """numpy's ``hashmix``: returns (mixed value, updated hash constant), both < 2**32."""
+    value = (value ^ hash_const) & _M32
+    hash_const = (hash_const * _MULT_A) & _M32
+    value = (value * hash_const) & _M32
+    value ^= value >> _XSHIFT
+    return value, hash_const
+
+
+@njit(cache=True)
+def _mix(x, y):
+    """numpy's ``mix``: ``(MIX_MULT_L*x - MIX_MULT_R*y) mod 2**32`` then xorshift."""
+    result = ((_MIX_MULT_L * x) - (_MIX_MULT_R * y)) & _M32  # uint64 wraps mod 2**64
+    result ^= result >> _XSHIFT
+    return result
+
+
+@njit(cache=True)
+def seedsequence_state(entropy_words, spawn_words, n_words):
+    """Bit-exact ``SeedSequence(entropy, spawn_key=spawn).generate_state(n_words, np.uint32)``.
+
+    Parameters
+    ----------
+    entropy_words : numpy.ndarray
+        ``uint32[:]``, the run entropy as words (e.g. :func:`seed_words` of the study seed).
+    spawn_words : numpy.ndarray
+        ``uint32[:]``, the spawn key, one word per element (each element must be ``< 2**32``);
+        may be empty.
+    n_words : int
+        Number of uint32 words to generate.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``uint32[n_words]``.
+
+    Notes
+    -----
+    As numpy does, when the spawn key is non-empty the run entropy is zero-padded to the pool
+    size (4 words) before the spawn words are appended; the assembled entropy is hashed into a
+    4-word pool (``mix_entropy``) from which ``generate_state`` draws, cycling over the pool.
+    """
+    n_ent = entropy_words.shape[0]
+    n_spawn = spawn_words.shape[0]
+    n_run = n_ent
+    if n_spawn > 0 and n_ent < POOL_SIZE:
+        n_run = POOL_SIZE
+    n_tot = n_run + n_spawn
+    assembled = np.zeros(n_tot, dtype=np.uint64)
+    for i in range(n_ent):
+        assembled[i] = np.uint64(entropy_words[i])
+    for i in range(n_spawn):
+        assembled[n_run + i] = np.uint64(spawn_words[i])
+
+    # mix_entropy
+    pool = np.zeros(POOL_SIZE, dtype=np.uint64)
+    hash_const = _INIT_A
+    for i in range(POOL_SIZE):
+        val = assembled[i] if i < n_tot else np.uint64(0)
+        pool[i], hash_const = _hashmix(val, hash_const)
+    for i_src in range(POOL_SIZE):
+        for i_dst in range(POOL_SIZE):
+            if i_src != i_dst:
+                h, hash_const = _hashmix(pool[i_src], hash_const)
+                pool[i_dst] = _mix(pool[i_dst], h)
+    for i_src in range(POOL_SIZE, n_tot):
+        for i_dst in range(POOL_SIZE):
+            h, hash_const = _hashmix(assembled[i_src], hash_const)
+            pool[i_dst] = _mix(pool[i_dst], h)
+
+    # generate_state
+    out = np.empty(n_words, dtype=np.uint32)
+    hash_b = _INIT_B
+    for i_dst in range(n_words):
+        data_val = pool[i_dst % POOL_SIZE]
+        data_val = (data_val ^ hash_b) & _M32
+        hash_b = (hash_b * _MULT_B) & _M32
+        data_val = (data_val * hash_b) & _M32
+        data_val ^= data_val >> _XSHIFT
+        out[i_dst] = np.uint32(data_val)
+    return out
+
+
+@njit(cache=True)
+def xoshiro_state_from_words(words):
+    """Build a xoshiro256** state from 8 uint32 words (little-endian pairs, low word first).
+
+    Parameters
+    ----------
+    words : numpy.ndarray
+        ``uint32[8]``, e.g. ``seedsequence_state(entropy, spawn, 8)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``uint64[4]``, equal to ``words.view(np.uint64)``; the all-zero state (invalid for
+        xoshiro) is replaced by a fixed non-zero one.
+    """
+    state = np.empty(4, dtype=np.uint64)
+    any_nonzero = False
+    for i in range(4):
+        lo = np.uint64(words[2 * i])
+        hi = np.uint64(words[2 * i + 1])
+        state[i] = lo | (hi << _SHIFT32)
+        if state[i] != np.uint64(0):
+            any_nonzero = True
+    if not any_nonzero:
+        for i in range(4):
+            state[i] = _NONZERO_STATE[i]
+    return state
+
+
+@njit(cache=True)
+def init_stream(entropy_words, spawn_words):
+    """xoshiro256** state of the stream keyed by ``(entropy, spawn key)``.
+
+    Parameters
+    ----------
+    entropy_words : numpy.ndarray
+        ``uint32[:]`` run entropy (see :func:`seed_words`).
+    spawn_words : numpy.ndarray
+        ``uint32[:]`` spawn key, one word per element.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``uint64[4]`` = ``SeedSequence(entropy, spawn_key).generate_state(4, np.uint64)``
+        (with the all-zero guard of :func:`xoshiro_state_from_words`).
+    """
+    return xoshiro_state_from_words(seedsequence_state(entropy_words, spawn_words, 8))
+
+
+@njit(cache=True, inline="always")
+def _rotl(x, k, k_comp):
+    return (x << k) | (x >> k_comp)
+
+
+@njit(cache=True)
+def next_uint64(state):
+    """Next xoshiro256** output; advances ``state`` (``uint64[4]``) in place.
+
+    Returns
+    -------
+    numpy.uint64
+        Uniform on ``[0, 2**64)``.
+    """
+    s0 = state[0]
+    s1 = state[1]
+    s2 = state[2]
+    s3 = state[3]
+    result = _rotl(s1 * _U5, _U7, _U57) * _U9
+    t = s1 << _U17
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    s3 = _rotl(s3, _U45, _U19)
+    state[0] = s0
+    state[1] = s1
+    state[2] = s2
+    state[3] = s3
+    return result
+
+
+@njit(cache=True)
+def next_double(state):
+    """Uniform double on ``[0, 1)`` with 53 random bits: ``(next_uint64 >> 11) * 2**-53``."""
+    return float(next_uint64(state) >> _U11) * _TWO_M53
+
+
+@njit(cache=True, inline="always")
+def next_normal_pair(state):
+    """Two independent standard normal deviates by Marsaglia's polar method.
+
+    Each attempt consumes exactly two uint64 outputs (via :func:`next_double`):
+    ``a = 2 u1 - 1``, ``b = 2 u2 - 1``, ``s = a² + b²``; the attempt is rejected unless
+    ``0 < s < 1`` (probability 1 - π/4 ≈ 21.5 %), and the result is
+    ``(a f, b f)`` with ``f = sqrt(-2 ln s / s)``. No trigonometric functions are needed
+    (≈ 2.5x faster than Box–Muller here). Deterministic given the state; the number of uint64
+    consumed is 2 × (number of attempts).
+
+    Returns
+    -------
+    tuple of float
+        ``(z1, z2)``.
+    """
+    while True:
+        a = 2.0 * next_double(state) - 1.0
+        b = 2.0 * next_double(state) - 1.0
+        s = a * a + b * b
+        if 0.0 < s < 1.0:
+            f = np.sqrt(-2.0 * np.log(s) / s)
+            return a * f, b * f

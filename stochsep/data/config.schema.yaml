@@ -1,0 +1,279 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: stochsep study configuration
+description: >
+  Every key of a stochsep study. Units are SI except angles (degrees). Defaults are filled
+  in by stochsep.load_config (and by Snakemake's validate(set_default=True)).
+type: object
+additionalProperties: false
+properties:
+  study:
+    type: string
+    pattern: "^[A-Za-z0-9_.-]+$"
+    default: default
+    description: Name of the study; part of every random stream's key and of output file names.
+  seed:
+    type: integer
+    minimum: 0
+    maximum: 18446744073709551615
+    default: 20021
+    description: Study seed; every random number derives from it and the sample index.
+  aircraft:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      mass: {type: number, exclusiveMinimum: 0, maximum: 1000000, default: 45000.0, description: "aircraft mass (kg)"}
+      wing_area: {type: number, exclusiveMinimum: 0, maximum: 2000, default: 162.1, description: "reference wing area (m^2)"}
+      cl0: {type: number, minimum: -1, maximum: 4, default: 0.84, description: "lift coefficient at zero angle of attack, full flap (1)"}
+      cl_alpha: {type: number, exclusiveMinimum: 0, maximum: 10, default: 5.16, description: "lift-curve slope (1/rad)"}
+      pitch_attitude:
+        type: [number, "null"]
+        minimum: -30
+        maximum: 30
+        default: null
+        description: "fixed pitch attitude (deg); null = level-flight trim"
+      tail:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          leading_edge:
+            type: array
+            items: {type: number, minimum: -100, maximum: 100}
+            minItems: 2
+            maxItems: 2
+            default: [-10.0, -0.85]
+            description: "tail chord leading edge (x_A, z_A) from the door (m)"
+          trailing_edge:
+            type: array
+            items: {type: number, minimum: -100, maximum: 100}
+            minItems: 2
+            maxItems: 2
+            default: [-13.5, -0.85]
+            description: "tail chord trailing edge (x_A, z_A) from the door (m)"
+          thickness: {type: number, minimum: 0, maximum: 5, default: 0.4, description: "tail thickness (m)"}
+          height:
+            type: [number, "null"]
+            minimum: -100
+            maximum: 100
+            default: null
+            description: "when set, the z_A of both chord ends (m); the key the calibration fits"
+  atmosphere:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      density:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 2
+        default: 1.189
+        description: "air density (kg/m^3); null = ISA at altitude and isa_offset"
+      altitude: {type: number, minimum: -500, maximum: 11000, default: 0.0, description: "pressure altitude for the ISA (m)"}
+      isa_offset: {type: number, minimum: -60, maximum: 60, default: 0.0, description: "temperature offset from ISA (K)"}
+  aero:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      model: {enum: [hoerner, tabulated, cfd-paper], default: hoerner}
+      k: {type: number, minimum: 0, maximum: 5, default: 1.1, description: "Hoerner crossflow coefficient (1)"}
+      cd0: {type: number, minimum: 0, maximum: 5, default: 0.02, description: "zero-incidence drag coefficient (1)"}
+      delta_cd0: {type: number, minimum: 0, maximum: 5, default: 0.24, description: "end-effect drag increment (1)"}
+      table:
+        type: [string, "null"]
+        default: null
+        description: "CSV or NetCDF table of cl, cd over alpha (deg); required by model tabulated"
+      hold: {enum: [angle_of_attack, pitch_attitude], default: angle_of_attack}
+  release:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      offset:
+        type: array
+        items: {type: number, minimum: -10, maximum: 10}
+        minItems: 2
+        maxItems: 2
+        default: [0.0, 0.0]
+        description: "store CG offset from the door at release, earth axes (m)"
+      velocity:
+        type: array
+        items: {type: number, minimum: -50, maximum: 50}
+        minItems: 2
+        maxItems: 2
+        default: [0.0, 0.0]
+        description: "ejection velocity added to (V, 0), earth axes (m/s)"
+  integration:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      dt: {type: number, exclusiveMinimum: 0, maximum: 0.2, default: 0.05, description: "RK4 step (s)"}
+      t_max: {type: number, exclusiveMinimum: 0, maximum: 60, default: 5.0, description: "longest trajectory (s)"}
+  turbulence:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      level: {enum: [none, weak, moderate, strong], default: none}
+      altitude: {type: number, minimum: 0, maximum: 20000, default: 150.0, description: "height above ground for the Dryden scales (m)"}
+      paper_literal: {type: boolean, default: false}
+      spacing: {type: number, exclusiveMinimum: 0, maximum: 50, default: 2.0, description: "gust grid spacing along x (m)"}
+  stores:
+    type: object
+    default:
+      I: {mass: 33.0, length: 0.90, diameter: 0.30}
+      II: {mass: 41.5, length: 1.17, diameter: 0.30}
+      III: {mass: 57.0, length: 1.00, diameter: 0.40}
+    minProperties: 1
+    description: Named stores (the paper's Table 1 by default).
+    propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [mass, length, diameter]
+      properties:
+        mass: {type: number, exclusiveMinimum: 0, maximum: 10000, description: "store mass (kg)"}
+        length: {type: number, exclusiveMinimum: 0, maximum: 20, description: "store length (m)"}
+        diameter: {type: number, exclusiveMinimum: 0, maximum: 10, description: "store diameter (m)"}
+  envelope:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      airspeed:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 400}
+        minItems: 2
+        maxItems: 2
+        default: [50.0, 80.0]
+        description: "release airspeed range (m/s)"
+      alpha:
+        type: array
+        items: {type: number, minimum: -90, maximum: 90}
+        minItems: 2
+        maxItems: 2
+        default: [0.0, 90.0]
+        description: "store angle-of-attack range (degree)"
+      design: {enum: [grid, lhs, sobol, halton, random], default: grid}
+      grid:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          airspeed: {type: integer, minimum: 1, maximum: 100000, default: 61}
+          alpha: {type: integer, minimum: 1, maximum: 100000, default: 181}
+      n_points: {type: integer, minimum: 1, maximum: 100000000, default: 11041, description: "points per store for lhs/sobol/halton/random"}
+      realizations: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "turbulence realisations per point (turbulent levels)"}
+      levels:
+        type: array
+        items: {enum: [none, weak, moderate, strong]}
+        minItems: 1
+        uniqueItems: true
+        default: [none, weak, moderate, strong]
+  fields:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      airspeed_bin: {type: number, exclusiveMinimum: 0, default: 5.0, description: "airspeed bin width (m/s)"}
+      alpha_bin: {type: number, exclusiveMinimum: 0, default: 5.0, description: "alpha bin width (degree)"}
+      interval: {enum: [wilson, clopper-pearson], default: wilson}
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
+  scatter:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      evaluate: {type: integer, minimum: 1, maximum: 100000, default: 8, description: "default number of evaluation chunks (override with --set-scatter)"}
+  cfd_paper:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: The Figure 5 study (aero.model cfd-paper).
+    properties:
+      store: {type: string, default: II}
+      level: {enum: [none, weak, moderate, strong], default: strong}
+  calibrate:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      key: {type: string, default: aircraft.tail.height, description: "numeric config key to fit; aircraft.tail.height moves both chord ends"}
+      target: {type: number, minimum: 0, maximum: 1, default: 0.1943}
+      store: {type: string, default: I}
+      level: {enum: [none, weak, moderate, strong], default: none}
+      bracket:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [-2.0, 0.5]
+      tolerance: {type: number, exclusiveMinimum: 0, default: 0.0005, description: "bisection stops when the bracket is narrower (key units)"}
+      grid:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          airspeed: {type: integer, minimum: 2, default: 31}
+          alpha: {type: integer, minimum: 2, default: 91}
+  figures:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      examples:
+        type: array
+        default:
+          - {store: II, airspeed: 75.0, alpha: 55.0}
+          - {store: II, airspeed: 55.0, alpha: 55.0}
+          - {store: III, airspeed: 75.0, alpha: 20.0}
+          - {store: I, airspeed: 70.0, alpha: 85.0}
+        items:
+          type: object
+          additionalProperties: false
+          required: [store, airspeed, alpha]
+          properties:
+            store: {type: string}
+            airspeed: {type: number, exclusiveMinimum: 0}
+            alpha: {type: number, minimum: -90, maximum: 90}
+            turbulence: {enum: [none, weak, moderate, strong], default: none}
+  sensitivity:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      enabled: {type: boolean, default: true}
+      n_base: {type: integer, minimum: 2, default: 1024, description: "Sobol' base sample size (power of two)"}
+      n_resamples: {type: integer, minimum: 10, default: 1000}
+      pce_order: {type: integer, minimum: 1, maximum: 12, default: 4}
+      pce_samples: {type: [integer, "null"], minimum: 10, default: null}
+      level: {enum: [none, weak, moderate, strong], default: none}
+      grid:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: inner envelope grid evaluated for every sensitivity sample
+        properties:
+          airspeed: {type: integer, minimum: 2, default: 11}
+          alpha: {type: integer, minimum: 2, default: 31}
+      designs:
+        type: object
+        default:
+          relative: {kind: relative, stores: [I, II, III], spread: 0.10}
+          population:
+            kind: population
+            parameters:
+              mass: {distribution: uniform, lower: 33.0, upper: 57.0}
+              length: {distribution: uniform, lower: 0.90, upper: 1.17}
+              diameter: {distribution: uniform, lower: 0.30, upper: 0.40}
+        additionalProperties:
+          type: object
+          required: [kind]
+          additionalProperties: false
+          properties:
+            kind: {enum: [relative, population]}
+            stores: {type: array, items: {type: string}, minItems: 1}
+            spread: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+            parameters: {type: object}

@@ -1,0 +1,466 @@
+"""The trajectory engine's public layer: samples + config -> arrays -> kernel -> Dataset.
+
+Conversions (degrees to radians, config to SI arrays, trim, tail geometry) happen once here;
+:mod:`stochsep.core.kernel` does the arithmetic.
+"""
+
+from __future__ import annotations
+
+import math
+import zlib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numba
+import numpy as np
+import xarray as xr
+
+from stochsep import aero as aero_mod
+from stochsep.atmosphere import G0, air_density
+from stochsep.config import load_config
+from stochsep.core import kernel
+from stochsep.core.rng import seed_words
+from stochsep.errors import InputError
+from stochsep.turbulence import LEVELS, gust_parameters
+
+__all__ = [
+    "evaluate",
+    "trajectory",
+    "aircraft_pitch",
+    "tail_segment",
+    "stream_key",
+    "OUTPUT_ATTRS",
+    "SAMPLE_ATTRS",
+]
+
+REQUIRED = ("mass", "length", "diameter", "airspeed", "alpha")
+
+SAMPLE_ATTRS: dict[str, dict[str, str]] = {
+    "mass": {"units": "kg", "long_name": "store mass"},
+    "length": {"units": "m", "long_name": "store length"},
+    "diameter": {"units": "m", "long_name": "store diameter"},
+    "airspeed": {"units": "m s-1", "long_name": "aircraft true airspeed at release"},
+    "alpha": {"units": "degree", "long_name": "store angle of attack (alpha_B)"},
+    "turbulence": {"long_name": "turbulence level (none, weak, moderate, strong)"},
+    "store": {"long_name": "store name"},
+}
+
+OUTPUT_ATTRS: dict[str, dict[str, str]] = {
+    "impact": {"units": "1", "long_name": "store strikes the horizontal tail (min_clearance <= 0)"},
+    "min_clearance": {
+        "units": "m",
+        "long_name": "smallest clearance between store bounding circle and tail (negative inside)",
+    },
+    "t_closest": {"units": "s", "long_name": "time of closest approach after release"},
+    "x_closest": {"units": "m", "long_name": "store x at closest approach, aircraft axes from door"},
+    "z_closest": {"units": "m", "long_name": "store z at closest approach, aircraft axes from door"},
+    "t_end": {"units": "s", "long_name": "time at which the trajectory ended"},
+}
+
+
+def _study_key(name: str) -> int:
+    return zlib.crc32(name.encode()) & 0xFFFFFFFF
+
+
+def stream_key(study: str, store: str | None, level: str, sample: int) -> tuple[int, int, int, int]:
+    """Spawn key of one trajectory's random stream.
+
+    The stream is ``numpy.random.SeedSequence(seed, spawn_key=stream_key(...))``: CRC-32 of
+    the study name, CRC-32 of the store name (0 without one), the turbulence level's index in
+    ``('none', 'weak', 'moderate', 'strong')`` and the global sample index.
+    """
+    return (
+        _study_key(study),
+        0 if store is None else _study_key(str(store)),
+        LEVELS.index(level),
+        int(sample),
+    )
+
+
+def aircraft_pitch(airspeed: np.ndarray, cfg: Mapping[str, Any], rho: float) -> np.ndarray:
+    """Aircraft pitch attitude alpha_A (rad) in level flight, MODEL §3.
+
+    Parameters
+    ----------
+    airspeed : ndarray, shape (n,)
+        True airspeed V (m/s).
+    cfg : Mapping
+        Loaded configuration (uses the ``aircraft`` section).
+    rho : float
+        Air density (kg/m^3).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``(m_A g / (0.5 rho V^2 S_W) - C_L0) / C_Lalpha``, or the fixed
+        ``aircraft.pitch_attitude`` when given.
+    """
+    ac = cfg["aircraft"]
+    v = np.asarray(airspeed, dtype=float)
+    if ac.get("pitch_attitude") is not None:
+        return np.full_like(v, math.radians(ac["pitch_attitude"]))
+    cl = ac["mass"] * G0 / (0.5 * rho * v**2 * ac["wing_area"])
+    return (cl - ac["cl0"]) / ac["cl_alpha"]
+
+
+def tail_segment(pitch: np.ndarray, cfg: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """Tail chord end points in door-relative earth axes, rotated by the pitch attitude.
+
+    Returns
+    -------
+    le, te : ndarray, shape (n, 2)
+        Leading and trailing edge ``Rot(alpha_A) p_A`` (m).
+    """
+    c = np.cos(pitch)[:, None]
+    s = np.sin(pitch)[:, None]
+    out = []
+    for key in ("leading_edge", "trailing_edge"):
+        xa, za = cfg["aircraft"]["tail"][key]
+        out.append(np.hstack([c * xa - s * za, s * xa + c * za]))
+    return out[0], out[1]
+
+
+def _check_finite(name: str, arr: np.ndarray) -> None:
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(f"samples variable '{name}': non-finite value {float(arr[i])!r} at sample index {i}")
+
+
+def _check(name: str, arr: np.ndarray, bad: np.ndarray, allowed: str) -> None:
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(
+            f"samples variable '{name}': value {float(arr[i])!r} at sample index {i} is outside {allowed}"
+        )
+
+
+def _as_samples(samples: xr.Dataset | str | Path) -> xr.Dataset:
+    if isinstance(samples, (str, Path)):
+        from stochsep.io import open_dataset
+
+        return open_dataset(samples, what="samples")
+    if not isinstance(samples, xr.Dataset):
+        raise InputError(f"samples: expected an xarray.Dataset or a NetCDF path, got {type(samples).__name__}")
+    return samples
+
+
+def _validated_inputs(ds: xr.Dataset) -> dict[str, np.ndarray]:
+    if "sample" not in ds.dims:
+        raise InputError("samples: no dimension 'sample'")
+    vals: dict[str, np.ndarray] = {}
+    for name in REQUIRED:
+        if name not in ds:
+            raise InputError(f"samples variable '{name}': missing (required: {', '.join(REQUIRED)})")
+        if ds[name].dims != ("sample",):
+            raise InputError(f"samples variable '{name}': dims {ds[name].dims}, expected ('sample',)")
+        try:
+            arr = np.asarray(ds[name].values, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"samples variable '{name}': not numeric") from None
+        _check_finite(name, arr)
+        vals[name] = arr
+    for name in ("mass", "length", "diameter", "airspeed"):
+        _check(name, vals[name], vals[name] <= 0, "(0, inf)")
+    _check("alpha", vals["alpha"], np.abs(vals["alpha"]) > 90, "[-90, 90] degree")
+    return vals
+
+
+def _levels(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
+    if "turbulence" not in ds:
+        return np.full(n, cfg["turbulence"]["level"], dtype=object)
+    lv = np.asarray(ds["turbulence"].values).astype(str)
+    bad = ~np.isin(lv, LEVELS)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(
+            f"samples variable 'turbulence': {str(lv[i])!r} at sample index {i} is not one of "
+            + ", ".join(LEVELS)
+        )
+    return lv.astype(object)
+
+
+def _coefficients(alpha: np.ndarray, aero: Mapping[str, Any], table: Any) -> tuple[np.ndarray, np.ndarray]:
+    if aero["model"] == "hoerner":
+        cl, cd = aero_mod.hoerner_coefficients(alpha, k=aero["k"], cd0=aero["cd0"], delta_cd0=aero["delta_cd0"])
+    elif aero["model"] == "cfd-paper":
+        cl, cd = aero_mod.cfd_paper_coefficients(alpha)
+    else:
+        cl, cd = table.coefficients(alpha)
+    return np.broadcast_to(cl, alpha.shape).astype(float), np.broadcast_to(cd, alpha.shape).astype(float)
+
+
+def _gust_spacing(cfg: Mapping[str, Any]) -> float:
+    return float(cfg["turbulence"]["spacing"])
+
+
+def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
+    """Kernel arrays for every sample of ``ds``."""
+    v = _validated_inputs(ds)
+    n = v["mass"].size
+    if "sample" in ds.coords:
+        index = np.asarray(ds["sample"].values)
+        if not np.issubdtype(index.dtype, np.integer):
+            raise InputError("samples coordinate 'sample': must be integer sample indices")
+        if index.size and (index.min() < 0 or index.max() >= 2**32):
+            i = int(np.argmax((index < 0) | (index >= 2**32)))
+            raise InputError(f"samples coordinate 'sample': {index[i]} at position {i} is outside [0, 2**32)")
+    else:
+        index = np.arange(n)
+    levels = _levels(ds, cfg, n)
+    stores = np.asarray(ds["store"].values).astype(str) if "store" in ds else None
+
+    rho = air_density(cfg["atmosphere"])
+    aero = cfg["aero"]
+    table = aero_mod.load_table(aero["table"]) if aero["model"] == "tabulated" else None
+    alpha = np.radians(v["alpha"])
+    area = v["length"] * v["diameter"]
+    radius = 0.5 * np.hypot(v["length"], v["diameter"])
+    pitch = aircraft_pitch(v["airspeed"], cfg, rho)
+    le, te = tail_segment(pitch, cfg)
+    tail = cfg["aircraft"]["tail"]
+    hold_pitch = aero["hold"] == "pitch_attitude"
+
+    P = np.zeros((n, kernel.NP))
+    P[:, 0] = v["airspeed"]
+    P[:, 1] = rho * area / (2.0 * v["mass"])
+    if not hold_pitch or aero["model"] == "cfd-paper":
+        if table is not None:
+            lo, hi = np.radians(table.alpha_deg[0]), np.radians(table.alpha_deg[-1])
+            _check("alpha", v["alpha"], (alpha < lo - 1e-12) | (alpha > hi + 1e-12),
+                   f"the aerodynamic table's range [{table.alpha_deg[0]:g}, {table.alpha_deg[-1]:g}] degree")
+        P[:, 2], P[:, 3] = _coefficients(alpha, aero, table)
+    P[:, 4] = alpha
+    P[:, 5] = radius + 0.5 * tail["thickness"]
+    P[:, 6] = radius
+    P[:, 7:9] = le
+    P[:, 9:11] = te
+    P[:, 11] = np.cos(pitch)
+    P[:, 12] = np.sin(pitch)
+    P[:, 13] = tail["trailing_edge"][0] - radius - 1.0
+    P[:, 14:16] = cfg["release"]["offset"]
+    P[:, 16] = v["airspeed"] + cfg["release"]["velocity"][0]
+    P[:, 17] = cfg["release"]["velocity"][1]
+
+    I = np.zeros((n, kernel.NI), dtype=np.int64)
+    if hold_pitch and aero["model"] != "cfd-paper":
+        I[:, 0] = 1 if aero["model"] == "hoerner" else 2
+    turb = cfg["turbulence"]
+    spacing = _gust_spacing(cfg)
+    gust_rows = []
+    level_row = {}
+    for lv in LEVELS[1:]:
+        if np.any(levels == lv):
+            level_row[lv] = len(gust_rows)
+            gust_rows.append(gust_parameters(turb["altitude"], lv, spacing, paper_literal=turb["paper_literal"]))
+    gust_table = np.array(gust_rows) if gust_rows else np.zeros((1, 33))
+    I[:, 1] = [level_row.get(lv, -1) for lv in levels]
+    I[:, 2] = _study_key(cfg["study"])
+    if stores is not None:
+        uniq, inv = np.unique(stores, return_inverse=True)
+        I[:, 3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
+    I[:, 4] = [LEVELS.index(lv) for lv in levels]
+    I[:, 5] = index
+    vmax = float(np.max(np.abs(P[:, 16]))) if n else 0.0
+    if gust_rows and 2.0 * vmax * cfg["integration"]["dt"] > 0.9 * kernel._GUST_BUF * spacing:
+        raise InputError(
+            f"config key 'turbulence.spacing': {spacing} m is too fine for dt = "
+            f"{cfg['integration']['dt']} s at {vmax:.0f} m/s; allowed: > "
+            f"{2 * vmax * cfg['integration']['dt'] / (0.9 * kernel._GUST_BUF):.3g} m"
+        )
+    G = np.array([cfg["integration"]["dt"], cfg["integration"]["t_max"], G0,
+                  aero["k"], aero["cd0"] + aero["delta_cd0"]])
+    if table is not None:
+        tb, tcl, tcd = aero_mod.pchip_pieces(table)
+    else:
+        tb, tcl, tcd = np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))
+    return {"P": P, "I": I, "G": G, "tb": tb, "tcl": tcl, "tcd": tcd,
+            "gust_table": gust_table, "seed_words": seed_words(int(cfg["seed"])),
+            "index": index, "levels": levels, "stores": stores, "table": table, "pitch": pitch}
+
+
+def _run(arrays: dict[str, Any], threads: int | None, progress: bool, block: int) -> tuple[np.ndarray, np.ndarray]:
+    n = arrays["P"].shape[0]
+    out = np.zeros((n, kernel.NOUT))
+    flags = np.zeros(n, dtype=np.int64)
+    old = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    bar = None
+    if progress and n > block:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n, unit="traj", desc="trajectories", mininterval=2.0)
+    try:
+        for lo in range(0, n, block):
+            hi = min(n, lo + block)
+            kernel.run_batch(arrays["P"][lo:hi], arrays["I"][lo:hi], arrays["G"], arrays["tb"],
+                             arrays["tcl"], arrays["tcd"], arrays["gust_table"],
+                             arrays["seed_words"], out[lo:hi], flags[lo:hi])
+            if bar is not None:
+                bar.update(hi - lo)
+    finally:
+        numba.set_num_threads(old)
+        if bar is not None:
+            bar.close()
+    return out, flags
+
+
+def evaluate(
+    samples: xr.Dataset | str | Path,
+    config: str | Path | Mapping[str, Any] | None = None,
+    *,
+    threads: int | None = None,
+    progress: bool = False,
+    block: int = 1 << 16,
+) -> xr.Dataset:
+    """Integrate one trajectory per sample and check it against the horizontal tail.
+
+    Parameters
+    ----------
+    samples : xarray.Dataset or path
+        Dimension ``sample`` with variables ``mass`` (kg), ``length`` (m), ``diameter`` (m),
+        ``airspeed`` (m/s), ``alpha`` (degree, in [-90, 90]); optional ``turbulence``
+        (level name per sample; default ``turbulence.level`` of the config) and ``store``
+        (store name; part of the random stream's key). The integer ``sample`` coordinate, if
+        present, is the global sample index that keys each trajectory's random stream.
+    config : path, mapping or loaded configuration, optional
+        The study configuration (defaults when None).
+    threads : int, optional
+        Numba threads (default: numba's current setting). Results do not depend on it.
+    progress : bool, optional
+        Show a tqdm progress bar on standard error for large batches.
+    block : int, optional
+        Trajectories per kernel call (only affects progress granularity, not results).
+
+    Returns
+    -------
+    xarray.Dataset
+        Same ``sample`` coordinate and order as ``samples``; the input variables plus
+        ``impact`` (bool), ``min_clearance`` (m), ``t_closest`` (s), ``x_closest``,
+        ``z_closest`` (m, aircraft axes from the door) and ``t_end`` (s).
+
+    Raises
+    ------
+    InputError
+        A missing variable, NaN or inf, non-positive mass, length, diameter or airspeed,
+        alpha outside [-90, 90] degree, or an unknown turbulence level; the message names the
+        variable and the first bad sample index.
+    ConfigError
+        An invalid configuration.
+    """
+    cfg = load_config(config)
+    ds = _as_samples(samples)
+    arrays = _build(ds, cfg)
+    out, flags = _run(arrays, threads, progress, block)
+    bad = (flags & kernel.FLAG_TABLE) != 0
+    if bad.any():
+        i = int(np.argmax(bad))
+        t = arrays["table"]
+        raise InputError(
+            f"samples variable 'alpha': at sample index {i} the store's angle of attack left the "
+            f"aerodynamic table's range [{t.alpha_deg[0]:g}, {t.alpha_deg[-1]:g}] degree during "
+            "flight (aero.hold: pitch_attitude needs a table over all angles reached)"
+        )
+    coords = {"sample": ("sample", arrays["index"])}
+    res = xr.Dataset(coords=coords)
+    for name in (*REQUIRED, "turbulence", "store"):
+        if name in ds:
+            res[name] = ("sample", ds[name].values)
+            res[name].attrs.update(SAMPLE_ATTRS[name])
+    if "turbulence" not in ds:
+        res["turbulence"] = ("sample", arrays["levels"].astype(str))
+        res["turbulence"].attrs.update(SAMPLE_ATTRS["turbulence"])
+    res["impact"] = ("sample", (flags & kernel.FLAG_IMPACT) != 0)
+    for j, name in enumerate(("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")):
+        res[name] = ("sample", out[:, j].copy())
+    for name, attrs in OUTPUT_ATTRS.items():
+        res[name].attrs.update(attrs)
+    res["sample"].attrs.update({"long_name": "global sample index"})
+    return res
+
+
+def trajectory(
+    config: str | Path | Mapping[str, Any] | None = None,
+    *,
+    mass: float,
+    length: float,
+    diameter: float,
+    airspeed: float,
+    alpha: float,
+    turbulence: str = "none",
+    seed: int = 0,
+    sample: int = 0,
+    store: str | None = None,
+) -> xr.Dataset:
+    """Time history of one release.
+
+    Parameters
+    ----------
+    config : path, mapping or loaded configuration, optional
+        Study configuration.
+    mass, length, diameter : float
+        Store mass (kg), length (m), diameter (m).
+    airspeed : float
+        Aircraft true airspeed (m/s).
+    alpha : float
+        Store angle of attack (degree).
+    turbulence : str
+        Turbulence level.
+    seed, sample, store : optional
+        The random stream is keyed by (seed, study, store, level, sample): with the config's
+        ``seed`` and a sample's index and store it reproduces that sample of :func:`evaluate`.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over dim ``time`` (s): ``x``, ``z`` (door-relative, earth axes, m), ``x_aircraft``,
+        ``z_aircraft`` (aircraft axes from the door, m), ``vx``, ``vz`` (earth frame, m/s),
+        ``u_g``, ``w_g`` (gust at the store, m/s), ``clearance`` (m); attributes hold the
+        summary outputs of :func:`evaluate` and the tail geometry (aircraft axes).
+    """
+    cfg = dict(load_config(config))
+    cfg["seed"] = int(seed)
+    data = {"mass": [mass], "length": [length], "diameter": [diameter],
+            "airspeed": [airspeed], "alpha": [alpha], "turbulence": [turbulence]}
+    ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in data.items()},
+                    coords={"sample": [int(sample)]})
+    if store is not None:
+        ds["store"] = ("sample", np.asarray([store]))
+    arrays = _build(ds, cfg)
+    nrec = int(math.ceil(cfg["integration"]["t_max"] / cfg["integration"]["dt"])) + 2
+    rec = np.full((nrec, 8), np.nan)
+    out = np.zeros(kernel.NOUT)
+    flags = kernel.run_one(arrays["P"][0], arrays["I"][0], arrays["G"], arrays["tb"], arrays["tcl"],
+                           arrays["tcd"], arrays["gust_table"], arrays["seed_words"], out, rec,
+                           kernel.workspace())
+    m = int(out[5]) + 1
+    rec = rec[:m]
+    c, s = math.cos(arrays["pitch"][0]), math.sin(arrays["pitch"][0])
+    t = rec[:, 0]
+    res = xr.Dataset(coords={"time": ("time", t, {"units": "s", "long_name": "time after release"})})
+    spec = {
+        "x": (rec[:, 1], "m", "store x relative to the door, earth axes"),
+        "z": (rec[:, 2], "m", "store z relative to the door, earth axes (up)"),
+        "x_aircraft": (c * rec[:, 1] + s * rec[:, 2], "m", "store x, aircraft axes from the door"),
+        "z_aircraft": (-s * rec[:, 1] + c * rec[:, 2], "m", "store z, aircraft axes from the door"),
+        "vx": (rec[:, 3], "m s-1", "store velocity x, earth frame"),
+        "vz": (rec[:, 4], "m s-1", "store velocity z, earth frame"),
+        "u_g": (rec[:, 5], "m s-1", "longitudinal gust at the store"),
+        "w_g": (rec[:, 6], "m s-1", "vertical gust at the store"),
+        "clearance": (rec[:, 7], "m", "clearance between store bounding circle and tail"),
+    }
+    for name, (val, units, long_name) in spec.items():
+        res[name] = ("time", val, {"units": units, "long_name": long_name})
+    tail = cfg["aircraft"]["tail"]
+    res.attrs.update({
+        "impact": int(bool(flags & kernel.FLAG_IMPACT)),
+        "min_clearance": out[0], "t_closest": out[1], "x_closest": out[2], "z_closest": out[3],
+        "t_end": out[4], "pitch_attitude_deg": math.degrees(arrays["pitch"][0]),
+        "tail_leading_edge": list(tail["leading_edge"]), "tail_trailing_edge": list(tail["trailing_edge"]),
+        "tail_thickness": tail["thickness"], "store_radius": float(arrays["P"][0, 6]),
+        "mass": mass, "length": length, "diameter": diameter, "airspeed": airspeed, "alpha": alpha,
+        "turbulence": turbulence,
+    })
+    return res

@@ -1,0 +1,172 @@
+"""Every ConfigError and InputError path, through the API and the CLI."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import stochsep
+from stochsep import ConfigError, InputError
+from stochsep.cli import main
+from stochsep.io import write_netcdf
+from tests.conftest import make_samples
+
+BAD_CONFIGS = [
+    ({"aircraft": {"mass": -1}}, "aircraft.mass"),
+    ({"aircraft": {"wing_area": 0}}, "aircraft.wing_area"),
+    ({"aircraft": {"cl_alpha": "x"}}, "aircraft.cl_alpha"),
+    ({"aircraft": {"pitch_attitude": 45}}, "aircraft.pitch_attitude"),
+    ({"aircraft": {"tail": {"leading_edge": [1.0]}}}, "aircraft.tail.leading_edge"),
+    ({"aircraft": {"tail": {"trailing_edge": [-5.0, -0.85]}}}, "aircraft.tail.trailing_edge"),
+    ({"aircraft": {"tail": {"thickness": -0.1}}}, "aircraft.tail.thickness"),
+    ({"atmosphere": {"density": 0}}, "atmosphere.density"),
+    ({"atmosphere": {"altitude": 20000}}, "atmosphere.altitude"),
+    ({"atmosphere": {"isa_offset": 99}}, "atmosphere.isa_offset"),
+    ({"aero": {"model": "panel"}}, "aero.model"),
+    ({"aero": {"k": -1}}, "aero.k"),
+    ({"aero": {"cd0": -0.1}}, "aero.cd0"),
+    ({"aero": {"delta_cd0": "a"}}, "aero.delta_cd0"),
+    ({"aero": {"hold": "roll"}}, "aero.hold"),
+    ({"aero": {"model": "tabulated"}}, "aero.table"),
+    ({"aero": {"model": "tabulated", "table": "/nonexistent.csv"}}, "aero.table"),
+    ({"integration": {"dt": 0}}, "integration.dt"),
+    ({"integration": {"t_max": -1}}, "integration.t_max"),
+    ({"seed": -1}, "seed"),
+    ({"seed": 1.5}, "seed"),
+    ({"aircraft": {"bogus": 1}}, "aircraft"),
+    ({"turbulence": {"level": "severe"}}, "turbulence.level"),
+]
+
+
+@pytest.mark.parametrize(("cfg", "key"), BAD_CONFIGS)
+def test_config_errors_name_the_key(cfg, key):
+    with pytest.raises(ConfigError) as exc:
+        stochsep.load_config(cfg)
+    assert f"'{key}'" in str(exc.value)
+
+
+def test_config_error_states_value_and_range():
+    with pytest.raises(ConfigError, match=r"'aircraft\.mass': -5 is not allowed; expected a number in \(0, "):
+        stochsep.load_config({"aircraft": {"mass": -5}})
+    with pytest.raises(ConfigError, match="one of 'hoerner', 'tabulated', 'cfd-paper'"):
+        stochsep.load_config({"aero": {"model": "x"}})
+
+
+def test_unreadable_config_file(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text("aircraft: [unclosed\n")
+    with pytest.raises(ConfigError, match="not readable YAML"):
+        stochsep.load_config(p)
+    with pytest.raises(ConfigError, match="does not exist"):
+        stochsep.load_config(tmp_path / "missing.yaml")
+
+
+def test_loaded_config_reloads_unchanged(tmp_path):
+    cfg = stochsep.load_config({"aircraft": {"mass": 40000}})
+    assert stochsep.load_config(cfg) == cfg
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml.safe_dump({"aircraft": {"mass": 40000}}))
+    assert stochsep.load_config(p) == cfg
+
+
+GOOD = {"mass": 33.0, "length": 0.9, "diameter": 0.3, "airspeed": 60.0, "alpha": 40.0}
+BAD_INPUTS = [
+    ("mass", 0.0), ("mass", -1.0), ("length", 0.0), ("diameter", -0.3), ("airspeed", 0.0),
+    ("airspeed", -50.0), ("alpha", 90.5), ("alpha", -91.0), ("mass", np.nan), ("alpha", np.inf),
+    ("airspeed", -np.inf),
+]
+
+
+@pytest.mark.parametrize(("name", "value"), BAD_INPUTS)
+def test_input_errors_name_variable_and_first_bad_index(name, value):
+    vals = {k: np.full(6, v) for k, v in GOOD.items()}
+    vals[name][3] = value
+    vals[name][5] = value
+    with pytest.raises(InputError) as exc:
+        stochsep.evaluate(make_samples(**vals))
+    msg = str(exc.value)
+    assert f"'{name}'" in msg and "sample index 3" in msg
+
+
+def test_missing_variable_and_bad_turbulence_level():
+    ds = make_samples(**GOOD).drop_vars("diameter")
+    with pytest.raises(InputError, match="'diameter': missing"):
+        stochsep.evaluate(ds)
+    ds = make_samples(**{k: [v, v] for k, v in GOOD.items()}, turbulence=["none", "gale"])
+    with pytest.raises(InputError, match="'turbulence': 'gale' at sample index 1"):
+        stochsep.evaluate(ds)
+
+
+def test_alpha_outside_aero_table(tmp_path):
+    table = tmp_path / "t.csv"
+    table.write_text("alpha_deg,cl,cd\n0,0,0.3\n30,0.2,0.5\n")
+    cfg = {"aero": {"model": "tabulated", "table": str(table)}}
+    with pytest.raises(InputError, match="'alpha'.*sample index 1"):
+        stochsep.evaluate(make_samples(33, 0.9, 0.3, 60, [10.0, 45.0]), cfg)
+
+
+# ---------------------------------------------------------------- CLI
+def _cli(*args: str) -> tuple[int, str]:
+    proc = subprocess.run([sys.executable, "-m", "stochsep.cli", *args], capture_output=True,
+                          text=True, timeout=120)
+    return proc.returncode, proc.stderr
+
+
+def test_cli_evaluate_roundtrip(tmp_path):
+    src = tmp_path / "s.nc"
+    write_netcdf(make_samples(**{k: [v, v] for k, v in GOOD.items()}), src)
+    out = tmp_path / "o.nc"
+    assert main(["evaluate", str(src), "-o", str(out)]) == 0
+    ev = stochsep.io.open_dataset(out)
+    assert set(ev.data_vars) >= {"impact", "min_clearance", "t_closest", "x_closest", "z_closest", "t_end"}
+
+
+@pytest.mark.parametrize(
+    ("setup", "field"),
+    [
+        ("not_netcdf", "samples file"),
+        ("missing_file", "samples file"),
+        ("bad_value", "'alpha'"),
+        ("bad_config", "'aircraft.mass'"),
+    ],
+)
+def test_cli_bad_input_exits_2_with_one_line_and_no_output(tmp_path, setup, field):
+    src = tmp_path / "s.nc"
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("aircraft: {mass: 45000}\n")
+    if setup == "not_netcdf":
+        src.write_text("mass,length\n1,2\n")
+    elif setup == "bad_value":
+        write_netcdf(make_samples(**{**GOOD, "alpha": [10.0, 120.0]}), src)
+    elif setup == "bad_config":
+        write_netcdf(make_samples(**{k: [v] for k, v in GOOD.items()}), src)
+        cfg.write_text("aircraft: {mass: -3}\n")
+    out = tmp_path / "out" / "o.nc"
+    code, err = _cli("evaluate", str(src), "--config", str(cfg), "-o", str(out))
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and field in lines[0] and "Traceback" not in err
+    assert not out.exists()
+    assert not out.parent.exists() or not any(out.parent.iterdir())
+
+
+def test_cli_trajectory_plot_and_errors(tmp_path):
+    png = tmp_path / "p.png"
+    nc = tmp_path / "t.nc"
+    code, err = _cli("trajectory", "--mass", "33", "--length", "0.9", "--diameter", "0.3",
+                     "--airspeed", "70", "--alpha", "55", "--plot", str(png), "-o", str(nc))
+    assert code == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and nc.exists()
+    bad = tmp_path / "bad.png"
+    code, err = _cli("trajectory", "--mass", "33", "--length", "0.9", "--diameter", "0.3",
+                     "--airspeed", "70", "--alpha", "95", "--plot", str(bad))
+    assert code == 2 and "'alpha'" in err and len(err.strip().splitlines()) == 1
+    assert not bad.exists()
+    code, err = _cli("trajectory", "--mass", "abc")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert not list(Path(tmp_path).glob(".*.part"))
