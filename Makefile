@@ -21,8 +21,9 @@ run: $(STAMP)
 	$(SNAKE) --cores 1 --report results/report.html
 	@echo "results: results/summary.md, results/report.html"
 
+# In CI (CI=true) the Slurm test must not skip: a broken cluster setup is a failure.
 test: $(STAMP)
-	$(BIN)/pytest
+	STOCHSEP_REQUIRE_SLURM="$${STOCHSEP_REQUIRE_SLURM:-$${CI:+1}}" $(BIN)/pytest
 
 lint: $(STAMP)
 	$(BIN)/ruff check stochsep tests workflow benchmarks

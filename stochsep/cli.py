@@ -57,22 +57,34 @@ def _evaluate(args: argparse.Namespace) -> None:
     out = evaluate(samples, cfg, threads=args.threads, progress=args.progress)
     write_netcdf(out, args.output)
     n = out.sizes["sample"]
-    print(f"{n} trajectories, {int(out['impact'].sum())} impacts "
-          f"({100.0 * float(out['impact'].mean()) if n else 0.0:.2f} %) -> {args.output}")
+    print(
+        f"{n} trajectories, {int(out['impact'].sum())} impacts "
+        f"({100.0 * float(out['impact'].mean()) if n else 0.0:.2f} %) -> {args.output}"
+    )
 
 
 def _trajectory(args: argparse.Namespace) -> None:
     from stochsep.engine import trajectory
     from stochsep.io import write_netcdf
 
-    tr = trajectory(args.config, mass=args.mass, length=args.length, diameter=args.diameter,
-                    airspeed=args.airspeed, alpha=args.alpha, turbulence=args.turbulence,
-                    seed=args.seed, sample=args.sample)
+    tr = trajectory(
+        args.config,
+        mass=args.mass,
+        length=args.length,
+        diameter=args.diameter,
+        airspeed=args.airspeed,
+        alpha=args.alpha,
+        turbulence=args.turbulence,
+        seed=args.seed,
+        sample=args.sample,
+    )
     a = tr.attrs
-    print(f"impact={bool(a['impact'])} min_clearance={a['min_clearance']:.4f} m "
-          f"t_closest={a['t_closest']:.3f} s x_closest={a['x_closest']:.3f} m "
-          f"z_closest={a['z_closest']:.3f} m t_end={a['t_end']:.3f} s "
-          f"pitch_attitude={a['pitch_attitude_deg']:.2f} deg")
+    print(
+        f"impact={bool(a['impact'])} min_clearance={a['min_clearance']:.4f} m "
+        f"t_closest={a['t_closest']:.3f} s x_closest={a['x_closest']:.3f} m "
+        f"z_closest={a['z_closest']:.3f} m t_end={a['t_end']:.3f} s "
+        f"pitch_attitude={a['pitch_attitude_deg']:.2f} deg"
+    )
     if args.output:
         write_netcdf(tr, args.output)
     if args.plot:

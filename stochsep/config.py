@@ -96,12 +96,13 @@ def _raise_first(errors: list[jsonschema.ValidationError]) -> None:
         unknown = sorted(set(err.instance) - known)
         where = f"config key '{key}'" if err.path else "config"
         raise ConfigError(
-            f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; "
-            f"allowed: {_allowed(err)}"
+            f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; allowed: {_allowed(err)}"
         )
     if err.validator == "required":
         raise ConfigError(f"config key '{key}': {err.message}")
-    raise ConfigError(f"config key '{key}': {err.instance!r} is not allowed; expected {_allowed(err)}")
+    raise ConfigError(
+        f"config key '{key}': {err.instance!r} is not allowed; expected {_allowed(err)}"
+    )
 
 
 def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
@@ -131,7 +132,9 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
             if (base / path).exists():
                 path = base / path
         if not path.exists():
-            raise ConfigError(f"config key 'aero.table': file {str(aero['table'])!r} does not exist")
+            raise ConfigError(
+                f"config key 'aero.table': file {str(aero['table'])!r} does not exist"
+            )
         aero["table"] = str(path.resolve())
 
 
@@ -173,7 +176,9 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
         if raw is None:
             raw = {}
     if not isinstance(raw, dict):
-        raise ConfigError(f"config: expected a mapping of keys at the top level, got {type(raw).__name__}")
+        raise ConfigError(
+            f"config: expected a mapping of keys at the top level, got {type(raw).__name__}"
+        )
     raw.pop(_LOADED, None)
     validator = jsonschema.Draft202012Validator(schema())
     errors = list(validator.iter_errors(raw))

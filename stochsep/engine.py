@@ -53,8 +53,14 @@ OUTPUT_ATTRS: dict[str, dict[str, str]] = {
         "long_name": "smallest clearance between store bounding circle and tail (negative inside)",
     },
     "t_closest": {"units": "s", "long_name": "time of closest approach after release"},
-    "x_closest": {"units": "m", "long_name": "store x at closest approach, aircraft axes from door"},
-    "z_closest": {"units": "m", "long_name": "store z at closest approach, aircraft axes from door"},
+    "x_closest": {
+        "units": "m",
+        "long_name": "store x at closest approach, aircraft axes from door",
+    },
+    "z_closest": {
+        "units": "m",
+        "long_name": "store z at closest approach, aircraft axes from door",
+    },
     "t_end": {"units": "s", "long_name": "time at which the trajectory ended"},
 }
 
@@ -125,7 +131,9 @@ def _check_finite(name: str, arr: np.ndarray) -> None:
     bad = ~np.isfinite(arr)
     if bad.any():
         i = int(np.argmax(bad))
-        raise InputError(f"samples variable '{name}': non-finite value {float(arr[i])!r} at sample index {i}")
+        raise InputError(
+            f"samples variable '{name}': non-finite value {float(arr[i])!r} at sample index {i}"
+        )
 
 
 def _check(name: str, arr: np.ndarray, bad: np.ndarray, allowed: str) -> None:
@@ -142,7 +150,9 @@ def _as_samples(samples: xr.Dataset | str | Path) -> xr.Dataset:
 
         return open_dataset(samples, what="samples")
     if not isinstance(samples, xr.Dataset):
-        raise InputError(f"samples: expected an xarray.Dataset or a NetCDF path, got {type(samples).__name__}")
+        raise InputError(
+            f"samples: expected an xarray.Dataset or a NetCDF path, got {type(samples).__name__}"
+        )
     return samples
 
 
@@ -152,9 +162,13 @@ def _validated_inputs(ds: xr.Dataset) -> dict[str, np.ndarray]:
     vals: dict[str, np.ndarray] = {}
     for name in REQUIRED:
         if name not in ds:
-            raise InputError(f"samples variable '{name}': missing (required: {', '.join(REQUIRED)})")
+            raise InputError(
+                f"samples variable '{name}': missing (required: {', '.join(REQUIRED)})"
+            )
         if ds[name].dims != ("sample",):
-            raise InputError(f"samples variable '{name}': dims {ds[name].dims}, expected ('sample',)")
+            raise InputError(
+                f"samples variable '{name}': dims {ds[name].dims}, expected ('sample',)"
+            )
         try:
             arr = np.asarray(ds[name].values, dtype=float)
         except (TypeError, ValueError):
@@ -167,28 +181,35 @@ def _validated_inputs(ds: xr.Dataset) -> dict[str, np.ndarray]:
     return vals
 
 
-def _levels(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
+def _level_codes(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
+    """Each sample's turbulence level as its index in ``LEVELS`` (int64, shape (n,))."""
     if "turbulence" not in ds:
-        return np.full(n, cfg["turbulence"]["level"], dtype=object)
-    lv = np.asarray(ds["turbulence"].values).astype(str)
-    bad = ~np.isin(lv, LEVELS)
-    if bad.any():
-        i = int(np.argmax(bad))
-        raise InputError(
-            f"samples variable 'turbulence': {str(lv[i])!r} at sample index {i} is not one of "
-            + ", ".join(LEVELS)
-        )
-    return lv.astype(object)
+        return np.full(n, LEVELS.index(cfg["turbulence"]["level"]), dtype=np.int64)
+    uniq, inv = np.unique(np.asarray(ds["turbulence"].values).astype(str), return_inverse=True)
+    for u in uniq:
+        if u not in LEVELS:
+            i = int(np.argmax(inv == np.searchsorted(uniq, u)))
+            raise InputError(
+                f"samples variable 'turbulence': {str(u)!r} at sample index {i} is not one of "
+                + ", ".join(LEVELS)
+            )
+    return np.array([LEVELS.index(u) for u in uniq], dtype=np.int64)[inv.ravel()]
 
 
-def _coefficients(alpha: np.ndarray, aero: Mapping[str, Any], table: Any) -> tuple[np.ndarray, np.ndarray]:
+def _coefficients(
+    alpha: np.ndarray, aero: Mapping[str, Any], table: Any
+) -> tuple[np.ndarray, np.ndarray]:
     if aero["model"] == "hoerner":
-        cl, cd = aero_mod.hoerner_coefficients(alpha, k=aero["k"], cd0=aero["cd0"], delta_cd0=aero["delta_cd0"])
+        cl, cd = aero_mod.hoerner_coefficients(
+            alpha, k=aero["k"], cd0=aero["cd0"], delta_cd0=aero["delta_cd0"]
+        )
     elif aero["model"] == "cfd-paper":
         cl, cd = aero_mod.cfd_paper_coefficients(alpha)
     else:
         cl, cd = table.coefficients(alpha)
-    return np.broadcast_to(cl, alpha.shape).astype(float), np.broadcast_to(cd, alpha.shape).astype(float)
+    return np.broadcast_to(cl, alpha.shape).astype(float), np.broadcast_to(cd, alpha.shape).astype(
+        float
+    )
 
 
 def _gust_spacing(cfg: Mapping[str, Any]) -> float:
@@ -205,10 +226,12 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
             raise InputError("samples coordinate 'sample': must be integer sample indices")
         if index.size and (index.min() < 0 or index.max() >= 2**32):
             i = int(np.argmax((index < 0) | (index >= 2**32)))
-            raise InputError(f"samples coordinate 'sample': {index[i]} at position {i} is outside [0, 2**32)")
+            raise InputError(
+                f"samples coordinate 'sample': {index[i]} at position {i} is outside [0, 2**32)"
+            )
     else:
         index = np.arange(n)
-    levels = _levels(ds, cfg, n)
+    codes = _level_codes(ds, cfg, n)
     stores = np.asarray(ds["store"].values).astype(str) if "store" in ds else None
 
     rho = air_density(cfg["atmosphere"])
@@ -228,8 +251,12 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     if not hold_pitch or aero["model"] == "cfd-paper":
         if table is not None:
             lo, hi = np.radians(table.alpha_deg[0]), np.radians(table.alpha_deg[-1])
-            _check("alpha", v["alpha"], (alpha < lo - 1e-12) | (alpha > hi + 1e-12),
-                   f"the aerodynamic table's range [{table.alpha_deg[0]:g}, {table.alpha_deg[-1]:g}] degree")
+            _check(
+                "alpha",
+                v["alpha"],
+                (alpha < lo - 1e-12) | (alpha > hi + 1e-12),
+                f"the aerodynamic table's range [{table.alpha_deg[0]:g}, {table.alpha_deg[-1]:g}] degree",
+            )
         P[:, 2], P[:, 3] = _coefficients(alpha, aero, table)
     P[:, 4] = alpha
     P[:, 5] = radius + 0.5 * tail["thickness"]
@@ -249,18 +276,21 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     turb = cfg["turbulence"]
     spacing = _gust_spacing(cfg)
     gust_rows = []
-    level_row = {}
-    for lv in LEVELS[1:]:
-        if np.any(levels == lv):
-            level_row[lv] = len(gust_rows)
-            gust_rows.append(gust_parameters(turb["altitude"], lv, spacing, paper_literal=turb["paper_literal"]))
+    present = set(np.unique(codes).tolist())
+    row_of_code = np.full(len(LEVELS), -1, dtype=np.int64)
+    for code, lv in enumerate(LEVELS):
+        if code > 0 and code in present:
+            row_of_code[code] = len(gust_rows)
+            gust_rows.append(
+                gust_parameters(turb["altitude"], lv, spacing, paper_literal=turb["paper_literal"])
+            )
     gust_table = np.array(gust_rows) if gust_rows else np.zeros((1, 33))
-    I[:, 1] = [level_row.get(lv, -1) for lv in levels]
+    I[:, 1] = row_of_code[codes]
     I[:, 2] = _study_key(cfg["study"])
     if stores is not None:
         uniq, inv = np.unique(stores, return_inverse=True)
         I[:, 3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
-    I[:, 4] = [LEVELS.index(lv) for lv in levels]
+    I[:, 4] = codes
     I[:, 5] = index
     vmax = float(np.max(np.abs(P[:, 16]))) if n else 0.0
     if gust_rows and 2.0 * vmax * cfg["integration"]["dt"] > 0.9 * kernel._GUST_BUF * spacing:
@@ -269,18 +299,45 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
             f"{cfg['integration']['dt']} s at {vmax:.0f} m/s; allowed: > "
             f"{2 * vmax * cfg['integration']['dt'] / (0.9 * kernel._GUST_BUF):.3g} m"
         )
-    G = np.array([cfg["integration"]["dt"], cfg["integration"]["t_max"], G0,
-                  aero["k"], aero["cd0"] + aero["delta_cd0"]])
+    G = np.array(
+        [
+            cfg["integration"]["dt"],
+            cfg["integration"]["t_max"],
+            G0,
+            aero["k"],
+            aero["cd0"] + aero["delta_cd0"],
+        ]
+    )
     if table is not None:
         tb, tcl, tcd = aero_mod.pchip_pieces(table)
     else:
         tb, tcl, tcd = np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))
-    return {"P": P, "I": I, "G": G, "tb": tb, "tcl": tcl, "tcd": tcd,
-            "gust_table": gust_table, "seed_words": seed_words(int(cfg["seed"])),
-            "index": index, "levels": levels, "stores": stores, "table": table, "pitch": pitch}
+    return {
+        "P": P,
+        "I": I,
+        "G": G,
+        "tb": tb,
+        "tcl": tcl,
+        "tcd": tcd,
+        "gust_table": gust_table,
+        "seed_words": seed_words(int(cfg["seed"])),
+        "index": index,
+        "levels": codes,
+        "stores": stores,
+        "table": table,
+        "pitch": pitch,
+    }
 
 
-def _run(arrays: dict[str, Any], threads: int | None, progress: bool, block: int) -> tuple[np.ndarray, np.ndarray]:
+def _run(
+    arrays: dict[str, Any], threads: int | None, progress: bool, block: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Run the lane kernel over all rows; ``block`` rows per call only with a progress bar.
+
+    :func:`stochsep.core.kernel.run_batch` schedules small chunks of rows dynamically over the
+    threads and its results do not depend on the thread count or the blocking, so without a
+    bar all rows go in one call (one parallel launch, no idle thread at block ends).
+    """
     n = arrays["P"].shape[0]
     out = np.zeros((n, kernel.NOUT))
     flags = np.zeros(n, dtype=np.int64)
@@ -292,12 +349,22 @@ def _run(arrays: dict[str, Any], threads: int | None, progress: bool, block: int
         from tqdm import tqdm
 
         bar = tqdm(total=n, unit="traj", desc="trajectories", mininterval=2.0)
+    step = max(1, int(block)) if bar is not None else max(n, 1)
     try:
-        for lo in range(0, n, block):
-            hi = min(n, lo + block)
-            kernel.run_batch(arrays["P"][lo:hi], arrays["I"][lo:hi], arrays["G"], arrays["tb"],
-                             arrays["tcl"], arrays["tcd"], arrays["gust_table"],
-                             arrays["seed_words"], out[lo:hi], flags[lo:hi])
+        for lo in range(0, n, step):
+            hi = min(n, lo + step)
+            kernel.run_batch(
+                arrays["P"][lo:hi],
+                arrays["I"][lo:hi],
+                arrays["G"],
+                arrays["tb"],
+                arrays["tcl"],
+                arrays["tcd"],
+                arrays["gust_table"],
+                arrays["seed_words"],
+                out[lo:hi],
+                flags[lo:hi],
+            )
             if bar is not None:
                 bar.update(hi - lo)
     finally:
@@ -370,7 +437,7 @@ def evaluate(
             res[name] = ("sample", ds[name].values)
             res[name].attrs.update(SAMPLE_ATTRS[name])
     if "turbulence" not in ds:
-        res["turbulence"] = ("sample", arrays["levels"].astype(str))
+        res["turbulence"] = ("sample", np.asarray(LEVELS)[arrays["levels"]])
         res["turbulence"].attrs.update(SAMPLE_ATTRS["turbulence"])
     res["impact"] = ("sample", (flags & kernel.FLAG_IMPACT) != 0)
     for j, name in enumerate(("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")):
@@ -422,24 +489,43 @@ def trajectory(
     """
     cfg = dict(load_config(config))
     cfg["seed"] = int(seed)
-    data = {"mass": [mass], "length": [length], "diameter": [diameter],
-            "airspeed": [airspeed], "alpha": [alpha], "turbulence": [turbulence]}
-    ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in data.items()},
-                    coords={"sample": [int(sample)]})
+    data = {
+        "mass": [mass],
+        "length": [length],
+        "diameter": [diameter],
+        "airspeed": [airspeed],
+        "alpha": [alpha],
+        "turbulence": [turbulence],
+    }
+    ds = xr.Dataset(
+        {k: ("sample", np.asarray(v)) for k, v in data.items()}, coords={"sample": [int(sample)]}
+    )
     if store is not None:
         ds["store"] = ("sample", np.asarray([store]))
     arrays = _build(ds, cfg)
     nrec = int(math.ceil(cfg["integration"]["t_max"] / cfg["integration"]["dt"])) + 2
     rec = np.full((nrec, 8), np.nan)
     out = np.zeros(kernel.NOUT)
-    flags = kernel.run_one(arrays["P"][0], arrays["I"][0], arrays["G"], arrays["tb"], arrays["tcl"],
-                           arrays["tcd"], arrays["gust_table"], arrays["seed_words"], out, rec,
-                           kernel.workspace())
+    flags = kernel.run_one(
+        arrays["P"][0],
+        arrays["I"][0],
+        arrays["G"],
+        arrays["tb"],
+        arrays["tcl"],
+        arrays["tcd"],
+        arrays["gust_table"],
+        arrays["seed_words"],
+        out,
+        rec,
+        kernel.workspace(),
+    )
     m = int(out[5]) + 1
     rec = rec[:m]
     c, s = math.cos(arrays["pitch"][0]), math.sin(arrays["pitch"][0])
     t = rec[:, 0]
-    res = xr.Dataset(coords={"time": ("time", t, {"units": "s", "long_name": "time after release"})})
+    res = xr.Dataset(
+        coords={"time": ("time", t, {"units": "s", "long_name": "time after release"})}
+    )
     spec = {
         "x": (rec[:, 1], "m", "store x relative to the door, earth axes"),
         "z": (rec[:, 2], "m", "store z relative to the door, earth axes (up)"),
@@ -454,13 +540,25 @@ def trajectory(
     for name, (val, units, long_name) in spec.items():
         res[name] = ("time", val, {"units": units, "long_name": long_name})
     tail = cfg["aircraft"]["tail"]
-    res.attrs.update({
-        "impact": int(bool(flags & kernel.FLAG_IMPACT)),
-        "min_clearance": out[0], "t_closest": out[1], "x_closest": out[2], "z_closest": out[3],
-        "t_end": out[4], "pitch_attitude_deg": math.degrees(arrays["pitch"][0]),
-        "tail_leading_edge": list(tail["leading_edge"]), "tail_trailing_edge": list(tail["trailing_edge"]),
-        "tail_thickness": tail["thickness"], "store_radius": float(arrays["P"][0, 6]),
-        "mass": mass, "length": length, "diameter": diameter, "airspeed": airspeed, "alpha": alpha,
-        "turbulence": turbulence,
-    })
+    res.attrs.update(
+        {
+            "impact": int(bool(flags & kernel.FLAG_IMPACT)),
+            "min_clearance": out[0],
+            "t_closest": out[1],
+            "x_closest": out[2],
+            "z_closest": out[3],
+            "t_end": out[4],
+            "pitch_attitude_deg": math.degrees(arrays["pitch"][0]),
+            "tail_leading_edge": list(tail["leading_edge"]),
+            "tail_trailing_edge": list(tail["trailing_edge"]),
+            "tail_thickness": tail["thickness"],
+            "store_radius": float(arrays["P"][0, 6]),
+            "mass": mass,
+            "length": length,
+            "diameter": diameter,
+            "airspeed": airspeed,
+            "alpha": alpha,
+            "turbulence": turbulence,
+        }
+    )
     return res

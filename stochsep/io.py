@@ -39,7 +39,9 @@ def open_dataset(path: str | os.PathLike[str], *, what: str = "input") -> xr.Dat
         with xr.open_dataset(p) as ds:
             return ds.load()
     except Exception as exc:  # noqa: BLE001 - any decoder failure is a bad input file
-        raise InputError(f"{what} file '{p}': not a readable NetCDF file ({type(exc).__name__})") from None
+        raise InputError(
+            f"{what} file '{p}': not a readable NetCDF file ({type(exc).__name__})"
+        ) from None
 
 
 @contextlib.contextmanager

@@ -35,7 +35,9 @@ def _tail_polygon(le: Sequence[float], te: Sequence[float], thickness: float) ->
     return np.array([a + n, b + n, b - n, a - n])
 
 
-def plot_trajectories(trajs: Sequence[xr.Dataset], ax: plt.Axes | None = None, *, title: str | None = None) -> plt.Figure:
+def plot_trajectories(
+    trajs: Sequence[xr.Dataset], ax: plt.Axes | None = None, *, title: str | None = None
+) -> plt.Figure:
     """Store paths in aircraft axes (from the door), with the tail chord drawn to scale.
 
     Parameters
@@ -52,17 +54,31 @@ def plot_trajectories(trajs: Sequence[xr.Dataset], ax: plt.Axes | None = None, *
     else:
         fig = ax.figure
     first = trajs[0].attrs
-    poly = _tail_polygon(first["tail_leading_edge"], first["tail_trailing_edge"], first["tail_thickness"])
-    ax.add_patch(Polygon(poly, closed=True, color="0.3", label="horizontal tail (chord, thickness)"))
+    poly = _tail_polygon(
+        first["tail_leading_edge"], first["tail_trailing_edge"], first["tail_thickness"]
+    )
+    ax.add_patch(
+        Polygon(poly, closed=True, color="0.3", label="horizontal tail (chord, thickness)")
+    )
     ax.plot([0], [0], "ks", ms=6, label="door (release point)")
     for tr in trajs:
         a = tr.attrs
         hit = bool(a["impact"])
-        label = (f"V={a['airspeed']:.0f} m/s, α={a['alpha']:.0f}°, {a['turbulence']}: "
-                 f"{'IMPACT' if hit else 'clear'} ({a['min_clearance']:+.2f} m)")
+        label = (
+            f"V={a['airspeed']:.0f} m/s, α={a['alpha']:.0f}°, {a['turbulence']}: "
+            f"{'IMPACT' if hit else 'clear'} ({a['min_clearance']:+.2f} m)"
+        )
         (line,) = ax.plot(tr["x_aircraft"], tr["z_aircraft"], "-", lw=1.5, label=label)
-        ax.add_patch(Circle((a["x_closest"], a["z_closest"]), a["store_radius"], fill=False,
-                            ec=line.get_color(), ls="--", lw=1.0))
+        ax.add_patch(
+            Circle(
+                (a["x_closest"], a["z_closest"]),
+                a["store_radius"],
+                fill=False,
+                ec=line.get_color(),
+                ls="--",
+                lw=1.0,
+            )
+        )
         ax.plot([a["x_closest"]], [a["z_closest"]], "x", color=line.get_color())
     ax.set_xlabel("x, aircraft axes from the door (m, forward +)")
     ax.set_ylabel("z, aircraft axes from the door (m, up +)")
@@ -71,4 +87,141 @@ def plot_trajectories(trajs: Sequence[xr.Dataset], ax: plt.Axes | None = None, *
     ax.legend(fontsize=7, loc="lower left")
     if title:
         ax.set_title(title)
+    return fig
+
+
+def plot_impact_field(
+    field: xr.Dataset,
+    *,
+    stores: Sequence[str] | None = None,
+    levels: Sequence[str] | None = None,
+    suptitle: str | None = None,
+    paper: dict[tuple[str, str], float] | None = None,
+) -> plt.Figure:
+    """Figure 3 analogue: impact probability (%) over airspeed (m/s and KTAS) x alpha.
+
+    One panel per store (rows) and turbulence level (columns); each bin is annotated with its
+    percentage where non-zero. ``paper`` maps (store, level) to the paper's total (%), shown
+    in the panel title beside ours.
+    """
+    from stochsep.paper import KNOT
+
+    stores = list(field["store"].values) if stores is None else list(stores)
+    levels = list(field["turbulence"].values) if levels is None else list(levels)
+    nr, nc = len(stores), len(levels)
+    fig, axes = plt.subplots(
+        nr,
+        nc,
+        figsize=(3.6 * nc + 1.2, 3.0 * nr + 0.6),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        constrained_layout=True,
+    )
+    ve = np.append(field["airspeed_bnds"].values[:, 0], field["airspeed_bnds"].values[-1, 1])
+    ae = np.append(field["alpha_bnds"].values[:, 0], field["alpha_bnds"].values[-1, 1])
+    mesh = None
+    for i, s in enumerate(stores):
+        for j, lv in enumerate(levels):
+            ax = axes[i, j]
+            f = field.sel(store=s, turbulence=lv)
+            p = 100.0 * f["impact_probability"].values
+            mesh = ax.pcolormesh(ve, ae, p.T, cmap="magma_r", vmin=0, vmax=100, shading="flat")
+            for a in range(p.shape[0]):
+                for b in range(p.shape[1]):
+                    if np.isfinite(p[a, b]) and p[a, b] > 0:
+                        ax.text(
+                            0.5 * (ve[a] + ve[a + 1]),
+                            0.5 * (ae[b] + ae[b + 1]),
+                            f"{p[a, b]:.0f}",
+                            ha="center",
+                            va="center",
+                            fontsize=5,
+                            color="white" if p[a, b] > 50 else "black",
+                        )
+            tot = 100.0 * float(f["n_impacts"].sum()) / max(float(f["n_trials"].sum()), 1.0)
+            ttl = f"store {s}, {lv}: {tot:.2f} %"
+            if paper and (s, lv) in paper:
+                ttl += f" (paper {paper[(s, lv)]:.2f} %)"
+            ax.set_title(ttl, fontsize=9)
+            if i == nr - 1:
+                ax.set_xlabel("true airspeed (m/s)")
+            if j == 0:
+                ax.set_ylabel("store angle of attack α_B (deg)")
+            if i == 0:
+                sec = ax.secondary_xaxis("top", functions=(lambda v: v / KNOT, lambda k: k * KNOT))
+                sec.set_xlabel("KTAS", fontsize=8)
+                sec.tick_params(labelsize=7)
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes, shrink=0.8, label="impact probability (%)")
+    if suptitle:
+        fig.suptitle(suptitle)
+    return fig
+
+
+def plot_calibration(iterations: xr.Dataset, *, key: str, target: float) -> plt.Figure:
+    """Bisection iterates of a calibration: impact probability against the fitted key."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    x = iterations["value"].values
+    y = 100.0 * iterations["impact_probability"].values
+    ax.plot(x, y, "o", label="bisection iterates")
+    for i, (a, b) in enumerate(zip(x, y, strict=True)):
+        ax.annotate(str(i), (a, b), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    ax.axhline(100.0 * target, color="k", ls="--", lw=1, label=f"target {100 * target:.2f} %")
+    ax.set_xlabel(f"{key} ({iterations['value'].attrs.get('units', '')})")
+    ax.set_ylabel("impact probability (%)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return fig
+
+
+def plot_sobol(sobol: xr.Dataset, *, title: str | None = None) -> plt.Figure:
+    """Bar chart of first-order (S1) and total (ST) Sobol' indices with their intervals.
+
+    One panel per (design, output); ``sobol`` has dims (``design``, ``output``, ``parameter``)
+    or (``output``, ``parameter``).
+    """
+    if "design" not in sobol.dims:
+        sobol = sobol.expand_dims(design=[sobol.attrs.get("design_name", "design")])
+    designs = list(sobol["design"].values)
+    outputs = list(sobol["output"].values)
+    params = list(sobol["parameter"].values)
+    fig, axes = plt.subplots(
+        len(outputs),
+        len(designs),
+        figsize=(3.2 * len(designs) + 0.5, 2.8 * len(outputs) + 0.5),
+        squeeze=False,
+        sharey=True,
+        constrained_layout=True,
+    )
+    x = np.arange(len(params))
+    for j, d in enumerate(designs):
+        for i, o in enumerate(outputs):
+            ax = axes[i, j]
+            s = sobol.sel(design=d, output=o)
+            ax.bar(
+                x - 0.18,
+                s["S1"].values,
+                0.36,
+                yerr=s["S1_conf"].values,
+                capsize=3,
+                label="S1 (first order)",
+            )
+            ax.bar(
+                x + 0.18,
+                s["ST"].values,
+                0.36,
+                yerr=s["ST_conf"].values,
+                capsize=3,
+                label="ST (total)",
+            )
+            ax.set_xticks(x, params)
+            ax.axhline(0, color="k", lw=0.5)
+            ax.set_title(f"{d}: {o}", fontsize=9)
+            ax.grid(True, axis="y", alpha=0.3)
+            if j == 0:
+                ax.set_ylabel("Sobol' index")
+    axes[0, 0].legend(fontsize=7)
+    if title:
+        fig.suptitle(title)
     return fig

@@ -100,8 +100,16 @@ def reference_trajectory(
 
     aft.terminal = True  # type: ignore[attr-defined]
     aft.direction = -1  # type: ignore[attr-defined]
-    sol = solve_ivp(rhs, (0.0, t_max), [0.0, 0.0, V, 0.0], method=method, rtol=rtol, atol=atol,
-                    events=aft, dense_output=True)
+    sol = solve_ivp(
+        rhs,
+        (0.0, t_max),
+        [0.0, 0.0, V, 0.0],
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        events=aft,
+        dense_output=True,
+    )
     t_end = float(sol.t[-1])
 
     def dist(t: float) -> float:

@@ -65,8 +65,10 @@ from stochsep.core.gusts import (
     P_V,
     P_W,
     P_ZERO,
-    gust_next,
-    gust_start,
+    gust_next_uw,
+    gust_next_v,
+    gust_start_uw,
+    gust_start_v,
 )
 from stochsep.core.rng import init_stream, seed_words
 from stochsep.errors import InputError
@@ -360,23 +362,32 @@ def gust_parameters(
     return out
 
 
+#: Extra spawn-key word of the lateral (v) stream: realisation r's v_g comes from the stream
+#: keyed (r, V_STREAM_WORD), its u_g and w_g from the stream keyed (r,).
+V_STREAM_WORD = 1
+
+
 @njit(cache=True)
 def _frozen_kernel(params, entropy_words, n_real, n_x, out_u, out_w, out_v):
-    gstate = np.zeros(N_GSTATE, dtype=np.float64)
-    buf = np.zeros(3, dtype=np.float64)
+    gs_uw = np.zeros(N_GSTATE, dtype=np.float64)
+    gs_v = np.zeros(N_GSTATE, dtype=np.float64)
     spawn = np.zeros(1, dtype=np.uint32)
+    spawn_v = np.zeros(2, dtype=np.uint32)
+    spawn_v[1] = V_STREAM_WORD
     for r in range(n_real):
         spawn[0] = np.uint32(r)
+        spawn_v[0] = np.uint32(r)
         rng = init_stream(entropy_words, spawn)
-        gust_start(params, rng, gstate, buf)
-        out_u[r, 0] = buf[0]
-        out_w[r, 0] = buf[1]
-        out_v[r, 0] = buf[2]
+        rng_v = init_stream(entropy_words, spawn_v)
+        u, w = gust_start_uw(params, rng, gs_uw)
+        out_u[r, 0] = u
+        out_w[r, 0] = w
+        out_v[r, 0] = gust_start_v(params, rng_v, gs_v)
         for k in range(1, n_x):
-            gust_next(params, rng, gstate, buf)
-            out_u[r, k] = buf[0]
-            out_w[r, k] = buf[1]
-            out_v[r, k] = buf[2]
+            u, w = gust_next_uw(params, rng, gs_uw)
+            out_u[r, k] = u
+            out_w[r, k] = w
+            out_v[r, k] = gust_next_v(params, rng_v, gs_v)
 
 
 def frozen_gusts(
@@ -391,10 +402,14 @@ def frozen_gusts(
 ) -> xr.Dataset:
     """Realisations of the frozen Dryden gust field along x, from the engine's own generator.
 
-    Realisation ``r`` uses the stream ``init_stream(seed_words(seed), [r])``, i.e. the
-    xoshiro256** state ``SeedSequence(seed, spawn_key=(r,)).generate_state(4, np.uint64)``, and
-    :func:`stochsep.core.gusts.gust_start` / :func:`~stochsep.core.gusts.gust_next`, so a
-    realisation does not depend on how many others are generated.
+    Realisation ``r`` takes ``u_g`` and ``w_g`` from the stream ``init_stream(seed_words(seed),
+    [r])``, i.e. the xoshiro256** state ``SeedSequence(seed, spawn_key=(r,)).generate_state(4,
+    np.uint64)``, with the engine's own generator :func:`stochsep.core.gusts.gust_start_uw` /
+    :func:`~stochsep.core.gusts.gust_next_uw` (so these are exactly the gusts the trajectory
+    kernel sees on a stream with that key), and ``v_g`` from its own stream keyed
+    ``(r, V_STREAM_WORD)`` with :func:`~stochsep.core.gusts.gust_start_v` /
+    :func:`~stochsep.core.gusts.gust_next_v` (the engine never draws v). A realisation does not
+    depend on how many others are generated.
 
     Parameters
     ----------

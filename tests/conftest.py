@@ -11,7 +11,9 @@ PAPER_STORES = {"I": (33.0, 0.90, 0.30), "II": (41.5, 1.17, 0.30), "III": (57.0,
 
 def make_samples(mass, length, diameter, airspeed, alpha, **extra) -> xr.Dataset:
     """A samples Dataset from equal-length arrays (broadcast scalars)."""
-    arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, float)) for v in (mass, length, diameter, airspeed, alpha)))
+    arrays = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(v, float)) for v in (mass, length, diameter, airspeed, alpha))
+    )
     names = ("mass", "length", "diameter", "airspeed", "alpha")
     ds = xr.Dataset({k: ("sample", np.array(v)) for k, v in zip(names, arrays, strict=True)})
     n = ds.sizes["sample"]

@@ -17,8 +17,22 @@ from tests.conftest import PAPER_STORES, envelope_grid, make_samples
 G = 9.80665
 
 
-def run_kernel(*, V=0.0, kk=0.01, cl=0.0, cd=1.0, v0=(0.0, 0.0), p0=(0.0, 0.0), g=G, dt=0.01,
-               t_max=3.0, le=(-1000.0, -1000.0), te=(-1001.0, -1000.0), reach=0.5, x_lim=-1e9):
+def run_kernel(
+    *,
+    V=0.0,
+    kk=0.01,
+    cl=0.0,
+    cd=1.0,
+    v0=(0.0, 0.0),
+    p0=(0.0, 0.0),
+    g=G,
+    dt=0.01,
+    t_max=3.0,
+    le=(-1000.0, -1000.0),
+    te=(-1001.0, -1000.0),
+    reach=0.5,
+    x_lim=-1e9,
+):
     """One kernel trajectory with hand-made parameters; returns (outputs, record, flags)."""
     p = np.zeros(kernel.NP)
     p[0], p[1], p[2], p[3] = V, kk, cl, cd
@@ -32,8 +46,19 @@ def run_kernel(*, V=0.0, kk=0.01, cl=0.0, cd=1.0, v0=(0.0, 0.0), p0=(0.0, 0.0), 
     n = int(math.ceil(t_max / dt)) + 2
     rec = np.full((n, 8), np.nan)
     out = np.zeros(kernel.NOUT)
-    flags = kernel.run_one(p, ip, Gv, np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1)),
-                           np.zeros((1, 33)), np.zeros(1, np.uint32), out, rec, kernel.workspace())
+    flags = kernel.run_one(
+        p,
+        ip,
+        Gv,
+        np.zeros(2),
+        np.zeros((4, 1)),
+        np.zeros((4, 1)),
+        np.zeros((1, 33)),
+        np.zeros(1, np.uint32),
+        out,
+        rec,
+        kernel.workspace(),
+    )
     m = int(out[5]) + 1
     return out, rec[:m], flags
 
@@ -99,8 +124,9 @@ def test_store_crossing_the_tail_between_two_steps_is_caught():
     # Force-free straight line relative to the door: p(t) = (-100 t, -7.5 t); it crosses the
     # chord z = -0.85 at t = 0.11333 s, x = -11.333 m, inside a single 0.2 s step.
     le, te = (-10.0, -0.85), (-13.5, -0.85)
-    out, rec, flags = run_kernel(V=100.0, kk=0.0, v0=(0.0, -7.5), g=0.0, dt=0.2, t_max=0.4,
-                                 le=le, te=te, reach=0.05)
+    out, rec, flags = run_kernel(
+        V=100.0, kk=0.0, v0=(0.0, -7.5), g=0.0, dt=0.2, t_max=0.4, le=le, te=te, reach=0.05
+    )
     assert np.all(rec[:, 7] > 0.5)  # every step end is well clear: an end-point check misses it
     assert flags & kernel.FLAG_IMPACT
     assert out[0] == pytest.approx(-0.05, abs=1e-9)  # distance 0 minus reach
@@ -114,8 +140,18 @@ def test_closest_approach_inside_a_step_matches_geometry():
     # slanted path instead: p(t) = (-100 t, -1.0 - 5 t) passes the trailing edge at distance
     # |(n . (TE - p0))| with n normal to the path direction.
     le, te = (-10.0, -0.85), (-13.5, -0.85)
-    out, _, flags = run_kernel(V=100.0, kk=0.0, v0=(0.0, 5.0), p0=(0.0, -2.0), g=0.0, dt=0.2,
-                               t_max=0.4, le=le, te=te, reach=0.0)
+    out, _, flags = run_kernel(
+        V=100.0,
+        kk=0.0,
+        v0=(0.0, 5.0),
+        p0=(0.0, -2.0),
+        g=0.0,
+        dt=0.2,
+        t_max=0.4,
+        le=le,
+        te=te,
+        reach=0.0,
+    )
     d = np.array([-100.0, 5.0]) / math.hypot(100.0, 5.0)
     n = np.array([-d[1], d[0]])
     # distance from each chord end to the line; the segment's minimum is at one end or zero
@@ -145,10 +181,20 @@ def test_engine_agrees_with_solve_ivp_dop853():
     ref_c = np.empty(n)
     for i in range(n):
         cl, cd = hoerner_coefficients(math.radians(A[i]))
-        r = reference_trajectory(mass=mld[i, 0], length=mld[i, 1], diameter=mld[i, 2],
-                                 airspeed=V[i], alpha_deg=A[i], cl=cl, cd=cd, rho=1.189,
-                                 pitch=pitch[i], leading_edge=(-10.0, -0.85),
-                                 trailing_edge=(-13.5, -0.85), thickness=0.4)
+        r = reference_trajectory(
+            mass=mld[i, 0],
+            length=mld[i, 1],
+            diameter=mld[i, 2],
+            airspeed=V[i],
+            alpha_deg=A[i],
+            cl=cl,
+            cd=cd,
+            rho=1.189,
+            pitch=pitch[i],
+            leading_edge=(-10.0, -0.85),
+            trailing_edge=(-13.5, -0.85),
+            thickness=0.4,
+        )
         ref_c[i] = r.min_clearance
     diff = np.abs(ours["min_clearance"].values - ref_c)
     assert diff.max() <= 2e-3, diff.max()
@@ -160,7 +206,9 @@ def test_engine_agrees_with_solve_ivp_dop853():
 # ---------------------------------------------------------------- first result
 def test_paper_stores_without_turbulence_match_model_scan():
     # MODEL §7: a 31 x 91 scan of this model gave about I 19.5 %, II 24.2 %, III 11.0 %.
-    got = {s: 100 * float(stochsep.evaluate(envelope_grid(s))["impact"].mean()) for s in PAPER_STORES}
+    got = {
+        s: 100 * float(stochsep.evaluate(envelope_grid(s))["impact"].mean()) for s in PAPER_STORES
+    }
     assert got["I"] == pytest.approx(19.5, abs=0.5)
     assert got["II"] == pytest.approx(24.2, abs=0.5)
     assert got["III"] == pytest.approx(11.0, abs=0.5)
@@ -171,8 +219,13 @@ def test_outputs_keep_sample_order_and_units():
     ds = ds.assign_coords(sample=np.arange(ds.sizes["sample"])[::-1] + 100)
     out = stochsep.evaluate(ds)
     np.testing.assert_array_equal(out["sample"].values, ds["sample"].values)
-    for name, units in {"min_clearance": "m", "t_closest": "s", "x_closest": "m",
-                        "z_closest": "m", "t_end": "s"}.items():
+    for name, units in {
+        "min_clearance": "m",
+        "t_closest": "s",
+        "x_closest": "m",
+        "z_closest": "m",
+        "t_end": "s",
+    }.items():
         assert out[name].attrs["units"] == units and out[name].attrs["long_name"]
     assert out["impact"].dtype == bool
     # reversing the rows reverses the outputs and nothing else

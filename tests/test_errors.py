@@ -51,7 +51,9 @@ def test_config_errors_name_the_key(cfg, key):
 
 
 def test_config_error_states_value_and_range():
-    with pytest.raises(ConfigError, match=r"'aircraft\.mass': -5 is not allowed; expected a number in \(0, "):
+    with pytest.raises(
+        ConfigError, match=r"'aircraft\.mass': -5 is not allowed; expected a number in \(0, "
+    ):
         stochsep.load_config({"aircraft": {"mass": -5}})
     with pytest.raises(ConfigError, match="one of 'hoerner', 'tabulated', 'cfd-paper'"):
         stochsep.load_config({"aero": {"model": "x"}})
@@ -76,8 +78,16 @@ def test_loaded_config_reloads_unchanged(tmp_path):
 
 GOOD = {"mass": 33.0, "length": 0.9, "diameter": 0.3, "airspeed": 60.0, "alpha": 40.0}
 BAD_INPUTS = [
-    ("mass", 0.0), ("mass", -1.0), ("length", 0.0), ("diameter", -0.3), ("airspeed", 0.0),
-    ("airspeed", -50.0), ("alpha", 90.5), ("alpha", -91.0), ("mass", np.nan), ("alpha", np.inf),
+    ("mass", 0.0),
+    ("mass", -1.0),
+    ("length", 0.0),
+    ("diameter", -0.3),
+    ("airspeed", 0.0),
+    ("airspeed", -50.0),
+    ("alpha", 90.5),
+    ("alpha", -91.0),
+    ("mass", np.nan),
+    ("alpha", np.inf),
     ("airspeed", -np.inf),
 ]
 
@@ -112,8 +122,9 @@ def test_alpha_outside_aero_table(tmp_path):
 
 # ---------------------------------------------------------------- CLI
 def _cli(*args: str) -> tuple[int, str]:
-    proc = subprocess.run([sys.executable, "-m", "stochsep.cli", *args], capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "stochsep.cli", *args], capture_output=True, text=True, timeout=120
+    )
     return proc.returncode, proc.stderr
 
 
@@ -123,7 +134,14 @@ def test_cli_evaluate_roundtrip(tmp_path):
     out = tmp_path / "o.nc"
     assert main(["evaluate", str(src), "-o", str(out)]) == 0
     ev = stochsep.io.open_dataset(out)
-    assert set(ev.data_vars) >= {"impact", "min_clearance", "t_closest", "x_closest", "z_closest", "t_end"}
+    assert set(ev.data_vars) >= {
+        "impact",
+        "min_clearance",
+        "t_closest",
+        "x_closest",
+        "z_closest",
+        "t_end",
+    }
 
 
 @pytest.mark.parametrize(
@@ -158,15 +176,59 @@ def test_cli_bad_input_exits_2_with_one_line_and_no_output(tmp_path, setup, fiel
 def test_cli_trajectory_plot_and_errors(tmp_path):
     png = tmp_path / "p.png"
     nc = tmp_path / "t.nc"
-    code, err = _cli("trajectory", "--mass", "33", "--length", "0.9", "--diameter", "0.3",
-                     "--airspeed", "70", "--alpha", "55", "--plot", str(png), "-o", str(nc))
+    code, err = _cli(
+        "trajectory",
+        "--mass",
+        "33",
+        "--length",
+        "0.9",
+        "--diameter",
+        "0.3",
+        "--airspeed",
+        "70",
+        "--alpha",
+        "55",
+        "--plot",
+        str(png),
+        "-o",
+        str(nc),
+    )
     assert code == 0, err
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and nc.exists()
     bad = tmp_path / "bad.png"
-    code, err = _cli("trajectory", "--mass", "33", "--length", "0.9", "--diameter", "0.3",
-                     "--airspeed", "70", "--alpha", "95", "--plot", str(bad))
+    code, err = _cli(
+        "trajectory",
+        "--mass",
+        "33",
+        "--length",
+        "0.9",
+        "--diameter",
+        "0.3",
+        "--airspeed",
+        "70",
+        "--alpha",
+        "95",
+        "--plot",
+        str(bad),
+    )
     assert code == 2 and "'alpha'" in err and len(err.strip().splitlines()) == 1
     assert not bad.exists()
     code, err = _cli("trajectory", "--mass", "abc")
     assert code == 2 and len(err.strip().splitlines()) == 1
     assert not list(Path(tmp_path).glob(".*.part"))
+
+
+def _leaf_keys(node, prefix=""):
+    for k, v in node.get("properties", {}).items():
+        if v.get("type") == "object" and "properties" in v:
+            yield from _leaf_keys(v, f"{prefix}{k}.")
+        else:
+            yield prefix + k
+
+
+def test_every_config_key_is_documented():
+    from stochsep.config import schema
+
+    doc = (Path(__file__).resolve().parents[1] / "config" / "README.md").read_text()
+    missing = [k for k in _leaf_keys(schema()) if f"`{k}" not in doc]
+    assert not missing, missing

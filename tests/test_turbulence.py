@@ -20,11 +20,18 @@ import pytest
 import scipy.integrate
 import scipy.signal
 
-from stochsep.core.gusts import N_PARAMS, gust_next, gust_start
+from stochsep.core.gusts import (
+    N_PARAMS,
+    gust_next_uw,
+    gust_next_v,
+    gust_start_uw,
+    gust_start_v,
+)
 from stochsep.core.rng import init_stream, next_normal_pair, seed_words
 from stochsep.errors import InputError
 from stochsep.turbulence import (
     LEVELS,
+    V_STREAM_WORD,
     dryden_parameters,
     frozen_gusts,
     gust_parameters,
@@ -274,36 +281,65 @@ def test_frozen_gusts_uses_engine_generator_and_documented_draw_order() -> None:
     phi_w, lq_w, ls_w, c_w = _block(params, 4)
     phi_v, lq_v, ls_v, c_v = _block(params, 18)
     for r in range(3):
-        # stream = SeedSequence(seed, spawn_key=(r,)).generate_state(4, uint64)
+        # u, w: stream SeedSequence(seed, spawn_key=(r,)); v: spawn_key=(r, V_STREAM_WORD)
         rng_ref = np.random.SeedSequence(seed, spawn_key=(r,)).generate_state(4, np.uint64)
-        rng_a = rng_ref.copy()
-        rng_b = rng_ref.copy()
-        gs = np.zeros(5)
-        out = np.zeros(3)
-        gust_start(params, rng_a, gs, out)
-        # manual replay: 3 normal pairs per point, (z_u, z_w1), (z_w2, z_v1), (z_v2, -)
-        zu, zw1 = next_normal_pair(rng_b)
-        zw2, zv1 = next_normal_pair(rng_b)
-        zv2, _ = next_normal_pair(rng_b)
+        rng_v_ref = np.random.SeedSequence(seed, spawn_key=(r, V_STREAM_WORD)).generate_state(
+            4, np.uint64
+        )
+        rng_a, rng_b = rng_ref.copy(), rng_ref.copy()
+        rng_va, rng_vb = rng_v_ref.copy(), rng_v_ref.copy()
+        gs, gs_v = np.zeros(5), np.zeros(5)
+        # manual replay: the deviates of successive pairs, in order, three per grid point
+        pending: list[float] = []
+
+        def deviate() -> float:
+            if not pending:
+                pending.extend(next_normal_pair(rng_b))
+            return pending.pop(0)
+
+        u_a, w_a = gust_start_uw(params, rng_a, gs)
+        v_a = gust_start_v(params, rng_va, gs_v)
+        zu, zw1, zw2 = deviate(), deviate(), deviate()
+        zv1, zv2 = next_normal_pair(rng_vb)
         u = s_u * zu
         sw = ls_w @ np.array([zw1, zw2])
         sv = ls_v @ np.array([zv1, zv2])
-        np.testing.assert_allclose(out, [u, c_w @ sw, c_v @ sv], rtol=1e-13)
-        assert ds.u_g.values[r, 0] == out[0] and ds.w_g.values[r, 0] == out[1]
-        assert ds.v_g.values[r, 0] == out[2]
+        np.testing.assert_allclose([u_a, w_a, v_a], [u, c_w @ sw, c_v @ sv], rtol=1e-13)
+        assert ds.u_g.values[r, 0] == u_a and ds.w_g.values[r, 0] == w_a
+        assert ds.v_g.values[r, 0] == v_a
         for k in range(1, ds.sizes["x"]):
-            gust_next(params, rng_a, gs, out)
-            zu, zw1 = next_normal_pair(rng_b)
-            zw2, zv1 = next_normal_pair(rng_b)
-            zv2, _ = next_normal_pair(rng_b)
+            u_a, w_a = gust_next_uw(params, rng_a, gs)
+            v_a = gust_next_v(params, rng_va, gs_v)
+            zu, zw1, zw2 = deviate(), deviate(), deviate()
+            zv1, zv2 = next_normal_pair(rng_vb)
             u = phi_u * u + b_u * zu
             sw = phi_w @ sw + lq_w @ np.array([zw1, zw2])
             sv = phi_v @ sv + lq_v @ np.array([zv1, zv2])
-            np.testing.assert_allclose(out, [u, c_w @ sw, c_v @ sv], rtol=1e-9, atol=1e-12)
-            assert ds.u_g.values[r, k] == out[0]
-            assert ds.w_g.values[r, k] == out[1]
-            assert ds.v_g.values[r, k] == out[2]
+            np.testing.assert_allclose([u_a, w_a, v_a], [u, c_w @ sw, c_v @ sv], rtol=1e-9, atol=1e-12)
+            assert ds.u_g.values[r, k] == u_a
+            assert ds.w_g.values[r, k] == w_a
+            assert ds.v_g.values[r, k] == v_a
+        # three pairs per two grid points: 21 points consume 32 pairs (the last deviate pending)
+        assert ds.sizes["x"] == 21 and len(pending) == 1
         np.testing.assert_array_equal(rng_a, rng_b)
+        np.testing.assert_array_equal(rng_va, rng_vb)
+
+
+def test_frozen_gusts_are_the_engine_gusts() -> None:
+    """u_g, w_g of frozen_gusts are bit for bit the grid values the trajectory kernel uses."""
+    from stochsep.core import kernel
+
+    h, level, dx, seed = 150.0, "strong", 2.0, 99
+    ds = frozen_gusts(h, level, length=200.0, spacing=dx, realizations=2, seed=seed)
+    params = gust_parameters(h, level, dx)
+    for r in range(2):
+        # a kernel stream with spawn key (r,) fills its ring buffer with the same grid values
+        buf, nbuf, gstate, pool, rng, _ = kernel.workspace()
+        kernel._start_gusts_key(np.array([r], dtype=np.uint32), params, seed_words(seed), pool,
+                                rng, gstate, buf, nbuf)
+        kernel._gust_fill(buf, nbuf, 0, ds.sizes["x"] - 1, params, rng, gstate)
+        np.testing.assert_array_equal(buf[: ds.sizes["x"], 0], ds.u_g.values[r])
+        np.testing.assert_array_equal(buf[: ds.sizes["x"], 1], ds.w_g.values[r])
 
 
 def test_dataset_structure() -> None:
@@ -350,10 +386,9 @@ def test_level_none_is_exact_zero() -> None:
     rng = init_stream(seed_words(1), np.array([0], dtype=np.uint32))
     rng0 = rng.copy()
     gs = np.full(5, 7.0)
-    out = np.full(3, 7.0)
-    gust_start(params, rng, gs, out)
-    gust_next(params, rng, gs, out)
-    assert np.all(out == 0.0) and np.all(gs == 0.0)
+    out = [*gust_start_uw(params, rng, gs), gust_start_v(params, rng, gs)]
+    out += [*gust_next_uw(params, rng, gs), gust_next_v(params, rng, gs)]
+    assert np.all(np.array(out) == 0.0) and np.all(gs == 0.0)
     np.testing.assert_array_equal(rng, rng0)
 
 

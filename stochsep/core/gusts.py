@@ -1,9 +1,16 @@
 """Incremental Dryden gust generation on a grid in x, for the trajectory kernel (numba).
 
 The gust field is frozen in the air mass (Taylor): it is a function of the E-frame position x
-(m), sampled at grid points ``x_k = k Δx``, ``k = 0, 1, 2, ...``. The kernel calls
-:func:`gust_start` once per trajectory and :func:`gust_next` each time it passes the next grid
-point; both write ``out[0] = u_g``, ``out[1] = w_g``, ``out[2] = v_g`` (m/s).
+(m), sampled at grid points ``x_k = k Δx``, ``k = 0, 1, 2, ...``. Two generators share the
+parameter vector below:
+
+* the engine's in-plane generator :func:`gust_start_uw` / :func:`gust_next_uw`, which returns
+  ``(u_g, w_g)`` (m/s) and never draws the lateral component; the lateral component of the same
+  field comes from its own stream with :func:`gust_start_v` / :func:`gust_next_v` (as
+  :func:`stochsep.turbulence.frozen_gusts` does);
+
+The kernel calls the ``start`` function once per trajectory and the ``next`` function each time it
+passes the next grid point.
 
 Parameter vector
 ----------------
@@ -27,25 +34,32 @@ Parameter vector
 Gust state
 ----------
 ``gstate`` (``float64``, length >= :data:`N_GSTATE` = 5): ``[0]`` u_g, ``[1:3]`` w shaping-filter
-state, ``[3:5]`` v shaping-filter state.
+state, ``[3:5]`` v shaping-filter state (the v generator). The
+u/w generator uses ``[3]`` for a pending normal deviate and ``[4]`` as its flag (1.0 when one is
+pending) instead.
 
 Draw order (fixed)
 ------------------
-At every grid point (the start and each step) exactly three normal pairs are drawn with
-:func:`stochsep.core.rng.next_normal_pair` (Marsaglia polar: two uint64 outputs per attempt,
-six when no attempt is rejected), in this order::
+Normal deviates come from :func:`stochsep.core.rng.next_normal_pair` (Marsaglia polar: two uint64
+outputs per attempt).
 
-    (z_u, z_w1) = pair 1
-    (z_w2, z_v1) = pair 2
-    (z_v2, _)    = pair 3   (second deviate discarded)
+u/w generator (the engine's): the deviates of successive pairs form one sequence
+``z_1, z_2, z_3, ...`` (both deviates of every pair are used, in order; a deviate left over at
+the end of a grid point is the first one of the next point). Every grid point (the start and
+each step) takes exactly three consecutive deviates ``(z_u, z_w1, z_w2)``: point 0 uses pair 1
+(both) and the first deviate of pair 2, point 1 the second deviate of pair 2 and pair 3, and so
+on (three pairs per two grid points).
 
-u uses ``z_u``, w uses ``(z_w1, z_w2)``, v uses ``(z_v1, z_v2)``. At the start
-``s = Ls · z``; at a step ``s ← Φ s + Lq · z``, ``u ← φ_u u + b_u z_u``. When the zero flag is
-set (level ``none``) nothing is drawn, the state is set to 0 and the outputs are exactly 0.0.
+v generator (its own stream): one pair per grid point, ``(z_v1, z_v2)``.
+
+In both generators u uses ``z_u``, w uses ``(z_w1, z_w2)``, v uses ``(z_v1, z_v2)``. At the start
+``s = Ls · z``, ``u = σ_u z_u``; at a step ``s ← Φ s + Lq · z``, ``u ← φ_u u + b_u z_u``. When the
+zero flag is set (level ``none``) nothing is drawn, the state is set to 0 and the outputs are
+exactly 0.0.
 
 Performance
 -----------
-:func:`gust_start` and :func:`gust_next` are declared ``inline="always"`` so that numba inlines
+All ``gust_*`` functions are declared ``inline="always"`` so that numba inlines
 them into the caller's IR: a non-inlined call costs ~15 ns of array reference counting, more than
 the whole level-``none`` step. Numba's on-disk cache does not track callees in other modules:
 after editing this module or :mod:`stochsep.core.rng`, delete the stale ``*.nbi``/``*.nbc`` files
@@ -68,8 +82,10 @@ __all__ = [
     "P_V",
     "P_W",
     "P_ZERO",
-    "gust_next",
-    "gust_start",
+    "gust_next_uw",
+    "gust_next_v",
+    "gust_start_uw",
+    "gust_start_v",
 ]
 
 P_SPACING = 0
@@ -116,62 +132,81 @@ def _second_order_step(params, off, gstate, i0, z1, z2):
 
 
 @njit(cache=True, inline="always")
-def gust_start(params, rng, gstate, out):
-    """Draw the stationary initial gust state and write grid point 0.
+def _three_deviates(rng, gstate):
+    """The next three deviates of the u/w generator's sequence (see the draw order).
 
-    Parameters
-    ----------
-    params : numpy.ndarray
-        ``float64[N_PARAMS]`` from :func:`stochsep.turbulence.gust_parameters`.
-    rng : numpy.ndarray
-        ``uint64[4]`` xoshiro256** state, advanced in place (3 normal pairs, see the draw order).
-    gstate : numpy.ndarray
-        ``float64[>= 5]``, overwritten with the initial state.
-    out : numpy.ndarray
-        ``float64[>= 3]``; receives ``u_g, w_g, v_g`` (m/s) at x = 0.
+    ``gstate[3]`` holds a deviate left over from the previous pair when ``gstate[4]`` is 1.0.
     """
-    if params[P_ZERO] != 0.0:
-        for i in range(N_GSTATE):
-            gstate[i] = 0.0
-        out[0] = 0.0
-        out[1] = 0.0
-        out[2] = 0.0
-        return
-    z_u, z_w1 = next_normal_pair(rng)
-    z_w2, z_v1 = next_normal_pair(rng)
-    z_v2, _unused = next_normal_pair(rng)
-    u = params[P_SIGMA_U] * z_u
-    gstate[0] = u
-    out[0] = u
-    out[1] = _second_order_start(params, P_W, gstate, 1, z_w1, z_w2)
-    out[2] = _second_order_start(params, P_V, gstate, 3, z_v1, z_v2)
+    if gstate[4] != 0.0:
+        z0 = gstate[3]
+        z1, z2 = next_normal_pair(rng)
+        gstate[4] = 0.0
+    else:
+        z0, z1 = next_normal_pair(rng)
+        z2, zp = next_normal_pair(rng)
+        gstate[3] = zp
+        gstate[4] = 1.0
+    return z0, z1, z2
 
 
 @njit(cache=True, inline="always")
-def gust_next(params, rng, gstate, out):
-    """Advance the gust state by one grid step Δx and write the next point.
+def gust_start_uw(params, rng, gstate):
+    """Draw the stationary initial u/w state; return ``(u_g, w_g)`` (m/s) at x = 0.
 
     Parameters
     ----------
     params : numpy.ndarray
         ``float64[N_PARAMS]`` from :func:`stochsep.turbulence.gust_parameters`.
     rng : numpy.ndarray
-        ``uint64[4]`` xoshiro256** state, advanced in place (3 normal pairs, see the draw order).
+        ``uint64[4]`` xoshiro256** state, advanced in place (three deviates, see the draw order).
     gstate : numpy.ndarray
-        ``float64[>= 5]`` state from :func:`gust_start` / the previous call, updated in place.
-    out : numpy.ndarray
-        ``float64[>= 3]``; receives ``u_g, w_g, v_g`` (m/s) at the next grid point.
+        ``float64[>= 5]``, overwritten (``[0:3]`` u and w state, ``[3:5]`` pending deviate).
+    """
+    gstate[3] = 0.0
+    gstate[4] = 0.0
+    if params[P_ZERO] != 0.0:
+        gstate[0] = 0.0
+        gstate[1] = 0.0
+        gstate[2] = 0.0
+        return 0.0, 0.0
+    z_u, z_w1, z_w2 = _three_deviates(rng, gstate)
+    u = params[P_SIGMA_U] * z_u
+    gstate[0] = u
+    return u, _second_order_start(params, P_W, gstate, 1, z_w1, z_w2)
+
+
+@njit(cache=True, inline="always")
+def gust_next_uw(params, rng, gstate):
+    """Advance the u/w state by one grid step Δx; return ``(u_g, w_g)`` (m/s) at the next point.
+
+    Parameters are as for :func:`gust_start_uw` (``gstate`` from it or the previous call).
     """
     if params[P_ZERO] != 0.0:
-        out[0] = 0.0
-        out[1] = 0.0
-        out[2] = 0.0
-        return
-    z_u, z_w1 = next_normal_pair(rng)
-    z_w2, z_v1 = next_normal_pair(rng)
-    z_v2, _unused = next_normal_pair(rng)
+        return 0.0, 0.0
+    z_u, z_w1, z_w2 = _three_deviates(rng, gstate)
     u = params[P_PHI_U] * gstate[0] + params[P_BU] * z_u
     gstate[0] = u
-    out[0] = u
-    out[1] = _second_order_step(params, P_W, gstate, 1, z_w1, z_w2)
-    out[2] = _second_order_step(params, P_V, gstate, 3, z_v1, z_v2)
+    return u, _second_order_step(params, P_W, gstate, 1, z_w1, z_w2)
+
+
+@njit(cache=True, inline="always")
+def gust_start_v(params, rng, gstate):
+    """Stationary initial state of the lateral component from its own stream; return v_g at x = 0.
+
+    ``gstate[3:5]`` receives the v shaping-filter state; one normal pair is drawn.
+    """
+    if params[P_ZERO] != 0.0:
+        gstate[3] = 0.0
+        gstate[4] = 0.0
+        return 0.0
+    z_v1, z_v2 = next_normal_pair(rng)
+    return _second_order_start(params, P_V, gstate, 3, z_v1, z_v2)
+
+
+@njit(cache=True, inline="always")
+def gust_next_v(params, rng, gstate):
+    """Advance the lateral state (``gstate[3:5]``) by Δx; return v_g at the next point."""
+    if params[P_ZERO] != 0.0:
+        return 0.0
+    z_v1, z_v2 = next_normal_pair(rng)
+    return _second_order_step(params, P_V, gstate, 3, z_v1, z_v2)

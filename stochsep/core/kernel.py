@@ -52,11 +52,12 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numba import njit, prange
 
-from stochsep.core.gusts import gust_next, gust_start
-from stochsep.core.rng import init_stream
+from stochsep.core.gusts import gust_next_uw, gust_start_uw
+from stochsep.core.rng import init_stream_into
 
 NP = 18
 NI = 6
@@ -68,26 +69,29 @@ _GUST_BUF = 1024
 _GUST_MASK = _GUST_BUF - 1
 
 
-@njit(cache=True, inline="always")
-def _seg_dist(px, pz, ax, az, bx, bz):
-    """Distance from point p to segment ab, and the unit normal from the segment to p."""
-    ex = bx - ax
-    ez = bz - az
-    ee = ex * ex + ez * ez
-    u = ((px - ax) * ex + (pz - az) * ez) / ee
+@njit(cache=True, inline="always", error_model="numpy")
+def _seg_d2(px, pz, ax, az, ex, ez, iee):
+    """Squared distance from point p to segment a + [0, 1] e, and the (unnormalised) vector
+    from the segment's nearest point to p (zero when the distance is zero).
+
+    ``iee`` is 1 / |e|^2. Only the sign of the vector's dot products is used (the direction in
+    which the distance changes), so it needs no normalisation, and minima of the squared distance
+    are minima of the distance: the hot loop needs no sqrt and no division here.
+    """
+    u = ((px - ax) * ex + (pz - az) * ez) * iee
     if u < 0.0:
         u = 0.0
     elif u > 1.0:
         u = 1.0
     dx = px - (ax + u * ex)
     dz = pz - (az + u * ez)
-    d = math.sqrt(dx * dx + dz * dz)
-    if d > 0.0:
-        return d, dx / d, dz / d
+    d2 = dx * dx + dz * dz
+    if d2 > 0.0:
+        return d2, dx, dz
     return 0.0, 0.0, 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _pchip_eval(x, breaks, coef):
     """Evaluate a piecewise cubic (scipy PPoly layout, coef shape (4, m-1)) at x."""
     m = breaks.shape[0]
@@ -103,9 +107,9 @@ def _pchip_eval(x, breaks, coef):
     return ((coef[0, lo] * dx + coef[1, lo]) * dx + coef[2, lo]) * dx + coef[3, lo]
 
 
-@njit(cache=True, inline="always")
-def _accel(vx, vz, ug, wg, kk, cl, cd, mode, theta, g, hk, hcd0, tb, tcl, tcd):
-    """Earth-frame acceleration (m/s^2) and a table-range flag."""
+@njit(cache=True, inline="always", error_model="numpy")
+def _accel(vx, vz, ug, wg, kk, cl, cd, mode, st, ct, g, hk, hcd0, tb, tcl, tcd):
+    """Earth-frame acceleration (m/s^2) and a table-range flag (st, ct: sin, cos of theta)."""
     wx = vx - ug
     wz = vz - wg
     wn = math.sqrt(wx * wx + wz * wz)
@@ -113,8 +117,6 @@ def _accel(vx, vz, ug, wg, kk, cl, cd, mode, theta, g, hk, hcd0, tb, tcl, tcd):
     if mode != 0 and wn > 0.0:
         cg = wx / wn
         sg = wz / wn
-        st = math.sin(theta)
-        ct = math.cos(theta)
         sa = st * cg - ct * sg  # sin(theta - gamma)
         ca = ct * cg + st * sg  # cos(theta - gamma)
         if mode == 1:
@@ -135,24 +137,54 @@ def _accel(vx, vz, ug, wg, kk, cl, cd, mode, theta, g, hk, hcd0, tb, tcl, tcd):
     return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, flag
 
 
-@njit(cache=True, inline="always")
-def _gust_at(xe, dxg, buf, nbuf, gp, rng, gstate, tmp):
+#: gust grid points generated per refill beyond the one needed (amortises the call)
+_GUST_AHEAD = 7
+
+
+@njit(cache=True, error_model="numpy")
+def _gust_fill(buf, nbuf, j, kmax, gp, rng, gstate):
+    """Generate gust grid points up to index kmax into the ring buffer (out of line: rare)."""
+    while nbuf[j] <= kmax:
+        u, w = gust_next_uw(gp, rng, gstate)
+        m = nbuf[j] & _GUST_MASK
+        buf[m, 0] = u
+        buf[m, 1] = w
+        nbuf[j] += 1
+
+
+@njit(cache=True, error_model="numpy")
+def _gust_fill_lane(gbuf, nbuf, l, kmax, gp, rngs, gst):
+    """:func:`_gust_fill` for lane l of the lane kernel's per-lane arrays."""
+    _gust_fill(gbuf[l], nbuf, l, kmax, gp, rngs[l], gst[l])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _gust_pos(xe, dxg):
+    """Grid cell k and fraction f of earth x (x < 0 clamps to 0)."""
+    if xe < 0.0:
+        xe = 0.0
+    s = xe / dxg
+    k = int(s)
+    return k, s - k
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _gust_at(xe, dxg, buf, nbuf, j, gp, rng, gstate):
     """Gust (u_g, w_g) at earth x by linear interpolation, generating grid points lazily.
 
     ``buf`` (shape (_GUST_BUF, 2)) is a ring buffer holding grid point k at row
-    ``k & _GUST_MASK``; ``nbuf[0]`` counts the points generated so far. The store's earth x
+    ``k & _GUST_MASK``; ``nbuf[j]`` counts the points generated so far. The store's earth x
     only grows, and one step spans far fewer than _GUST_BUF points (checked by the engine).
+    Grid values depend only on their index (the stream is consumed in grid order), not on when
+    they are generated.
     """
     if xe < 0.0:
         xe = 0.0
     s = xe / dxg
     k = int(s)
-    while nbuf[0] <= k + 1:
-        gust_next(gp, rng, gstate, tmp)
-        j = nbuf[0] & _GUST_MASK
-        buf[j, 0] = tmp[0]
-        buf[j, 1] = tmp[1]
-        nbuf[0] += 1
+    if nbuf[j] <= k + 1:
+        # a few points ahead per call (values depend only on their index, not on when)
+        _gust_fill(buf, nbuf, j, k + 1 + _GUST_AHEAD, gp, rng, gstate)
     f = s - k
     i0 = k & _GUST_MASK
     i1 = (k + 1) & _GUST_MASK
@@ -162,7 +194,7 @@ def _gust_at(xe, dxg, buf, nbuf, gp, rng, gstate, tmp):
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _hermite(s, h, p0x, p0z, q0x, q0z, p1x, p1z, q1x, q1z):
     """Cubic Hermite position and its s-derivative at s in [0, 1] over a step of h seconds."""
     s2 = s * s
@@ -181,9 +213,105 @@ def _hermite(s, h, p0x, p0z, q0x, q0z, p1x, p1z, q1x, q1z):
     return x, z, dx, dz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
+def _slope(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+    """Squared distance at s on the Hermite path and the sign-carrying slope of the distance."""
+    x, z, dx, dz = _hermite(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
+    dm, nmx, nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    return dm, nmx * dx + nmz * dz
+
+
+@njit(cache=True, error_model="numpy")
+def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+    """Interior distance minimum over a step: the root of the distance's slope on [0, 1].
+
+    The slope ``g(s) = (p(s) - c(s)) . p'(s)`` (c: nearest point of the chord, p: the Hermite
+    path) is half the derivative of the squared distance: continuous, negative at s = 0 and
+    positive at s = 1 when this is called, with a simple root at the minimum, including a path
+    that crosses the chord (the distance is 0 there). The root is bracketed and found by the
+    Illinois variant of regula falsi (superlinear; about 6-10 evaluations instead of the 40 of
+    bisection), falling back to bisection when the secant point leaves the bracket, until the
+    bracket or the last correction is below 1e-13 (in s) or the distance is exactly 0.
+    Returns (squared distance, s in [0, 1], x, z) at the minimiser.
+    """
+    lo = 0.0
+    hi = 1.0
+    dlo, glo = _slope(0.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+    dhi, ghi = _slope(1.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+    sm = 0.5
+    side = 0
+    if glo < 0.0 and ghi > 0.0:
+        s_prev = 2.0
+        for _ in range(100):
+            sm = (lo * ghi - hi * glo) / (ghi - glo)
+            if not (lo < sm < hi):
+                sm = 0.5 * (lo + hi)
+            dm, gm = _slope(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+            if dm == 0.0 or gm == 0.0:
+                break
+            if gm < 0.0:
+                lo = sm
+                glo = gm
+                if side == -1:
+                    ghi *= 0.5
+                side = -1
+            else:
+                hi = sm
+                ghi = gm
+                if side == 1:
+                    glo *= 0.5
+                side = 1
+            if hi - lo <= 1e-13 or abs(sm - s_prev) <= 1e-13:
+                break
+            s_prev = sm
+    x, z, dx, dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
+    dm, nmx, nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    return dm, sm, x, z
+
+
+@njit(cache=True, error_model="numpy")
+def _refine_sequential(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+    """Bisection (40 halvings of [0, 1]) for the same minimum as :func:`_refine`; for tests."""
+    lo = 0.0
+    hi = 1.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        dm, gm = _slope(mid, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+        if dm == 0.0:
+            lo = mid
+            hi = mid
+            break
+        if gm < 0.0:
+            lo = mid
+        else:
+            hi = mid
+    sm = 0.5 * (lo + hi)
+    x, z, dx, dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
+    dm, nmx, nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    return dm, sm, x, z
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _start_gusts_key(spawn, gp, seed_words, pool, rng, gstate, buf, nbuf, j=0):
+    """Start the gust stream keyed (seed_words, spawn) and write grid point 0 into buf."""
+    init_stream_into(seed_words, spawn, pool, rng)
+    u, w = gust_start_uw(gp, rng, gstate)
+    buf[0, 0] = u
+    buf[0, 1] = w
+    nbuf[j] = 1
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _start_gusts(ip, gp, seed_words, spawn, pool, rng, gstate, buf, nbuf, j):
+    """Key the trajectory's stream (spawn key ip[2:6]) and write gust grid point 0."""
+    for q in range(4):
+        spawn[q] = np.uint32(ip[2 + q])
+    _start_gusts_key(spawn, gp, seed_words, pool, rng, gstate, buf, nbuf, j)
+
+
+@njit(cache=True, error_model="numpy")
 def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
-    """Integrate one trajectory.
+    """Integrate one trajectory (the reference implementation; see :func:`run_batch`).
 
     Parameters
     ----------
@@ -221,8 +349,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     reach = p[5]
     ax = p[7]
     az = p[8]
-    bx = p[9]
-    bz = p[10]
+    ex = p[9] - ax
+    ez = p[10] - az
+    iee = 1.0 / (ex * ex + ez * ez)
     ca = p[11]
     sa = p[12]
     x_lim = p[13]
@@ -234,21 +363,18 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     hk = G[3]
     hcd0 = G[4]
     flags = 0
+    sth = 0.0
+    cth = 0.0
+    if mode != 0:
+        sth = math.sin(theta)
+        cth = math.cos(theta)
 
     turbulent = level >= 0
-    buf, nbuf, gstate, tmp, rng, spawn = ws
+    buf, nbuf, gstate, pool, rng, spawn = ws
     gp = gust_table[max(level, 0)]
     dxg = gp[0]
     if turbulent:
-        for j in range(4):
-            spawn[j] = np.uint32(ip[2 + j])
-        st = init_stream(seed_words, spawn)
-        for j in range(4):
-            rng[j] = st[j]
-        gust_start(gp, rng, gstate, tmp)
-        buf[0, 0] = tmp[0]
-        buf[0, 1] = tmp[1]
-        nbuf[0] = 1
+        _start_gusts(ip, gp, seed_words, spawn, pool, rng, gstate, buf, nbuf, 0)
 
     t = 0.0
     px = p[14]
@@ -258,9 +384,15 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     ug = 0.0
     wg = 0.0
     if turbulent:
-        ug, wg = _gust_at(px, dxg, buf, nbuf, gp, rng, gstate, tmp)
-    d0, n0x, n0z = _seg_dist(px, pz, ax, az, bx, bz)
-    best = d0
+        k, f = _gust_pos(px, dxg)
+        if nbuf[0] <= k + 1:
+            _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+        i0 = k & _GUST_MASK
+        i1 = (k + 1) & _GUST_MASK
+        ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
+        wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
+    d0, n0x, n0z = _seg_d2(px, pz, ax, az, ex, ez, iee)
+    best = d0  # squared distances until the end
     tbest = 0.0
     bpx = px
     bpz = pz
@@ -273,7 +405,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         rec[0, 4] = vz
         rec[0, 5] = ug
         rec[0, 6] = wg
-        rec[0, 7] = d0 - reach
+        rec[0, 7] = math.sqrt(d0) - reach
     steps = 0
     while t < t_max - 1e-12:
         h = dt
@@ -281,33 +413,53 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             h = t_max - t
         # --- classical RK4 on (p, v); gusts sampled at the stage's earth x ---
         if turbulent:
-            ug, wg = _gust_at(px + V * t, dxg, buf, nbuf, gp, rng, gstate, tmp)
-        a1x, a1z, f1 = _accel(vx, vz, ug, wg, kk, cl, cd, mode, theta, g, hk, hcd0, tb, tcl, tcd)
+            k, f = _gust_pos(px + V * t, dxg)
+            if nbuf[0] <= k + 1:
+                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+            i0 = k & _GUST_MASK
+            i1 = (k + 1) & _GUST_MASK
+            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
+            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
+        a1x, a1z, f1 = _accel(vx, vz, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
         k1px = vx - V
         k1pz = vz
         v2x = vx + 0.5 * h * a1x
         v2z = vz + 0.5 * h * a1z
         if turbulent:
-            ug, wg = _gust_at(
-                px + 0.5 * h * k1px + V * (t + 0.5 * h), dxg, buf, nbuf, gp, rng, gstate, tmp
-            )
-        a2x, a2z, f2 = _accel(v2x, v2z, ug, wg, kk, cl, cd, mode, theta, g, hk, hcd0, tb, tcl, tcd)
+            k, f = _gust_pos(px + 0.5 * h * k1px + V * (t + 0.5 * h), dxg)
+            if nbuf[0] <= k + 1:
+                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+            i0 = k & _GUST_MASK
+            i1 = (k + 1) & _GUST_MASK
+            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
+            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
+        a2x, a2z, f2 = _accel(v2x, v2z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
         k2px = v2x - V
         k2pz = v2z
         v3x = vx + 0.5 * h * a2x
         v3z = vz + 0.5 * h * a2z
         if turbulent:
-            ug, wg = _gust_at(
-                px + 0.5 * h * k2px + V * (t + 0.5 * h), dxg, buf, nbuf, gp, rng, gstate, tmp
-            )
-        a3x, a3z, f3 = _accel(v3x, v3z, ug, wg, kk, cl, cd, mode, theta, g, hk, hcd0, tb, tcl, tcd)
+            k, f = _gust_pos(px + 0.5 * h * k2px + V * (t + 0.5 * h), dxg)
+            if nbuf[0] <= k + 1:
+                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+            i0 = k & _GUST_MASK
+            i1 = (k + 1) & _GUST_MASK
+            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
+            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
+        a3x, a3z, f3 = _accel(v3x, v3z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
         k3px = v3x - V
         k3pz = v3z
         v4x = vx + h * a3x
         v4z = vz + h * a3z
         if turbulent:
-            ug, wg = _gust_at(px + h * k3px + V * (t + h), dxg, buf, nbuf, gp, rng, gstate, tmp)
-        a4x, a4z, f4 = _accel(v4x, v4z, ug, wg, kk, cl, cd, mode, theta, g, hk, hcd0, tb, tcl, tcd)
+            k, f = _gust_pos(px + h * k3px + V * (t + h), dxg)
+            if nbuf[0] <= k + 1:
+                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+            i0 = k & _GUST_MASK
+            i1 = (k + 1) & _GUST_MASK
+            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
+            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
+        a4x, a4z, f4 = _accel(v4x, v4z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
         k4px = v4x - V
         k4pz = v4z
         flags |= f1 | f2 | f3 | f4
@@ -321,7 +473,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         q1x = v1x - V
         q1z = v1z
         # --- continuous clearance check over the step ---
-        d1, n1x, n1z = _seg_dist(p1x, p1z, ax, az, bx, bz)
+        d1, n1x, n1z = _seg_d2(p1x, p1z, ax, az, ex, ez, iee)
         if d1 < best:
             best = d1
             tbest = t + h
@@ -329,23 +481,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             bpz = p1z
         if n0x * q0x + n0z * q0z < 0.0 and n1x * q1x + n1z * q1z > 0.0:
             # the distance has an interior minimum: bisect on the sign of its derivative
-            lo = 0.0
-            hi = 1.0
-            for _ in range(40):
-                mid = 0.5 * (lo + hi)
-                x, z, dx, dz = _hermite(mid, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
-                dm, nmx, nmz = _seg_dist(x, z, ax, az, bx, bz)
-                if dm == 0.0:
-                    lo = mid
-                    hi = mid
-                    break
-                if nmx * dx + nmz * dz < 0.0:
-                    lo = mid
-                else:
-                    hi = mid
-            sm = 0.5 * (lo + hi)
-            x, z, dx, dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
-            dm, nmx, nmz = _seg_dist(x, z, ax, az, bx, bz)
+            dm, sm, x, z = _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
             if dm < best:
                 best = dm
                 tbest = t + sm * h
@@ -366,13 +502,20 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             rec[steps, 3] = vx
             rec[steps, 4] = vz
             if turbulent:
-                ug, wg = _gust_at(px + V * t, dxg, buf, nbuf, gp, rng, gstate, tmp)
+                k, f = _gust_pos(px + V * t, dxg)
+                if nbuf[0] <= k + 1:
+                    _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+                i0 = k & _GUST_MASK
+                i1 = (k + 1) & _GUST_MASK
+                ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
+                wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
             rec[steps, 5] = ug if turbulent else 0.0
             rec[steps, 6] = wg if turbulent else 0.0
-            rec[steps, 7] = d1 - reach
+            rec[steps, 7] = math.sqrt(d1) - reach
         # --- termination: aft of the trailing edge by more than R + 1 m ---
         if ca * px + sa * pz < x_lim:
             break
+    best = math.sqrt(best)
     out[0] = best - reach
     out[1] = tbest
     out[2] = ca * bpx + sa * bpz
@@ -384,33 +527,418 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     return flags
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def workspace():
-    """Scratch arrays for :func:`run_one`: gust ring buffer, counters, gust and RNG state."""
+    """Scratch arrays for :func:`run_one`: gust ring buffer, counter, gust state, RNG pool,
+    RNG state and spawn key."""
     return (
         np.empty((_GUST_BUF, 2)),
         np.zeros(1, np.int64),
         np.zeros(8),
-        np.zeros(3),
+        np.zeros(4, np.uint64),
         np.zeros(4, np.uint64),
         np.zeros(4, np.uint32),
     )
 
 
-_CHUNK = 64
+# ---------------------------------------------------------------------------------------------
+# Lane kernel: LANES trajectories advanced in lockstep, with lane refill.
+#
+# Per lane it performs exactly the floating-point operations of run_one, in the same order
+# (no fastmath, no reassociation): its outputs are bit-identical to run_one's. The per-step
+# arithmetic of all lanes sits in straight loops over the lane index that LLVM vectorises
+# (and that the core overlaps): one trajectory's RK4 is a chain of dependent sqrt and divides,
+# LANES independent trajectories fill the pipeline. Rare work (the bisection refinement, gust
+# grid generation, loading a new trajectory into a lane whose trajectory ended) is scalar.
+
+#: trajectories advanced in lockstep by the lane kernel
+LANES = 8
+# float lane rows
+_PX, _PZ, _VX, _VZ, _T, _STEPS, _BEST, _TBEST, _BPX, _BPZ, _N0X, _N0Z = range(12)
+_V, _KK, _CL, _CD, _REACH, _AX, _AZ, _EX, _EZ, _CA, _SA, _XLIM, _STH, _CTH = range(12, 26)
+_OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE, _H6 = range(26, 39)
+_A1X, _A1Z, _A2X, _A2Z, _A3X, _A3Z, _A4X, _A4Z = range(39, 47)
+_K1PX, _K2PX, _K3PX, _K4PX, _V2X, _V2Z, _V3X, _V3Z, _V4X, _V4Z = range(47, 57)
+_NF = 57
+# int lane rows
+_ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG = range(6)
+_NIL = 6
 
 
-@njit(cache=True, parallel=True)
-def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
-    """Integrate ``P.shape[0]`` independent trajectories in parallel (see :func:`run_one`).
+@njit(cache=True, inline="always", error_model="numpy")
+def _accel01(vx, vz, ug, wg, kk, cl, cd, m1, st, ct, g, hk, hcd0):
+    """:func:`_accel` for modes 0 and 1 (m1: mode 1), the same operations in the same order."""
+    wx = vx - ug
+    wz = vz - wg
+    wn = math.sqrt(wx * wx + wz * wz)
+    if m1 and wn > 0.0:
+        cg = wx / wn
+        sg = wz / wn
+        sa = st * cg - ct * sg  # sin(theta - gamma)
+        ca = ct * cg + st * sg  # cos(theta - gamma)
+        cn = hk * sa * abs(sa)
+        cl = cn * ca
+        cd = hk * abs(sa) ** 3 + hcd0
+    f = kk * wn
+    return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g
 
-    Each trajectory's arithmetic and random stream depend only on its own rows, so results
-    are bit-identical whatever the thread count, the chunking or the order of the rows.
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_h(F, l, G):
+    """Step size (and h/6) of lane l's next step, exactly as run_one computes them."""
+    dt = G[0]
+    t_max = G[1]
+    t = F[_T, l]
+    h = dt
+    if t + h > t_max:
+        h = t_max - t
+    F[_H, l] = h
+    F[_H6, l] = h / 6.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_finish(F, L, l, out, flags):
+    i = L[_ROW, l]
+    best = math.sqrt(F[_BEST, l])
+    reach = F[_REACH, l]
+    ca = F[_CA, l]
+    sa = F[_SA, l]
+    out[i, 0] = best - reach
+    out[i, 1] = F[_TBEST, l]
+    out[i, 2] = ca * F[_BPX, l] + sa * F[_BPZ, l]
+    out[i, 3] = -sa * F[_BPX, l] + ca * F[_BPZ, l]
+    out[i, 4] = F[_T, l]
+    out[i, 5] = F[_STEPS, l]
+    fl = L[_FLG, l]
+    if best <= reach:
+        fl |= FLAG_IMPACT
+    flags[i] = fl
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_load(F, L, l, nxt, hi, P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags,
+               gbuf, nbuf, gst, pool, rngs, spawn, ws, rec):
+    """Load the next trajectory of rows [nxt, hi) into lane l; returns the new nxt.
+
+    Rows that take no step, and mode-2 (tabulated) rows, are finished here by run_one-like
+    code paths; the lane is marked inactive when no rows remain.
     """
+    t_max = G[1]
+    while nxt < hi:
+        i = nxt
+        nxt += 1
+        if I[i, 0] == 2 or not (0.0 < t_max - 1e-12):
+            flags[i] = run_one(P[i], I[i], G, tb, tcl, tcd, gust_table, seed_words, out[i], rec, ws)
+            continue
+        p = P[i]
+        level = I[i, 1]
+        L[_ROW, l] = i
+        L[_ACTIVE, l] = 1
+        L[_MODE, l] = I[i, 0]
+        L[_TURB, l] = 1 if level >= 0 else 0
+        L[_GLEV, l] = max(level, 0)
+        L[_FLG, l] = 0
+        F[_V, l] = p[0]
+        F[_KK, l] = p[1]
+        F[_CL, l] = p[2]
+        F[_CD, l] = p[3]
+        if I[i, 0] != 0:
+            F[_STH, l] = math.sin(p[4])
+            F[_CTH, l] = math.cos(p[4])
+        F[_REACH, l] = p[5]
+        F[_AX, l] = p[7]
+        F[_AZ, l] = p[8]
+        ex = p[9] - p[7]
+        ez = p[10] - p[8]
+        iee = 1.0 / (ex * ex + ez * ez)
+        F[_EX, l] = ex
+        F[_EZ, l] = ez
+        F[_IEE, l] = iee
+        F[_CA, l] = p[11]
+        F[_SA, l] = p[12]
+        F[_XLIM, l] = p[13]
+        px = p[14]
+        pz = p[15]
+        F[_PX, l] = px
+        F[_PZ, l] = pz
+        F[_VX, l] = p[16]
+        F[_VZ, l] = p[17]
+        F[_T, l] = 0.0
+        F[_STEPS, l] = 0.0
+        d0, n0x, n0z = _seg_d2(px, pz, p[7], p[8], ex, ez, iee)
+        F[_BEST, l] = d0
+        F[_TBEST, l] = 0.0
+        F[_BPX, l] = px
+        F[_BPZ, l] = pz
+        F[_N0X, l] = n0x
+        F[_N0Z, l] = n0z
+        F[_UG, l] = 0.0
+        F[_WG, l] = 0.0
+        _lane_h(F, l, G)
+        if level >= 0:
+            gp = gust_table[level]
+            F[_GDX, l] = gp[0]
+            _start_gusts(I[i], gp, seed_words, spawn, pool, rngs[l], gst[l], gbuf[l], nbuf, l)
+        return nxt
+    L[_ACTIVE, l] = 0
+    return nxt
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_gusts(F, L, stage, gust_table, gbuf, nbuf, gst, rngs):
+    """u_g, w_g of every turbulent lane at the earth x of RK4 stage ``stage`` (as run_one)."""
+    for l in range(LANES):
+        if L[_TURB, l] != 0:
+            px = F[_PX, l]
+            V = F[_V, l]
+            t = F[_T, l]
+            h = F[_H, l]
+            if stage == 0:
+                xe = px + V * t
+            elif stage == 1:
+                xe = px + 0.5 * h * F[_K1PX, l] + V * (t + 0.5 * h)
+            elif stage == 2:
+                xe = px + 0.5 * h * F[_K2PX, l] + V * (t + 0.5 * h)
+            else:
+                xe = px + h * F[_K3PX, l] + V * (t + h)
+            k, f = _gust_pos(xe, F[_GDX, l])
+            if nbuf[l] <= k + 1:
+                _gust_fill_lane(gbuf, nbuf, l, k + 1 + _GUST_AHEAD, gust_table[L[_GLEV, l]], rngs, gst)
+            i0 = k & _GUST_MASK
+            i1 = (k + 1) & _GUST_MASK
+            F[_UG, l] = gbuf[l, i0, 0] + f * (gbuf[l, i1, 0] - gbuf[l, i0, 0])
+            F[_WG, l] = gbuf[l, i0, 1] + f * (gbuf[l, i1, 1] - gbuf[l, i0, 1])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_close_step(F, l, px, pz, vx, vz, t, h, h6, V, k1px, k2px, k3px, k4px, k1pz, k2pz,
+                     k3pz, k4pz, a1x, a2x, a3x, a4x, a1z, a2z, a3z, a4z, t_max):
+    """RK4 combination, end-point clearance and the refinement / termination tests of a step."""
+    p1x = px + h6 * (k1px + 2.0 * k2px + 2.0 * k3px + k4px)
+    p1z = pz + h6 * (k1pz + 2.0 * k2pz + 2.0 * k3pz + k4pz)
+    v1x = vx + h6 * (a1x + 2.0 * a2x + 2.0 * a3x + a4x)
+    v1z = vz + h6 * (a1z + 2.0 * a2z + 2.0 * a3z + a4z)
+    q0x = vx - V
+    q0z = vz
+    q1x = v1x - V
+    q1z = v1z
+    d1, n1x, n1z = _seg_d2(p1x, p1z, F[_AX, l], F[_AZ, l], F[_EX, l], F[_EZ, l], F[_IEE, l])
+    best = F[_BEST, l]
+    better = d1 < best
+    tn = t + h
+    F[_BEST, l] = d1 if better else best
+    F[_TBEST, l] = tn if better else F[_TBEST, l]
+    F[_BPX, l] = p1x if better else F[_BPX, l]
+    F[_BPZ, l] = p1z if better else F[_BPZ, l]
+    ref = (F[_N0X, l] * q0x + F[_N0Z, l] * q0z < 0.0) & (n1x * q1x + n1z * q1z > 0.0)
+    F[_REF, l] = 1.0 if ref else 0.0
+    F[_OPX, l] = px
+    F[_OPZ, l] = pz
+    F[_OQX, l] = q0x
+    F[_OQZ, l] = q0z
+    F[_OT, l] = t
+    F[_PX, l] = p1x
+    F[_PZ, l] = p1z
+    F[_VX, l] = v1x
+    F[_VZ, l] = v1z
+    F[_N0X, l] = n1x
+    F[_N0Z, l] = n1z
+    F[_T, l] = tn
+    F[_STEPS, l] = F[_STEPS, l] + 1.0
+    done = (F[_CA, l] * p1x + F[_SA, l] * p1z < F[_XLIM, l]) | (not (tn < t_max - 1e-12))
+    F[_DONE, l] = 1.0 if done else 0.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GENERAL):
+    """Run rows [lo, hi) on LANES lanes. GENERAL (a literal): modes 0/1 and turbulence per
+    lane; otherwise every row is mode 0 without turbulence."""
+    dt = G[0]
+    t_max = G[1]
+    g = G[2]
+    hk = G[3]
+    hcd0 = G[4]
+    F = np.zeros((_NF, LANES))
+    L = np.zeros((_NIL, LANES), np.int64)
+    if GENERAL:
+        gbuf = np.empty((LANES, _GUST_BUF, 2))
+        gst = np.zeros((LANES, 8))
+        rngs = np.zeros((LANES, 4), np.uint64)
+    else:
+        gbuf = np.empty((LANES, 1, 2))
+        gst = np.zeros((LANES, 8))
+        rngs = np.zeros((LANES, 4), np.uint64)
+    nbuf = np.zeros(LANES, np.int64)
+    pool = np.zeros(4, np.uint64)
+    spawn = np.zeros(4, np.uint32)
+    ws = workspace()
+    rec = np.zeros((0, 8))
+    nxt = lo
+    nact = 0
+    for l in range(LANES):
+        nxt = _lane_load(F, L, l, nxt, hi, P, I, G, tb, tcl, tcd, gust_table, seed_words, out,
+                         flags, gbuf, nbuf, gst, pool, rngs, spawn, ws, rec)
+        nact += L[_ACTIVE, l]
+    while nact > 0:
+        if not GENERAL:
+            for l in range(LANES):
+                px = F[_PX, l]
+                pz = F[_PZ, l]
+                vx = F[_VX, l]
+                vz = F[_VZ, l]
+                t = F[_T, l]
+                V = F[_V, l]
+                kk = F[_KK, l]
+                cl = F[_CL, l]
+                cd = F[_CD, l]
+                h = F[_H, l]
+                a1x, a1z = _accel01(vx, vz, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                k1px = vx - V
+                k1pz = vz
+                v2x = vx + 0.5 * h * a1x
+                v2z = vz + 0.5 * h * a1z
+                a2x, a2z = _accel01(v2x, v2z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                k2px = v2x - V
+                k2pz = v2z
+                v3x = vx + 0.5 * h * a2x
+                v3z = vz + 0.5 * h * a2z
+                a3x, a3z = _accel01(v3x, v3z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                k3px = v3x - V
+                k3pz = v3z
+                v4x = vx + h * a3x
+                v4z = vz + h * a3z
+                a4x, a4z = _accel01(v4x, v4z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                k4px = v4x - V
+                k4pz = v4z
+                _lane_close_step(F, l, px, pz, vx, vz, t, h, F[_H6, l], V, k1px, k2px, k3px, k4px, k1pz,
+                                 k2pz, k3pz, k4pz, a1x, a2x, a3x, a4x, a1z, a2z, a3z, a4z, t_max)
+        else:
+            _lane_gusts(F, L, 0, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(LANES):
+                vx = F[_VX, l]
+                vz = F[_VZ, l]
+                h = F[_H, l]
+                a1x, a1z = _accel01(vx, vz, F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l], F[_CD, l],
+                                    L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                F[_A1X, l] = a1x
+                F[_A1Z, l] = a1z
+                F[_K1PX, l] = vx - F[_V, l]
+                F[_V2X, l] = vx + 0.5 * h * a1x
+                F[_V2Z, l] = vz + 0.5 * h * a1z
+            _lane_gusts(F, L, 1, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(LANES):
+                vx = F[_VX, l]
+                vz = F[_VZ, l]
+                h = F[_H, l]
+                v2x = F[_V2X, l]
+                a2x, a2z = _accel01(v2x, F[_V2Z, l], F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l],
+                                    F[_CD, l], L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                F[_A2X, l] = a2x
+                F[_A2Z, l] = a2z
+                F[_K2PX, l] = v2x - F[_V, l]
+                F[_V3X, l] = vx + 0.5 * h * a2x
+                F[_V3Z, l] = vz + 0.5 * h * a2z
+            _lane_gusts(F, L, 2, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(LANES):
+                vx = F[_VX, l]
+                vz = F[_VZ, l]
+                h = F[_H, l]
+                v3x = F[_V3X, l]
+                a3x, a3z = _accel01(v3x, F[_V3Z, l], F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l],
+                                    F[_CD, l], L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                F[_A3X, l] = a3x
+                F[_A3Z, l] = a3z
+                F[_K3PX, l] = v3x - F[_V, l]
+                F[_V4X, l] = vx + h * a3x
+                F[_V4Z, l] = vz + h * a3z
+            _lane_gusts(F, L, 3, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(LANES):
+                v4x = F[_V4X, l]
+                v4z = F[_V4Z, l]
+                a4x, a4z = _accel01(v4x, v4z, F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l],
+                                    F[_CD, l], L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                V = F[_V, l]
+                _lane_close_step(F, l, F[_PX, l], F[_PZ, l], F[_VX, l], F[_VZ, l], F[_T, l],
+                                 F[_H, l], F[_H6, l], V, F[_K1PX, l], F[_K2PX, l], F[_K3PX, l], v4x - V,
+                                 F[_VZ, l], F[_V2Z, l], F[_V3Z, l], v4z, F[_A1X, l], F[_A2X, l],
+                                 F[_A3X, l], a4x, F[_A1Z, l], F[_A2Z, l], F[_A3Z, l], a4z, t_max)
+        # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
+        for l in range(LANES):
+            if L[_ACTIVE, l] == 0:
+                continue
+            if F[_REF, l] != 0.0:
+                V = F[_V, l]
+                dm, sm, x, z = _refine(F[_H, l], F[_OPX, l], F[_OPZ, l], F[_OQX, l], F[_OQZ, l],
+                                       F[_PX, l], F[_PZ, l], F[_VX, l] - V, F[_VZ, l],
+                                       F[_AX, l], F[_AZ, l], F[_EX, l], F[_EZ, l], F[_IEE, l])
+                if dm < F[_BEST, l]:
+                    F[_BEST, l] = dm
+                    F[_TBEST, l] = F[_OT, l] + sm * F[_H, l]
+                    F[_BPX, l] = x
+                    F[_BPZ, l] = z
+            if F[_DONE, l] != 0.0:
+                _lane_finish(F, L, l, out, flags)
+                nxt = _lane_load(F, L, l, nxt, hi, P, I, G, tb, tcl, tcd, gust_table, seed_words,
+                                 out, flags, gbuf, nbuf, gst, pool, rngs, spawn, ws, rec)
+                nact += L[_ACTIVE, l] - 1
+            else:
+                _lane_h(F, l, G)
+
+
+@njit(cache=True, error_model="numpy")
+def _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, False)
+
+
+@njit(cache=True, error_model="numpy")
+def _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, True)
+
+
+@njit(cache=True, error_model="numpy")
+def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    """Rows [lo, hi) on the lane kernel (serially), picking the plain or general variant."""
+    general = False
+    for i in range(lo, hi):
+        if I[i, 0] != 0 or I[i, 1] >= 0:
+            general = True
+            break
+    if general:
+        _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+    else:
+        _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+
+
+#: rows per parallel work item (many small items: row costs vary with airspeed and alpha)
+_CHUNK = 128
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
     n = P.shape[0]
     nchunk = (n + _CHUNK - 1) // _CHUNK
     for c in prange(nchunk):
-        rec = np.zeros((0, 8))
-        ws = workspace()
-        for i in range(c * _CHUNK, min(n, (c + 1) * _CHUNK)):
-            flags[i] = run_one(P[i], I[i], G, tb, tcl, tcd, gust_table, seed_words, out[i], rec, ws)
+        run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, c * _CHUNK,
+                  min(n, (c + 1) * _CHUNK))
+
+
+def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
+    """Integrate ``P.shape[0]`` independent trajectories in parallel (see :func:`run_one`).
+
+    Chunks of ``_CHUNK`` rows go to the lane kernel (:func:`run_chunk`), dynamically scheduled
+    one chunk at a time (row costs vary a lot with airspeed and alpha). Per trajectory the
+    arithmetic is exactly run_one's and the random stream depends only on its own rows, so the
+    results are bit-identical to run_one's, whatever the thread count, the chunking or the
+    order of the rows. ``out`` (n, NOUT) and ``flags`` (n,) are written in place.
+    """
+    with numba.parallel_chunksize(1):
+        _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags)
+
+
+@njit(cache=True, error_model="numpy")
+def run_serial(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
+    """The reference batch: run_one row by row (one thread). For tests and benchmarks."""
+    ws = workspace()
+    rec = np.zeros((0, 8))
+    for i in range(P.shape[0]):
+        flags[i] = run_one(P[i], I[i], G, tb, tcl, tcd, gust_table, seed_words, out[i], rec, ws)

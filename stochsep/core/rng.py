@@ -33,6 +33,7 @@ from stochsep.errors import InputError
 __all__ = [
     "POOL_SIZE",
     "init_stream",
+    "init_stream_into",
     "next_double",
     "next_normal_pair",
     "next_uint64",
@@ -310,3 +311,69 @@ def next_normal_pair(state):
         if 0.0 < s < 1.0:
             f = np.sqrt(-2.0 * np.log(s) / s)
             return a * f, b * f
+
+
+@njit(cache=True, inline="always")
+def _assembled_word(entropy_words, spawn_words, n_run, i):
+    """Word i of SeedSequence's assembled entropy (run entropy padded to n_run, then spawn)."""
+    if i < entropy_words.shape[0]:
+        return np.uint64(entropy_words[i])
+    if i < n_run:
+        return np.uint64(0)
+    return np.uint64(spawn_words[i - n_run])
+
+
+@njit(cache=True, inline="always")
+def init_stream_into(entropy_words, spawn_words, pool, state):
+    """Allocation-free :func:`init_stream`: writes the stream's xoshiro256** state into ``state``.
+
+    Bit-identical to ``init_stream(entropy_words, spawn_words)`` (the same SeedSequence
+    ``mix_entropy`` / ``generate_state(8, uint32)`` arithmetic and the same all-zero guard) but
+    it allocates nothing, which matters when a kernel starts a stream per trajectory.
+
+    Parameters
+    ----------
+    entropy_words, spawn_words : numpy.ndarray
+        As for :func:`init_stream`.
+    pool : numpy.ndarray
+        ``uint64[>= 4]`` scratch (overwritten).
+    state : numpy.ndarray
+        ``uint64[>= 4]``; receives the state.
+    """
+    n_ent = entropy_words.shape[0]
+    n_spawn = spawn_words.shape[0]
+    n_run = n_ent
+    if n_spawn > 0 and n_ent < POOL_SIZE:
+        n_run = POOL_SIZE
+    n_tot = n_run + n_spawn
+    hash_const = _INIT_A
+    for i in range(POOL_SIZE):
+        val = _assembled_word(entropy_words, spawn_words, n_run, i) if i < n_tot else np.uint64(0)
+        pool[i], hash_const = _hashmix(val, hash_const)
+    for i_src in range(POOL_SIZE):
+        for i_dst in range(POOL_SIZE):
+            if i_src != i_dst:
+                h, hash_const = _hashmix(pool[i_src], hash_const)
+                pool[i_dst] = _mix(pool[i_dst], h)
+    for i_src in range(POOL_SIZE, n_tot):
+        w = _assembled_word(entropy_words, spawn_words, n_run, i_src)
+        for i_dst in range(POOL_SIZE):
+            h, hash_const = _hashmix(w, hash_const)
+            pool[i_dst] = _mix(pool[i_dst], h)
+    hash_b = _INIT_B
+    any_nonzero = False
+    for j in range(4):
+        word = np.uint64(0)
+        for half in range(2):
+            data_val = pool[(2 * j + half) % POOL_SIZE]
+            data_val = (data_val ^ hash_b) & _M32
+            hash_b = (hash_b * _MULT_B) & _M32
+            data_val = (data_val * hash_b) & _M32
+            data_val ^= data_val >> _XSHIFT
+            word |= (data_val & _M32) << np.uint64(32 * half)
+        state[j] = word
+        if word != np.uint64(0):
+            any_nonzero = True
+    if not any_nonzero:
+        for j in range(4):
+            state[j] = _NONZERO_STATE[j]

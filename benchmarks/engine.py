@@ -1,0 +1,258 @@
+"""Throughput benchmark of the trajectory engine; prints its figures.
+
+    .venv/bin/python benchmarks/engine.py [--quick] [--threads N]
+
+Reports: the machine and its load; numba compilation time (first call in a fresh process with
+an empty, private numba cache, so the shared cache of the tree is neither used nor touched; and
+the same first call again with that cache filled); trajectories/s of ``stochsep.evaluate`` for
+random paper stores (V ~ U[50, 80] m/s, alpha ~ U[0, 90] degree) without turbulence and with
+strong turbulence at the config's altitude (150 m by default), with the split between array
+building (``engine._build``) and the kernel (``engine._run``); a plain scipy ``solve_ivp`` loop
+(RK45, rtol = atol = 1e-8, terminal event when the store leaves the tail region) on 500 cases;
+their ratio; and the peak memory (RSS high-water mark) of an N = 10^6 evaluation measured in a
+fresh subprocess.
+
+Timings are wall-clock, best of a few repetitions after a warm-up call. The machine may be shared:
+compare figures taken at similar load (printed before and after).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+PAPER_STORES = {"I": (33.0, 0.90, 0.30), "II": (41.5, 1.17, 0.30), "III": (57.0, 1.00, 0.40)}
+
+
+def samples(n: int, seed: int = 1, turbulence: str | None = None):
+    """Random paper stores over the envelope, as an xarray samples Dataset."""
+    import numpy as np
+    import xarray as xr
+
+    rng = np.random.default_rng(seed)
+    table = np.array(list(PAPER_STORES.values()))
+    mld = table[rng.integers(0, len(table), n)]  # (no per-sample Python objects: small peak)
+    data = {"mass": mld[:, 0], "length": mld[:, 1], "diameter": mld[:, 2],
+            "airspeed": rng.uniform(50.0, 80.0, n), "alpha": rng.uniform(0.0, 90.0, n)}
+    ds = xr.Dataset({k: ("sample", v) for k, v in data.items()}, coords={"sample": np.arange(n)})
+    if turbulence is not None:
+        ds["turbulence"] = ("sample", np.full(n, turbulence))
+    return ds
+
+
+def load() -> str:
+    try:
+        a, b, c = os.getloadavg()
+        return f"load average {a:.2f} {b:.2f} {c:.2f}"
+    except OSError:
+        return "load average n/a"
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+# ------------------------------------------------------------------ subprocess workers
+def _child_compile() -> None:
+    t0 = time.perf_counter()
+    import stochsep
+
+    t_import = time.perf_counter() - t0
+    ds = samples(64)
+    ds_t = samples(64, turbulence="strong")
+    t1 = time.perf_counter()
+    stochsep.evaluate(ds)
+    stochsep.evaluate(ds_t)
+    t_first = time.perf_counter() - t1
+    t2 = time.perf_counter()
+    stochsep.evaluate(ds)
+    stochsep.evaluate(ds_t)
+    t_second = time.perf_counter() - t2
+    print(json.dumps({"import": t_import, "first": t_first, "second": t_second}))
+
+
+def _child_memory(n: int, threads: int | None, turbulence: str | None) -> None:
+    import resource
+
+    import stochsep
+
+    stochsep.evaluate(samples(64, turbulence=turbulence))  # compile / load the cache first
+    ds = samples(n, turbulence=turbulence)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    rss_now = _rss_now()
+    t0 = time.perf_counter()
+    res = stochsep.evaluate(ds, threads=threads)
+    dt = time.perf_counter() - t0
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    print(json.dumps({"peak_kib": peak, "before_peak_kib": before, "before_rss_kib": rss_now,
+                      "seconds": dt, "impact": float(res["impact"].mean())}))
+
+
+def _rss_now() -> int:
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return -1
+
+
+def _run_child(args: list[str], env: dict[str, str] | None = None) -> dict:
+    out = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True,
+                         env={**os.environ, **(env or {})}, cwd=ROOT, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+# ------------------------------------------------------------------ scipy reference loop
+def scipy_loop(n: int, seed: int = 3) -> float:
+    """Plain solve_ivp (RK45, rtol = atol = 1e-8) per case until the store leaves the tail
+    region (aircraft-frame x below trailing-edge x - R - 1 m) or t_max; returns cases/s."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    import stochsep
+    from stochsep.aero import hoerner_coefficients
+    from stochsep.engine import aircraft_pitch
+
+    cfg = stochsep.load_config()
+    rho = 1.189
+    g = 9.80665
+    te_x = cfg["aircraft"]["tail"]["trailing_edge"][0]
+    t_max = cfg["integration"]["t_max"]
+    ds = samples(n, seed)
+    m, L, D = (ds[k].values for k in ("mass", "length", "diameter"))
+    V, A = ds["airspeed"].values, ds["alpha"].values
+    pitch = aircraft_pitch(V, cfg, rho)
+    t0 = time.perf_counter()
+    for i in range(n):
+        cl, cd = hoerner_coefficients(math.radians(A[i]))
+        k = rho * L[i] * D[i] / (2.0 * m[i])
+        R = 0.5 * math.hypot(L[i], D[i])
+        c, s = math.cos(pitch[i]), math.sin(pitch[i])
+        x_lim = te_x - R - 1.0
+        Vi = V[i]
+
+        def rhs(_t, y, k=k, cl=cl, cd=cd, Vi=Vi):
+            vx, vz = y[2], y[3]
+            wn = math.hypot(vx, vz)
+            return [vx - Vi, vz, k * wn * (-cd * vx - cl * vz), k * wn * (-cd * vz + cl * vx) - g]
+
+        def leave(_t, y, c=c, s=s, x_lim=x_lim):
+            return c * y[0] + s * y[1] - x_lim
+
+        leave.terminal = True
+        leave.direction = -1
+        solve_ivp(rhs, (0.0, t_max), [0.0, 0.0, Vi, 0.0], method="RK45", rtol=1e-8, atol=1e-8,
+                  events=leave)
+    return n / (time.perf_counter() - t0)
+
+
+# ------------------------------------------------------------------ main
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="smaller sizes (smoke run)")
+    ap.add_argument("--threads", type=int, default=None, help="numba threads (default: all)")
+    ap.add_argument("--child", nargs="*", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.child is not None:
+        if a.child[0] == "compile":
+            _child_compile()
+        else:
+            th = None if a.child[2] == "none" else int(a.child[2])
+            _child_memory(int(a.child[1]), th, None if a.child[3] == "none" else a.child[3])
+        return
+
+    import numba
+    import numpy as np
+
+    sizes = [10_000, 100_000] if a.quick else [10_000, 100_000, 1_000_000]
+    sizes_t = [100_000] if a.quick else [100_000, 1_000_000]
+    n_mem = 100_000 if a.quick else 1_000_000
+    n_ivp = 50 if a.quick else 500
+    threads = a.threads if a.threads is not None else numba.config.NUMBA_NUM_THREADS
+
+    print("== machine")
+    print(f"nproc {os.cpu_count()}, CPU {cpu_model()}, numba {numba.__version__}, "
+          f"numba threads {threads} (of {numba.config.NUMBA_NUM_THREADS}), python {platform.python_version()}")
+    print(f"start: {load()}")
+
+    print("== numba compilation (fresh process, private empty cache, then cached)")
+    with tempfile.TemporaryDirectory() as cache:
+        env = {"NUMBA_CACHE_DIR": cache}
+        cold = _run_child(["--child", "compile"], env)
+        warm = _run_child(["--child", "compile"], env)
+    print(f"cold: first evaluate() calls (no turbulence + strong) {cold['first']:.1f} s "
+          f"(import {cold['import']:.1f} s; a second call takes {cold['second']:.3f} s)")
+    print(f"cached: first calls {warm['first']:.2f} s (loading the on-disk cache)")
+
+    import stochsep
+    from stochsep import engine
+
+    cfg = stochsep.load_config()
+    stochsep.evaluate(samples(64), cfg)
+    stochsep.evaluate(samples(64, turbulence="strong"), cfg)
+
+    print("== stochsep.evaluate, trajectories/s (best of repeats; build = engine._build, "
+          "kernel = engine._run)")
+    rates = {}
+    for label, turb, ns in (("no turbulence", None, sizes), ("strong turbulence, 150 m", "strong", sizes_t)):
+        for n in ns:
+            ds = samples(n, turbulence=turb)
+            reps = 3 if n <= 100_000 else 2
+            best = math.inf
+            for _ in range(reps):
+                t0 = time.perf_counter()
+                stochsep.evaluate(ds, cfg, threads=threads)
+                best = min(best, time.perf_counter() - t0)
+            arrays = engine._build(ds, cfg)
+            t0 = time.perf_counter()
+            engine._build(ds, cfg)
+            t_build = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            engine._run(arrays, threads, False, 1 << 16)
+            t_kern = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            engine._run(arrays, 1, False, 1 << 16)
+            t_kern1 = time.perf_counter() - t0
+            rates[(turb, n)] = n / best
+            print(f"{label:>26s}  N = {n:>9,d}: evaluate {n / best:12,.0f} /s  ({best:.3f} s; "
+                  f"build {t_build:.3f} s, kernel {t_kern:.3f} s = {n / t_kern:,.0f} /s, "
+                  f"kernel 1 thread {n / t_kern1:,.0f} /s)")
+    print(f"after evaluate runs: {load()}")
+
+    print(f"== scipy solve_ivp loop (RK45, rtol = atol = 1e-8, leave-tail event), {n_ivp} cases")
+    ivp = scipy_loop(n_ivp)
+    n_top = sizes[-1]
+    print(f"solve_ivp {ivp:,.0f} /s;  evaluate(N = {n_top:,d}) / solve_ivp = "
+          f"{rates[(None, n_top)] / ivp:,.0f}x")
+
+    print(f"== peak memory of an N = {n_mem:,d} evaluation (fresh subprocess, ru_maxrss)")
+    for turb in ("none", "strong"):
+        m = _run_child(["--child", "memory", str(n_mem), str(threads), turb])
+        print(f"turbulence {turb:>6s}: peak RSS {m['peak_kib'] / 1024:.0f} MiB (process before the "
+              f"call: RSS {m['before_rss_kib'] / 1024:.0f} MiB, peak {m['before_peak_kib'] / 1024:.0f} MiB; "
+              f"call {m['seconds']:.2f} s)")
+    print(f"end: {load()}")
+    _ = np
+
+
+if __name__ == "__main__":
+    main()

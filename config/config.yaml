@@ -1,0 +1,101 @@
+# stochsep default study: the paper's three lifeboat bags over the release envelope.
+# Every key, its unit and allowed range: config/README.md. Units SI, angles in degrees.
+study: paper
+seed: 20021
+
+aircraft:                 # C-130H-like transport (MODEL §3) [assumption]
+  mass: 45000.0           # kg
+  wing_area: 162.1        # m^2
+  cl0: 0.84               # lift coefficient at alpha_A = 0, full flap
+  cl_alpha: 5.16          # 1/rad
+  pitch_attitude: null    # deg; null = level-flight trim
+  tail:                   # chord at the door's lateral station, aircraft axes from the door [assumption]
+    leading_edge: [-10.0, -0.85]    # m (x_A, z_A)
+    trailing_edge: [-13.5, -0.85]   # m
+    thickness: 0.4                  # m
+    height: null                    # m; when set, moves both chord ends (the calibrated key)
+
+atmosphere:
+  density: 1.189          # kg/m^3 (the paper's value); null = ISA at altitude/isa_offset
+  altitude: 0.0           # m
+  isa_offset: 0.0         # K
+
+aero:
+  model: hoerner          # hoerner | tabulated | cfd-paper
+  k: 1.1
+  cd0: 0.02
+  delta_cd0: 0.24
+  table: null             # CSV/NetCDF table of cl, cd over alpha (deg), for model tabulated
+  hold: angle_of_attack   # angle_of_attack | pitch_attitude
+
+release:
+  offset: [0.0, 0.0]      # m
+  velocity: [0.0, 0.0]    # m/s, ejection velocity added to (V, 0)
+
+integration:
+  dt: 0.05                # s, RK4 step
+  t_max: 5.0              # s
+
+turbulence:
+  level: none             # used when samples carry no level
+  altitude: 150.0         # m above ground, for the Dryden scales
+  paper_literal: false
+  spacing: 2.0            # m, gust grid
+
+stores:                   # the paper's Table 1
+  I: {mass: 33.0, length: 0.90, diameter: 0.30}
+  II: {mass: 41.5, length: 1.17, diameter: 0.30}
+  III: {mass: 57.0, length: 1.00, diameter: 0.40}
+
+envelope:
+  airspeed: [50.0, 80.0]  # m/s
+  alpha: [0.0, 90.0]      # deg
+  design: grid            # grid | lhs | sobol | halton | random
+  grid: {airspeed: 61, alpha: 181}
+  n_points: 11041         # points per store and level for lhs/sobol/halton/random
+  realizations: 10        # turbulence realisations per point at turbulent levels
+  levels: [none, weak, moderate, strong]
+
+fields:
+  airspeed_bin: 5.0       # m/s
+  alpha_bin: 5.0          # deg
+  interval: wilson        # wilson | clopper-pearson
+  confidence: 0.95
+
+scatter:
+  evaluate: 8             # chunks per evaluation run (override: --set-scatter evaluate=N)
+
+cfd_paper: {store: II, level: strong}
+
+calibrate:
+  key: aircraft.tail.height
+  target: 0.1943          # the paper's store I without turbulence
+  store: I
+  level: none
+  bracket: [-2.0, 0.5]
+  tolerance: 0.0005
+  grid: {airspeed: 31, alpha: 91}
+
+figures:
+  examples:
+    - {store: II, airspeed: 75.0, alpha: 55.0}
+    - {store: II, airspeed: 55.0, alpha: 55.0}
+    - {store: III, airspeed: 75.0, alpha: 20.0}
+    - {store: I, airspeed: 70.0, alpha: 85.0}
+
+sensitivity:
+  enabled: true
+  n_base: 1024
+  n_resamples: 1000
+  pce_order: 4
+  pce_samples: null
+  level: none
+  grid: {airspeed: 11, alpha: 31}
+  designs:
+    relative: {kind: relative, stores: [I, II, III], spread: 0.10}
+    population:
+      kind: population
+      parameters:
+        mass: {distribution: uniform, lower: 33.0, upper: 57.0}
+        length: {distribution: uniform, lower: 0.90, upper: 1.17}
+        diameter: {distribution: uniform, lower: 0.30, upper: 0.40}

@@ -1,0 +1,300 @@
+"""Impact fields (probability of tail strike over airspeed x alpha) and the Table 2 analogue."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import subprocess
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+from scipy import stats
+
+import stochsep
+from stochsep import paper
+from stochsep.config import config_sha256, load_config
+from stochsep.errors import InputError
+from stochsep.turbulence import LEVELS
+
+__all__ = ["binomial_interval", "bin_edges", "impact_field", "impact_table", "provenance", "gather"]
+
+
+def binomial_interval(
+    k: np.ndarray, n: np.ndarray, *, confidence: float = 0.95, method: str = "wilson"
+) -> tuple[np.ndarray, np.ndarray]:
+    """Two-sided confidence interval of a binomial proportion.
+
+    Parameters
+    ----------
+    k, n : array_like
+        Successes and trials (same shape); n = 0 gives NaN.
+    confidence : float
+        Coverage, e.g. 0.95.
+    method : {'wilson', 'clopper-pearson'}
+        Wilson score interval, or the exact Clopper-Pearson interval.
+
+    Returns
+    -------
+    lower, upper : ndarray
+        Bounds in [0, 1], shaped like ``k``.
+    """
+    k = np.asarray(k, float)
+    n = np.asarray(n, float)
+    alpha = 1.0 - confidence
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if method == "wilson":
+            z = stats.norm.ppf(1.0 - alpha / 2.0)
+            p = k / n
+            den = 1.0 + z**2 / n
+            centre = (p + z**2 / (2 * n)) / den
+            half = z * np.sqrt(p * (1 - p) / n + z**2 / (4 * n**2)) / den
+            lo, hi = np.clip(centre - half, 0, 1), np.clip(centre + half, 0, 1)
+        elif method == "clopper-pearson":
+            lo = np.where(k > 0, stats.beta.ppf(alpha / 2, k, n - k + 1), 0.0)
+            hi = np.where(k < n, stats.beta.ppf(1 - alpha / 2, k + 1, n - k), 1.0)
+        else:
+            raise InputError(f"interval method {method!r}: expected 'wilson' or 'clopper-pearson'")
+    bad = n <= 0
+    return np.where(bad, np.nan, lo), np.where(bad, np.nan, hi)
+
+
+def bin_edges(lo: float, hi: float, width: float) -> np.ndarray:
+    """Bin edges from ``lo`` to ``hi`` of the given width (the last bin may be narrower)."""
+    n = max(1, int(np.ceil((hi - lo) / width - 1e-9)))
+    return np.minimum(lo + width * np.arange(n + 1), hi)
+
+
+def _digitize(x: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Bin index of each x; bins are [e_i, e_i+1) except the last, which is closed."""
+    idx = np.searchsorted(edges, x, side="right") - 1
+    return np.clip(idx, 0, edges.size - 2)
+
+
+def git_commit() -> str:
+    """The source tree's git commit, or 'unknown'."""
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            cwd=Path(__file__).resolve().parent,
+        )
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def provenance(cfg: Mapping[str, Any], what: str) -> dict[str, Any]:
+    """CF-1.10 global attributes with provenance (config hash, version, commit, seed, time)."""
+    now = _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat()
+    return {
+        "Conventions": "CF-1.10",
+        "title": what,
+        "institution": "stochsep",
+        "source": f"stochsep {stochsep.__version__} store-separation model (MODEL.md)",
+        "history": f"{now} created by stochsep {stochsep.__version__}",
+        "references": "Silva & de Oliveira Neto (2002), An stochastic approach for store separation",
+        "study": cfg["study"],
+        "seed": int(cfg["seed"]),
+        "config_sha256": config_sha256(cfg),
+        "stochsep_version": stochsep.__version__,
+        "git_commit": git_commit(),
+        "date_created": now,
+    }
+
+
+def gather(chunks: Sequence[xr.Dataset], *, expected: int | None = None) -> xr.Dataset:
+    """Concatenate evaluation chunks by their ``sample`` coordinate, in sample order.
+
+    Raises
+    ------
+    InputError
+        When samples are duplicated or (with ``expected``) missing.
+    """
+    # Fixed-width strings of different widths would be cut to the first chunk's width.
+    parts = [
+        c.assign({k: c[k].astype(object) for k in c.data_vars if c[k].dtype.kind == "U"})
+        for c in chunks
+    ]
+    ds = xr.concat(
+        parts,
+        dim="sample",
+        data_vars="all",
+        coords="different",
+        compat="equals",
+        join="outer",
+        combine_attrs="drop_conflicts",
+    )
+    for k in ds.data_vars:
+        if ds[k].dtype == object:
+            ds[k] = ds[k].astype(str)
+    ds = ds.sortby("sample")
+    idx = ds["sample"].values
+    if np.any(np.diff(idx) == 0):
+        raise InputError("gather: duplicated sample indices across chunks")
+    if expected is not None and (
+        idx.size != expected or (idx.size and (idx[0] != 0 or idx[-1] != expected - 1))
+    ):
+        raise InputError(f"gather: {idx.size} samples found, expected 0..{expected - 1}")
+    return ds
+
+
+def impact_field(evaluations: xr.Dataset, config: Mapping[str, Any] | None = None) -> xr.Dataset:
+    """Impact probability over airspeed x alpha bins, per store and turbulence level.
+
+    Parameters
+    ----------
+    evaluations : xarray.Dataset
+        Output of :func:`stochsep.evaluate` with ``store`` and ``turbulence`` variables.
+    config : mapping, optional
+        Uses ``envelope`` (ranges) and ``fields`` (bin widths, interval, confidence).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (``store``, ``turbulence``, ``airspeed``, ``alpha``) with bin-centre coordinates
+        and CF bounds ``airspeed_bnds``, ``alpha_bnds``; ``impact_probability`` (1),
+        ``n_trials``, ``n_impacts``, ``ci_lower``, ``ci_upper``.
+    """
+    cfg = load_config(config)
+    f = cfg["fields"]
+    env = cfg["envelope"]
+    ve = bin_edges(*env["airspeed"], f["airspeed_bin"])
+    ae = bin_edges(*env["alpha"], f["alpha_bin"])
+    ev = evaluations
+    stores = list(dict.fromkeys(np.asarray(ev["store"].values).astype(str)))
+    present = set(np.asarray(ev["turbulence"].values).astype(str))
+    levels = [lv for lv in LEVELS if lv in present]
+    si = pd.Index(stores).get_indexer(np.asarray(ev["store"].values).astype(str))
+    li = pd.Index(levels).get_indexer(np.asarray(ev["turbulence"].values).astype(str))
+    vi = _digitize(ev["airspeed"].values, ve)
+    ai = _digitize(ev["alpha"].values, ae)
+    shape = (len(stores), len(levels), ve.size - 1, ae.size - 1)
+    flat = np.ravel_multi_index((si, li, vi, ai), shape)
+    n = np.bincount(flat, minlength=int(np.prod(shape))).reshape(shape)
+    k = (
+        np.bincount(flat, weights=ev["impact"].values.astype(float), minlength=int(np.prod(shape)))
+        .reshape(shape)
+        .astype(np.int64)
+    )
+    lo, hi = binomial_interval(k, n, confidence=f["confidence"], method=f["interval"])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p = np.where(n > 0, k / np.maximum(n, 1), np.nan)
+    dims = ("store", "turbulence", "airspeed", "alpha")
+    pct = f"{100 * f['confidence']:g} %"
+    ds = xr.Dataset(
+        {
+            "impact_probability": (
+                dims,
+                p,
+                {"units": "1", "long_name": "probability of horizontal-tail strike"},
+            ),
+            "n_trials": (
+                dims,
+                n.astype(np.int64),
+                {"units": "1", "long_name": "trajectories in the bin"},
+            ),
+            "n_impacts": (dims, k, {"units": "1", "long_name": "tail strikes in the bin"}),
+            "ci_lower": (
+                dims,
+                lo,
+                {"units": "1", "long_name": f"lower bound of the {pct} {f['interval']} interval"},
+            ),
+            "ci_upper": (
+                dims,
+                hi,
+                {"units": "1", "long_name": f"upper bound of the {pct} {f['interval']} interval"},
+            ),
+            "airspeed_bnds": (
+                ("airspeed", "nv"),
+                np.stack([ve[:-1], ve[1:]], axis=1),
+                {"units": "m s-1"},
+            ),
+            "alpha_bnds": (
+                ("alpha", "nv"),
+                np.stack([ae[:-1], ae[1:]], axis=1),
+                {"units": "degree"},
+            ),
+        },
+        coords={
+            "store": ("store", np.array(stores, dtype=str), {"long_name": "store name"}),
+            "turbulence": (
+                "turbulence",
+                np.array(levels, dtype=str),
+                {"long_name": "turbulence level"},
+            ),
+            "airspeed": (
+                "airspeed",
+                0.5 * (ve[:-1] + ve[1:]),
+                {
+                    "units": "m s-1",
+                    "long_name": "aircraft true airspeed (bin centre)",
+                    "standard_name": "platform_speed_wrt_air",
+                    "bounds": "airspeed_bnds",
+                    "axis": "X",
+                },
+            ),
+            "alpha": (
+                "alpha",
+                0.5 * (ae[:-1] + ae[1:]),
+                {
+                    "units": "degree",
+                    "long_name": "store angle of attack alpha_B (bin centre)",
+                    "bounds": "alpha_bnds",
+                    "axis": "Y",
+                },
+            ),
+        },
+    )
+    ds["impact_probability"].attrs["ancillary_variables"] = "n_trials n_impacts ci_lower ci_upper"
+    ds.attrs.update(provenance(cfg, "stochsep impact field"))
+    ds.attrs.update(
+        {
+            "interval": f["interval"],
+            "confidence": f["confidence"],
+            "design": str(ev.attrs.get("design", cfg["envelope"]["design"])),
+        }
+    )
+    return ds
+
+
+def impact_table(
+    evaluations: xr.Dataset, *, confidence: float = 0.95, method: str = "wilson"
+) -> pd.DataFrame:
+    """The Table 2 analogue: impact probability per store x level with intervals, beside the paper.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``store``, ``turbulence``, ``n_trials``, ``n_impacts``, ``impact_percent``,
+        ``ci_lower_percent``, ``ci_upper_percent``, ``paper_percent``, ``difference_points``.
+    """
+    df = pd.DataFrame(
+        {
+            "store": np.asarray(evaluations["store"].values).astype(str),
+            "turbulence": np.asarray(evaluations["turbulence"].values).astype(str),
+            "impact": evaluations["impact"].values.astype(int),
+        }
+    )
+    g = df.groupby(["store", "turbulence"], sort=False)["impact"].agg(["size", "sum"]).reset_index()
+    g.columns = ["store", "turbulence", "n_trials", "n_impacts"]
+    order = {lv: i for i, lv in enumerate(LEVELS)}
+    g = g.sort_values(
+        ["store", "turbulence"], key=lambda c: c.map(order) if c.name == "turbulence" else c
+    )
+    lo, hi = binomial_interval(
+        g["n_impacts"].values, g["n_trials"].values, confidence=confidence, method=method
+    )
+    g["impact_percent"] = 100.0 * g["n_impacts"] / g["n_trials"]
+    g["ci_lower_percent"] = 100.0 * lo
+    g["ci_upper_percent"] = 100.0 * hi
+    g["paper_percent"] = [
+        paper.paper_percent(s, lv) for s, lv in zip(g["store"], g["turbulence"], strict=True)
+    ]
+    g["paper_percent"] = g["paper_percent"].astype(float)
+    g["difference_points"] = g["impact_percent"] - g["paper_percent"]
+    return g.reset_index(drop=True)

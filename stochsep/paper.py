@@ -1,0 +1,33 @@
+"""The seed paper's published figures (Silva & de Oliveira Neto, 2002), for side-by-side reports."""
+
+from __future__ import annotations
+
+#: Table 1: store mass (kg), length (m), diameter (m).
+TABLE1: dict[str, dict[str, float]] = {
+    "I": {"mass": 33.0, "length": 0.90, "diameter": 0.30},
+    "II": {"mass": 41.5, "length": 1.17, "diameter": 0.30},
+    "III": {"mass": 57.0, "length": 1.00, "diameter": 0.40},
+}
+
+#: Table 2: impact probability (%) by store and turbulence level (moderate not tabulated).
+TABLE2: dict[str, dict[str, float]] = {
+    "I": {"none": 19.43, "weak": 21.52, "strong": 22.07},
+    "II": {"none": 26.09, "weak": 27.17, "strong": 27.41},
+    "III": {"none": 11.28, "weak": 13.32, "strong": 13.67},
+}
+
+#: Figure 5: store II, strong turbulence, CFD-based aerodynamic model (%).
+FIGURE5 = {"store": "II", "level": "strong", "impact_percent": 3.80}
+
+#: Figure 3 remark: no risk below about 110 KTAS.
+FIGURE3_NO_RISK_BELOW_KTAS = 110.0
+
+#: Trajectories the paper ran in all.
+N_TRAJECTORIES = 368_000
+
+KNOT = 1852.0 / 3600.0  # m/s per knot
+
+
+def paper_percent(store: str, level: str) -> float | None:
+    """Table 2 value (%) for a store and level, or None where the paper gives none."""
+    return TABLE2.get(store, {}).get(level)

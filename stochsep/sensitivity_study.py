@@ -1,0 +1,364 @@
+"""Sensitivity of tail-strike risk to store mass, length and diameter (MODEL §8, issue 5).
+
+The model behind every sensitivity sample is a whole envelope evaluation: the store (m, L, D)
+is released over an inner grid of airspeed x alpha, and two smooth outputs are returned:
+
+* ``impact_probability``: the fraction of the envelope where the clearance is <= 0, with the
+  clearance interpolated linearly in alpha between grid nodes (the zero crossings are exact
+  for the interpolant) and the trapezoid rule in airspeed. Unlike the raw fraction of
+  impacting grid points it varies continuously with m, L and D.
+* ``mean_clearance``: the envelope mean of the minimum clearance (m), trapezoid rule.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from stochsep.config import load_config
+from stochsep.engine import evaluate
+from stochsep.sensitivity import parse_distribution
+
+__all__ = ["expand_designs", "envelope_metrics", "fraction_below_zero", "OUTPUT_ATTRS"]
+
+OUTPUT_ATTRS = {
+    "impact_probability": {
+        "units": "1",
+        "long_name": "envelope impact probability (smooth estimate)",
+    },
+    "mean_clearance": {"units": "m", "long_name": "envelope mean of the minimum clearance"},
+}
+
+
+def expand_designs(config: Mapping[str, Any] | None = None) -> dict[str, dict[str, Any]]:
+    """Parameter specifications of every sensitivity design in the config.
+
+    A ``relative`` design with stores [I, II, III] becomes three designs ``relative-I`` ...,
+    each with m, L, D uniform within +-spread of that store's nominal values; a
+    ``population`` design is taken as given.
+
+    Returns
+    -------
+    dict
+        Design name -> {parameter name: distribution spec}, parameters in the order mass,
+        length, diameter.
+    """
+    cfg = load_config(config)
+    out: dict[str, dict[str, Any]] = {}
+    for name, d in cfg["sensitivity"]["designs"].items():
+        key = f"sensitivity.designs.{name}"
+        if d["kind"] == "relative":
+            spread = d.get("spread", 0.10)
+            for store in d.get("stores", list(cfg["stores"])):
+                if store not in cfg["stores"]:
+                    from stochsep.errors import ConfigError
+
+                    raise ConfigError(
+                        f"config key '{key}.stores': {store!r} is not one of {list(cfg['stores'])}"
+                    )
+                st = cfg["stores"][store]
+                out[f"{name}-{store}"] = {
+                    q: {
+                        "distribution": "uniform",
+                        "lower": st[q] * (1 - spread),
+                        "upper": st[q] * (1 + spread),
+                    }
+                    for q in ("mass", "length", "diameter")
+                }
+        else:
+            params = d.get("parameters") or {}
+            missing = {"mass", "length", "diameter"} - set(params)
+            if missing:
+                from stochsep.errors import ConfigError
+
+                raise ConfigError(f"config key '{key}.parameters': missing {sorted(missing)}")
+            for q in ("mass", "length", "diameter"):
+                parse_distribution(params[q], key=f"{key}.parameters.{q}")
+            out[name] = {q: params[q] for q in ("mass", "length", "diameter")}
+    return out
+
+
+def fraction_below_zero(c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Fraction of [x0, x_end] where the piecewise-linear interpolant of c is <= 0.
+
+    Parameters
+    ----------
+    c : ndarray, shape (..., n)
+        Values at the nodes ``x``.
+    x : ndarray, shape (n,)
+        Increasing nodes.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        In [0, 1].
+    """
+    c0, c1 = c[..., :-1], c[..., 1:]
+    h = np.diff(x)
+    both = (c0 <= 0) & (c1 <= 0)
+    cross = (c0 <= 0) != (c1 <= 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        neg = np.where(c0 <= 0, c0, c1)
+        part = np.where(cross, np.abs(neg) / (np.abs(c0) + np.abs(c1)), 0.0)
+    length = np.where(both, h, 0.0) + part * h
+    return length.sum(axis=-1) / (x[-1] - x[0])
+
+
+def _trapezoid_mean(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    return np.trapezoid(y, x, axis=-1) / (x[-1] - x[0])
+
+
+def envelope_metrics(
+    samples: xr.Dataset,
+    config: Mapping[str, Any] | None = None,
+    *,
+    threads: int | None = None,
+    progress: bool = False,
+) -> xr.Dataset:
+    """The sensitivity model: one envelope evaluation per (m, L, D) sample.
+
+    Parameters
+    ----------
+    samples : xarray.Dataset
+        Dim ``sample`` with ``mass`` (kg), ``length`` (m), ``diameter`` (m).
+    config : mapping, optional
+        Uses ``envelope`` (ranges), ``sensitivity.grid`` (inner grid sizes) and
+        ``sensitivity.level`` (turbulence level).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``impact_probability`` (1) and ``mean_clearance`` (m) over dim ``sample``.
+        Trajectory j of sample i keys its random stream by the index i * G + j
+        (G = grid points), so results do not depend on chunking.
+    """
+    cfg = load_config(config)
+    env = cfg["envelope"]
+    sg = cfg["sensitivity"]["grid"]
+    v = np.linspace(*env["airspeed"], sg["airspeed"])
+    a = np.linspace(*env["alpha"], sg["alpha"])
+    V, A = np.meshgrid(v, a, indexing="ij")
+    G = V.size
+    n = samples.sizes["sample"]
+    idx = np.asarray(samples["sample"].values) if "sample" in samples.coords else np.arange(n)
+    inner = xr.Dataset(
+        {
+            q: ("sample", np.repeat(np.asarray(samples[q].values, float), G))
+            for q in ("mass", "length", "diameter")
+        }
+        | {
+            "airspeed": ("sample", np.tile(V.ravel(), n)),
+            "alpha": ("sample", np.tile(A.ravel(), n)),
+            "turbulence": ("sample", np.full(n * G, cfg["sensitivity"]["level"])),
+        },
+        coords={"sample": (np.repeat(idx.astype(np.int64), G) * G + np.tile(np.arange(G), n))},
+    )
+    ev = evaluate(inner, cfg, threads=threads, progress=progress)
+    c = ev["min_clearance"].values.reshape(n, v.size, a.size)
+    frac_alpha = fraction_below_zero(c, a)
+    p = _trapezoid_mean(frac_alpha, v) if v.size > 1 else frac_alpha[:, 0]
+    mc = _trapezoid_mean(_trapezoid_mean(c, a), v)
+    out = xr.Dataset(
+        {"impact_probability": ("sample", p), "mean_clearance": ("sample", mc)},
+        coords={"sample": idx},
+    )
+    for k, attrs in OUTPUT_ATTRS.items():
+        out[k].attrs.update(attrs)
+    out.attrs["inner_grid"] = f"{sg['airspeed']} x {sg['alpha']}"
+    return out
+
+
+# ---------------------------------------------------------------- pipeline steps
+def design_seed(config: Mapping[str, Any], design: str, kind: str) -> int:
+    """A 32-bit seed for one design's sampler, derived from the study seed and names."""
+    import zlib
+
+    cfg = load_config(config)
+    ss = np.random.SeedSequence(
+        int(cfg["seed"]), spawn_key=(zlib.crc32(design.encode()), zlib.crc32(kind.encode()))
+    )
+    return int(ss.generate_state(1)[0])
+
+
+def step_sens_sample(config: Mapping[str, Any], design: str, kind: str, output: str) -> None:
+    """Write the samples of one sensitivity design (``kind`` 'sobol' or 'pce')."""
+    from stochsep.io import write_netcdf
+    from stochsep.pipeline import log
+    from stochsep.sensitivity import n_pce_terms, pce_design, sobol_design
+
+    cfg = load_config(config)
+    s = cfg["sensitivity"]
+    params = expand_designs(cfg)[design]
+    seed = design_seed(cfg, design, kind)
+    if kind == "sobol":
+        ds = sobol_design(params, n_base=s["n_base"], seed=seed)
+    else:
+        n = s["pce_samples"] or 3 * n_pce_terms(s["pce_order"], len(params))
+        ds = pce_design(params, n_samples=n, seed=seed)
+    ds.attrs.update({"study": cfg["study"], "sensitivity_design": design, "kind": kind})
+    write_netcdf(ds, output)
+    log(f"sensitivity {design}/{kind}: {ds.sizes['sample']} samples -> {output}")
+
+
+def step_sens_evaluate(
+    samples: str, config: Mapping[str, Any], scatteritem: str, output: str, threads: int = 1
+) -> None:
+    """Evaluate one chunk of a sensitivity design (a whole envelope per sample)."""
+    import time
+
+    from stochsep.io import open_dataset, write_netcdf
+    from stochsep.pipeline import chunk_bounds, log
+
+    cfg = load_config(config)
+    ds = open_dataset(samples, what="samples")
+    lo, hi = chunk_bounds(scatteritem, ds.sizes["sample"])
+    g = cfg["sensitivity"]["grid"]
+    log(
+        f"{samples} chunk {scatteritem}: {hi - lo} samples x {g['airspeed'] * g['alpha']} trajectories"
+    )
+    t0 = time.perf_counter()
+    out = envelope_metrics(ds.isel(sample=slice(lo, hi)), cfg, threads=threads, progress=True)
+    write_netcdf(out, output)
+    log(f"done in {time.perf_counter() - t0:.1f} s")
+
+
+def _design_table(paths: Mapping[str, tuple[str, str]]) -> dict[str, tuple[xr.Dataset, xr.Dataset]]:
+    from stochsep.io import open_dataset
+
+    return {
+        d: (open_dataset(s, what="samples"), open_dataset(o, what="outputs"))
+        for d, (s, o) in paths.items()
+    }
+
+
+def step_sobol(
+    paths: Mapping[str, tuple[str, str]], config: Mapping[str, Any], output: str
+) -> None:
+    """SALib Sobol' indices of every design: ``results/sensitivity/sobol.nc``."""
+    from stochsep.fields import provenance
+    from stochsep.io import write_netcdf
+    from stochsep.pipeline import log
+    from stochsep.sensitivity import sobol_analyze
+
+    cfg = load_config(config)
+    res = []
+    for d, (design, outputs) in _design_table(paths).items():
+        r = sobol_analyze(
+            design,
+            outputs,
+            seed=design_seed(cfg, d, "bootstrap"),
+            n_resamples=cfg["sensitivity"]["n_resamples"],
+        )
+        res.append(r.expand_dims(design=[d]))
+    ds = xr.concat(
+        res,
+        dim="design",
+        data_vars="all",
+        coords="different",
+        compat="equals",
+        join="outer",
+        combine_attrs="drop_conflicts",
+    )
+    ds.attrs.update(provenance(cfg, "Sobol' sensitivity indices"))
+    ds.attrs["method"] = res[0].attrs.get("method", "sobol")
+    write_netcdf(ds, output)
+    log(f"Sobol' indices {dict(ds.sizes)} -> {output}")
+
+
+def step_pce(paths: Mapping[str, tuple[str, str]], config: Mapping[str, Any], output: str) -> None:
+    """Polynomial-chaos Sobol' indices of every design: ``results/sensitivity/pce.nc``."""
+    from stochsep.fields import provenance
+    from stochsep.io import write_netcdf
+    from stochsep.pipeline import log
+    from stochsep.sensitivity import pce_fit
+
+    cfg = load_config(config)
+    designs = expand_designs(cfg)
+    res = []
+    for d, (design, outputs) in _design_table(paths).items():
+        r = pce_fit(design, outputs, designs[d], order=cfg["sensitivity"]["pce_order"])
+        res.append(r.expand_dims(design=[d]))
+    ds = xr.concat(
+        res,
+        dim="design",
+        data_vars="all",
+        coords="different",
+        compat="equals",
+        join="outer",
+        combine_attrs="drop_conflicts",
+    )
+    ds.attrs.update(provenance(cfg, "polynomial-chaos sensitivity indices"))
+    write_netcdf(ds, output)
+    log(f"PCE indices {dict(ds.sizes)} -> {output}")
+
+
+def step_sens_figure(sobol: str, outputs: list[str]) -> None:
+    """Bar chart of S1 and ST with their intervals, per design and output."""
+    from stochsep.io import open_dataset
+    from stochsep.plots import plot_sobol, save_figure
+
+    ds = open_dataset(sobol, what="sobol")
+    for out in outputs:
+        save_figure(
+            plot_sobol(ds, title="Sobol' indices of tail-strike risk (SALib, bootstrap 95 % CI)"),
+            out,
+        )
+
+
+def sensitivity_summary(sobol: xr.Dataset, pce: xr.Dataset) -> str:
+    """Markdown: the ranking per design and output, whether length dominates, and why."""
+    lines = [
+        "## Sensitivity to mass, length and diameter",
+        "",
+        "Total-order Sobol' indices ST (SALib, Saltelli design, bootstrap 95 % CI) and the "
+        "polynomial-chaos estimate of the same indices (chaospy regression, LOO error).",
+        "",
+        "| design | output | ST mass | ST length | ST diameter | ranking (SALib) | ranking (PCE) | PCE LOO |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    dominant = []
+    for d in sobol["design"].values:
+        for o in sobol["output"].values:
+            s = sobol.sel(design=d, output=o)
+            p = pce.sel(design=d, output=o)
+            st = {q: float(s["ST"].sel(parameter=q)) for q in s["parameter"].values}
+            ci = {q: float(s["ST_conf"].sel(parameter=q)) for q in s["parameter"].values}
+            pst = {q: float(p["ST"].sel(parameter=q)) for q in p["parameter"].values}
+            rank = sorted(st, key=lambda q: -st[q])
+            prank = sorted(pst, key=lambda q: -pst[q])
+            dominant.append((str(d), str(o), rank[0]))
+            cells = " | ".join(f"{st[q]:.3f} ± {ci[q]:.3f}" for q in ("mass", "length", "diameter"))
+            loo = float(p["loo_error"]) if "loo_error" in p else float("nan")
+            lines.append(
+                f"| {d} | {o} | {cells} | {' > '.join(rank)} | {' > '.join(prank)} | {loo:.2e} |"
+            )
+    n_len = sum(1 for *_, r in dominant if r == "length")
+    lines += [
+        "",
+        f"Length has the largest total index in {n_len} of {len(dominant)} design × output "
+        "cases"
+        + (
+            " — as the paper found, length dominates."
+            if n_len == len(dominant)
+            else "; where it does not, the table says which parameter does."
+        ),
+        "",
+        "Why: in this model the length enters twice. The planform reference area S = L·D "
+        "scales lift and drag (so the lift-to-weight ratio ρV²S·C_L/(2mg) that lifts the store "
+        "toward the tail grows with L), and the bounding radius R = ½√(L² + D²) that must clear "
+        "the tail grows almost one for one with L (L > D). Mass acts only through the ballistic "
+        "coefficient; diameter enters S like length but barely changes R.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def step_sens_summary(sobol: str, pce: str, output: str) -> None:
+    """The report section on sensitivity (``results/sensitivity/summary.md``)."""
+    from stochsep.io import atomic_path, open_dataset
+
+    text = sensitivity_summary(open_dataset(sobol, what="sobol"), open_dataset(pce, what="pce"))
+    with atomic_path(output) as tmp:
+        tmp.write_text(text)

@@ -1,0 +1,209 @@
+"""The lane kernel (run_batch) against the reference kernel (run_one), bit for bit.
+
+run_batch advances several trajectories in lockstep and refills lanes as trajectories end; per
+trajectory it must perform exactly run_one's floating-point operations, so every output and
+flag must be *equal* (not close) to a plain loop of run_one, for any thread count, chunking or
+row order.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numba
+import numpy as np
+import pytest
+
+import stochsep
+from stochsep.core import kernel
+from stochsep.core.rng import init_stream, init_stream_into, seed_words
+from stochsep.engine import _build
+from tests.conftest import PAPER_STORES, make_samples
+
+N = 3000
+KEYS = ("P", "I", "G", "tb", "tcl", "tcd", "gust_table", "seed_words")
+
+
+def _samples(n: int, seed: int, levels: tuple[str, ...]):
+    rng = np.random.default_rng(seed)
+    names = rng.choice(list(PAPER_STORES), n)
+    mld = np.array([PAPER_STORES[s] for s in names])
+    return make_samples(mld[:, 0], mld[:, 1], mld[:, 2], rng.uniform(50, 80, n),
+                        rng.uniform(0, 90, n), turbulence=rng.choice(levels, n), store=names)
+
+
+def _config(hold: str, model: str = "hoerner"):
+    cfg = dict(stochsep.load_config())
+    cfg["aero"] = dict(cfg["aero"], hold=hold, model=model)
+    if model == "tabulated":
+        cfg["aero"]["table"] = str(Path(__file__).parent / "data" / "aero_table.csv")
+    cfg["seed"] = 2024
+    return cfg
+
+
+def _arrays(levels, hold, seed=5, n=N, model="hoerner"):
+    a = _build(_samples(n, seed, levels), _config(hold, model))
+    return [a[k] for k in KEYS]
+
+
+def _reference(args):
+    n = args[0].shape[0]
+    out = np.zeros((n, kernel.NOUT))
+    flags = np.zeros(n, np.int64)
+    kernel.run_serial(*args, out, flags)
+    return out, flags
+
+
+def _batch(args, threads=None):
+    n = args[0].shape[0]
+    out = np.full((n, kernel.NOUT), np.nan)
+    flags = np.full(n, -1, np.int64)
+    old = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    try:
+        kernel.run_batch(*args, out, flags)
+    finally:
+        numba.set_num_threads(old)
+    return out, flags
+
+
+def _assert_bit_identical(a, b):
+    out_a, fl_a = a
+    out_b, fl_b = b
+    # bitwise: compare the raw 64-bit patterns (also distinguishes -0.0 and NaN payloads)
+    np.testing.assert_array_equal(out_a.view(np.uint64), out_b.view(np.uint64))
+    np.testing.assert_array_equal(fl_a, fl_b)
+
+
+CASES = [
+    (("none",), "angle_of_attack"),
+    (("none",), "pitch_attitude"),
+    (("weak", "strong"), "angle_of_attack"),
+    (("weak", "strong"), "pitch_attitude"),
+    (("none", "weak", "moderate", "strong"), "angle_of_attack"),
+    (("none", "strong"), "pitch_attitude"),
+]
+
+
+@pytest.mark.parametrize("levels,hold", CASES)
+def test_lanes_equal_run_one_bitwise(levels, hold):
+    args = _arrays(levels, hold)
+    ref = _reference(args)
+    assert np.all(np.isfinite(ref[0]))
+    assert 0 < (ref[1] & kernel.FLAG_IMPACT).astype(bool).mean() < 1  # both outcomes occur
+    if hold == "pitch_attitude":
+        assert np.all(args[1][:, 0] == 1)
+    for threads in (1, 2):
+        _assert_bit_identical(_batch(args, threads), ref)
+
+
+@pytest.mark.parametrize("levels,hold", [(("none",), "angle_of_attack"),
+                                         (("none", "strong"), "pitch_attitude")])
+def test_lanes_independent_of_order_and_splits(levels, hold):
+    args = _arrays(levels, hold, seed=11)
+    ref = _batch(args, 2)
+    n = args[0].shape[0]
+    perm = np.random.default_rng(3).permutation(n)
+    shuffled = [x[perm] if i < 2 else x for i, x in enumerate(args)]
+    out, fl = _batch(shuffled, 2)
+    inv = np.argsort(perm)
+    _assert_bit_identical((out[inv], fl[inv]), ref)
+    # sorted by airspeed (very uneven row costs), reversed, and odd-sized pieces
+    order = np.argsort(args[0][:, 0])[::-1]
+    sorted_args = [x[order] if i < 2 else x for i, x in enumerate(args)]
+    out, fl = _batch(sorted_args, 1)
+    _assert_bit_identical((out[np.argsort(order)], fl[np.argsort(order)]), ref)
+    pieces_out, pieces_fl = [], []
+    for lo, hi in [(0, 1), (1, 8), (8, 9 + kernel._CHUNK), (9 + kernel._CHUNK, 1000), (1000, n)]:
+        part = [x[lo:hi] if i < 2 else x for i, x in enumerate(args)]
+        o, f = _batch(part, 2)
+        pieces_out.append(o)
+        pieces_fl.append(f)
+    _assert_bit_identical((np.vstack(pieces_out), np.concatenate(pieces_fl)), ref)
+
+
+def test_run_chunk_arbitrary_ranges_and_lane_counts():
+    args = _arrays(("none", "weak"), "angle_of_attack", seed=17, n=500)
+    ref = _reference(args)
+    out = np.full((500, kernel.NOUT), np.nan)
+    fl = np.full(500, -1, np.int64)
+    for lo, hi in [(0, 3), (3, 3), (3, 4), (4, 11), (11, 500)]:
+        kernel.run_chunk(*args, out, fl, lo, hi)
+    _assert_bit_identical((out, fl), ref)
+
+
+def test_tabulated_rows_fall_back_to_run_one():
+    args = _arrays(("none", "weak"), "pitch_attitude", seed=23, n=400, model="tabulated")
+    assert np.all(args[1][:, 0] == 2)
+    _assert_bit_identical(_batch(args, 2), _reference(args))
+
+
+def test_zero_t_max_takes_no_step():
+    args = _arrays(("none", "weak"), "angle_of_attack", seed=29, n=50)
+    args[2] = args[2].copy()
+    args[2][1] = 0.0
+    out, fl = _batch(args, 2)
+    _assert_bit_identical((out, fl), _reference(args))
+    assert np.all(out[:, 5] == 0) and np.all(out[:, 4] == 0.0)
+
+
+def test_engine_uses_the_lane_kernel_results():
+    ds = _samples(400, 31, ("none", "strong"))
+    cfg = _config("angle_of_attack")
+    res = stochsep.evaluate(ds, cfg, threads=2)
+    ref = _reference([_build(ds, cfg)[k] for k in KEYS])
+    np.testing.assert_array_equal(res["min_clearance"].values, ref[0][:, 0])
+    np.testing.assert_array_equal(res["t_end"].values, ref[0][:, 4])
+    np.testing.assert_array_equal(res["impact"].values, (ref[1] & kernel.FLAG_IMPACT) != 0)
+    # and a trajectory() record reproduces its sample of evaluate
+    i = 7
+    tr = stochsep.trajectory(cfg, mass=float(ds.mass[i]), length=float(ds.length[i]),
+                             diameter=float(ds.diameter[i]), airspeed=float(ds.airspeed[i]),
+                             alpha=float(ds.alpha[i]), turbulence=str(ds.turbulence.values[i]),
+                             seed=cfg["seed"], sample=i, store=str(ds.store.values[i]))
+    assert tr.attrs["min_clearance"] == res["min_clearance"].values[i]
+
+
+@numba.njit
+def _init_into(entropy, spawn):
+    pool = np.zeros(4, np.uint64)
+    state = np.zeros(4, np.uint64)
+    init_stream_into(entropy, spawn, pool, state)
+    return state
+
+
+@pytest.mark.parametrize("entropy", [0, 1, 2024, 2**32 + 17, 2**64 - 1, 2**127 + 3])
+@pytest.mark.parametrize("spawn", [(), (0,), (7, 1), (1, 2, 3), (5, 0, 2**31, 11), (1, 2, 3, 4, 5)])
+def test_init_stream_into_equals_init_stream(entropy, spawn):
+    w = seed_words(entropy)
+    s = np.array(spawn, dtype=np.uint32)
+    np.testing.assert_array_equal(_init_into(w, s), init_stream(w, s))
+
+
+def test_refinement_agrees_with_bisection():
+    """The Illinois root search finds the bisection's minimum (to its 2^-40 resolution)."""
+    rng = np.random.default_rng(8)
+    ax, az, bx, bz = -10.0, -0.85, -13.5, -0.85
+    ex, ez = bx - ax, bz - az
+    iee = 1.0 / (ex * ex + ez * ez)
+    n_done = 0
+    for _ in range(3000):
+        h = 0.05
+        p0 = np.array([rng.uniform(-14.5, -9.0), rng.uniform(-2.5, 0.8)])
+        q0 = np.array([rng.uniform(-40.0, -5.0), rng.uniform(-15.0, 15.0)])
+        q1 = q0 + rng.normal(0, 3.0, 2)
+        p1 = p0 + h * 0.5 * (q0 + q1) + rng.normal(0, 0.01, 2)
+        d0, n0x, n0z = kernel._seg_d2(p0[0], p0[1], ax, az, ex, ez, iee)
+        d1, n1x, n1z = kernel._seg_d2(p1[0], p1[1], ax, az, ex, ez, iee)
+        if not (n0x * q0[0] + n0z * q0[1] < 0.0 and n1x * q1[0] + n1z * q1[1] > 0.0):
+            continue
+        args = (h, p0[0], p0[1], q0[0], q0[1], p1[0], p1[1], q1[0], q1[1], ax, az, ex, ez, iee)
+        d_il, s_il, *_ = kernel._refine(*args)
+        d_bi, s_bi, *_ = kernel._refine_sequential(*args)
+        assert np.sqrt(d_il) == pytest.approx(np.sqrt(d_bi), abs=1e-10)
+        assert d_il <= min(d0, d1) + 1e-15
+        if d_bi > 1e-12:  # a unique smooth minimum: same place
+            assert s_il == pytest.approx(s_bi, abs=1e-6)
+        n_done += 1
+    assert n_done > 100

@@ -1,0 +1,34 @@
+rule evaluate:
+    input:
+        "results/samples/{run}.nc",
+    output:
+        "results/evaluations/{run}/chunk-{scatteritem}.nc",
+    log:
+        "results/logs/evaluate/{run}/{scatteritem}.log",
+    conda:
+        "../envs/stochsep.yaml"
+    threads: 2
+    resources:
+        mem_mb=attempt_scaled(1500),
+        runtime=attempt_scaled(20),
+    params:
+        config=study_config(),
+    script:
+        "../scripts/evaluate.py"
+
+
+rule gather_evaluations:
+    input:
+        chunks=gather.evaluate("results/evaluations/{{run}}/chunk-{scatteritem}.nc"),
+        samples="results/samples/{run}.nc",
+    output:
+        "results/evaluations/{run}.nc",
+    log:
+        "results/logs/gather/{run}.log",
+    conda:
+        "../envs/stochsep.yaml"
+    resources:
+        mem_mb=4000,
+        runtime=10,
+    script:
+        "../scripts/gather.py"

@@ -1,0 +1,1 @@
+../../stochsep/data/config.schema.yaml

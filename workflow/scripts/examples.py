@@ -1,0 +1,10 @@
+"""Adapter: example trajectories relative to the aircraft."""
+
+import sys
+
+from stochsep.pipeline import step_examples
+
+sys.stderr = open(snakemake.log[0], "w", buffering=1)
+step_examples(
+    snakemake.params.config, [snakemake.output.png, snakemake.output.svg], snakemake.output.nc
+)

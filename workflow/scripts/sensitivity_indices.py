@@ -1,0 +1,13 @@
+"""Adapter: Sobol' (SALib) or polynomial-chaos (chaospy) indices of every design."""
+
+import sys
+
+from stochsep.sensitivity_study import step_pce, step_sobol
+
+sys.stderr = open(snakemake.log[0], "w", buffering=1)
+paths = {
+    d: (snakemake.input[f"samples_{d}"], snakemake.input[f"outputs_{d}"])
+    for d in snakemake.params.designs
+}
+step = step_sobol if snakemake.rule == "sobol" else step_pce
+step(paths, snakemake.params.config, snakemake.output[0])

@@ -1,0 +1,13 @@
+"""Adapter: samples of one sensitivity design."""
+
+import sys
+
+from stochsep.sensitivity_study import step_sens_sample
+
+sys.stderr = open(snakemake.log[0], "w", buffering=1)
+step_sens_sample(
+    snakemake.params.config,
+    snakemake.wildcards.design,
+    snakemake.wildcards.kind,
+    snakemake.output[0],
+)

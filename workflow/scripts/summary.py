@@ -1,0 +1,13 @@
+"""Adapter: results/summary.md."""
+
+import sys
+
+from stochsep.pipeline import step_summary
+
+sys.stderr = open(snakemake.log[0], "w", buffering=1)
+step_summary(
+    snakemake.input.table,
+    snakemake.input.calibration,
+    snakemake.output[0],
+    sensitivity=snakemake.input.get("sensitivity"),
+)
