@@ -62,8 +62,9 @@ fields:
   interval: wilson        # wilson | clopper-pearson
   confidence: 0.95
 
-scatter:
-  evaluate: 8             # chunks per evaluation run (override: --set-scatter evaluate=N)
+scatter:                  # chunks per run; on a laptop few large chunks, on a cluster many
+  evaluate: 4             # envelope runs (override: --set-scatter evaluate=N)
+  sensitivity: 2          # each sensitivity design (override: --set-scatter sensitivity=N)
 
 cfd_paper: {store: II, level: strong}
 

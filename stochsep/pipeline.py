@@ -40,6 +40,7 @@ __all__ = [
     "step_examples",
     "step_calibrate",
     "step_summary",
+    "step_compile",
 ]
 
 CFD_SUFFIX = "-cfd-paper"
@@ -361,3 +362,32 @@ def step_summary(
     with atomic_path(output) as tmp:
         tmp.write_text("\n".join(lines) + "\n")
     log(f"summary -> {output}")
+
+
+def step_compile(output: str) -> None:
+    """Compile (or load from numba's cache) every kernel path once, before the scattered jobs.
+
+    Without this, the first jobs that start in parallel would each compile the same kernels.
+    Writes a short record of what was compiled and how long it took.
+    """
+    import numba
+
+    import stochsep
+
+    lines = [f"stochsep {stochsep.__version__}, numba {numba.__version__}"]
+    base = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
+    for level in ("none", "strong"):
+        ds = xr.Dataset(
+            {k: ("sample", np.asarray(v)) for k, v in base.items()}, coords={"sample": [0]}
+        )
+        ds["turbulence"] = ("sample", np.asarray([level]))
+        t0 = time.perf_counter()
+        evaluate(ds, None)
+        lines.append(f"evaluate, turbulence {level}: {time.perf_counter() - t0:.1f} s")
+    t0 = time.perf_counter()
+    trajectory(None, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
+    lines.append(f"trajectory: {time.perf_counter() - t0:.1f} s")
+    for line in lines:
+        log(line)
+    with atomic_path(output) as tmp:
+        tmp.write_text("\n".join(lines) + "\n")

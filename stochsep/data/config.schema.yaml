@@ -186,7 +186,8 @@ properties:
     default: {}
     additionalProperties: false
     properties:
-      evaluate: {type: integer, minimum: 1, maximum: 100000, default: 8, description: "default number of evaluation chunks (override with --set-scatter)"}
+      evaluate: {type: integer, minimum: 1, maximum: 100000, default: 4, description: "evaluation chunks per envelope run (override with --set-scatter evaluate=N)"}
+      sensitivity: {type: integer, minimum: 1, maximum: 100000, default: 2, description: "evaluation chunks per sensitivity design (override with --set-scatter sensitivity=N)"}
   cfd_paper:
     type: object
     default: {}

@@ -1,4 +1,6 @@
 rule calibrate:
+    input:
+        KERNELS,
     output:
         nc="results/calibration/calibration.nc",
         json=report(

@@ -14,11 +14,13 @@ except stochsep.ConfigError as exc:
 STUDY = STUDY_CONFIG["study"]
 RUNS = [STUDY, STUDY + CFD_SUFFIX]
 SENSITIVITY = STUDY_CONFIG["sensitivity"]["enabled"]
+# Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
+KERNELS = "results/logs/compile_kernels.txt"
 
 
 scattergather:
     evaluate=STUDY_CONFIG["scatter"]["evaluate"],
-    sensitivity=STUDY_CONFIG["scatter"]["evaluate"],
+    sensitivity=STUDY_CONFIG["scatter"]["sensitivity"],
 
 
 wildcard_constraints:

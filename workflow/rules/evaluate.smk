@@ -1,6 +1,18 @@
+rule compile_kernels:
+    output:
+        KERNELS,
+    log:
+        "results/logs/compile_kernels.log",
+    conda:
+        "../envs/stochsep.yaml"
+    script:
+        "../scripts/compile_kernels.py"
+
+
 rule evaluate:
     input:
         "results/samples/{run}.nc",
+        KERNELS,
     output:
         "results/evaluations/{run}/chunk-{scatteritem}.nc",
     log:

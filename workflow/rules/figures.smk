@@ -39,6 +39,8 @@ rule figure5:
 
 
 rule example_trajectories:
+    input:
+        KERNELS,
     output:
         png=report(
             "results/figures/example_trajectories.png",

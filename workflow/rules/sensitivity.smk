@@ -16,6 +16,7 @@ rule sensitivity_sample:
 rule sensitivity_evaluate:
     input:
         "results/sensitivity/samples/{design}-{kind}.nc",
+        KERNELS,
     output:
         "results/sensitivity/evaluations/{design}-{kind}/chunk-{scatteritem}.nc",
     log:
