@@ -43,8 +43,13 @@ def samples(n: int, seed: int = 1, turbulence: str | None = None):
     rng = np.random.default_rng(seed)
     table = np.array(list(PAPER_STORES.values()))
     mld = table[rng.integers(0, len(table), n)]  # (no per-sample Python objects: small peak)
-    data = {"mass": mld[:, 0], "length": mld[:, 1], "diameter": mld[:, 2],
-            "airspeed": rng.uniform(50.0, 80.0, n), "alpha": rng.uniform(0.0, 90.0, n)}
+    data = {
+        "mass": mld[:, 0],
+        "length": mld[:, 1],
+        "diameter": mld[:, 2],
+        "airspeed": rng.uniform(50.0, 80.0, n),
+        "alpha": rng.uniform(0.0, 90.0, n),
+    }
     ds = xr.Dataset({k: ("sample", v) for k, v in data.items()}, coords={"sample": np.arange(n)})
     if turbulence is not None:
         ds["turbulence"] = ("sample", np.full(n, turbulence))
@@ -101,8 +106,17 @@ def _child_memory(n: int, threads: int | None, turbulence: str | None) -> None:
     res = stochsep.evaluate(ds, threads=threads)
     dt = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    print(json.dumps({"peak_kib": peak, "before_peak_kib": before, "before_rss_kib": rss_now,
-                      "seconds": dt, "impact": float(res["impact"].mean())}))
+    print(
+        json.dumps(
+            {
+                "peak_kib": peak,
+                "before_peak_kib": before,
+                "before_rss_kib": rss_now,
+                "seconds": dt,
+                "impact": float(res["impact"].mean()),
+            }
+        )
+    )
 
 
 def _rss_now() -> int:
@@ -116,8 +130,14 @@ def _rss_now() -> int:
 
 
 def _run_child(args: list[str], env: dict[str, str] | None = None) -> dict:
-    out = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True,
-                         env={**os.environ, **(env or {})}, cwd=ROOT, check=True)
+    out = subprocess.run(
+        [sys.executable, __file__, *args],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **(env or {})},
+        cwd=ROOT,
+        check=True,
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -125,7 +145,6 @@ def _run_child(args: list[str], env: dict[str, str] | None = None) -> dict:
 def scipy_loop(n: int, seed: int = 3) -> float:
     """Plain solve_ivp (RK45, rtol = atol = 1e-8) per case until the store leaves the tail
     region (aircraft-frame x below trailing-edge x - R - 1 m) or t_max; returns cases/s."""
-    import numpy as np
     from scipy.integrate import solve_ivp
 
     import stochsep
@@ -160,14 +179,23 @@ def scipy_loop(n: int, seed: int = 3) -> float:
 
         leave.terminal = True
         leave.direction = -1
-        solve_ivp(rhs, (0.0, t_max), [0.0, 0.0, Vi, 0.0], method="RK45", rtol=1e-8, atol=1e-8,
-                  events=leave)
+        solve_ivp(
+            rhs,
+            (0.0, t_max),
+            [0.0, 0.0, Vi, 0.0],
+            method="RK45",
+            rtol=1e-8,
+            atol=1e-8,
+            events=leave,
+        )
     return n / (time.perf_counter() - t0)
 
 
 # ------------------------------------------------------------------ main
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--quick", action="store_true", help="smaller sizes (smoke run)")
     ap.add_argument("--threads", type=int, default=None, help="numba threads (default: all)")
     ap.add_argument("--child", nargs="*", help=argparse.SUPPRESS)
@@ -190,8 +218,10 @@ def main() -> None:
     threads = a.threads if a.threads is not None else numba.config.NUMBA_NUM_THREADS
 
     print("== machine")
-    print(f"nproc {os.cpu_count()}, CPU {cpu_model()}, numba {numba.__version__}, "
-          f"numba threads {threads} (of {numba.config.NUMBA_NUM_THREADS}), python {platform.python_version()}")
+    print(
+        f"nproc {os.cpu_count()}, CPU {cpu_model()}, numba {numba.__version__}, "
+        f"numba threads {threads} (of {numba.config.NUMBA_NUM_THREADS}), python {platform.python_version()}"
+    )
     print(f"start: {load()}")
 
     print("== numba compilation (fresh process, private empty cache, then cached)")
@@ -199,8 +229,10 @@ def main() -> None:
         env = {"NUMBA_CACHE_DIR": cache}
         cold = _run_child(["--child", "compile"], env)
         warm = _run_child(["--child", "compile"], env)
-    print(f"cold: first evaluate() calls (no turbulence + strong) {cold['first']:.1f} s "
-          f"(import {cold['import']:.1f} s; a second call takes {cold['second']:.3f} s)")
+    print(
+        f"cold: first evaluate() calls (no turbulence + strong) {cold['first']:.1f} s "
+        f"(import {cold['import']:.1f} s; a second call takes {cold['second']:.3f} s)"
+    )
     print(f"cached: first calls {warm['first']:.2f} s (loading the on-disk cache)")
 
     import stochsep
@@ -210,10 +242,15 @@ def main() -> None:
     stochsep.evaluate(samples(64), cfg)
     stochsep.evaluate(samples(64, turbulence="strong"), cfg)
 
-    print("== stochsep.evaluate, trajectories/s (best of repeats; build = engine._build, "
-          "kernel = engine._run)")
+    print(
+        "== stochsep.evaluate, trajectories/s (best of repeats; build = engine._build, "
+        "kernel = engine._run)"
+    )
     rates = {}
-    for label, turb, ns in (("no turbulence", None, sizes), ("strong turbulence, 150 m", "strong", sizes_t)):
+    for label, turb, ns in (
+        ("no turbulence", None, sizes),
+        ("strong turbulence, 150 m", "strong", sizes_t),
+    ):
         for n in ns:
             ds = samples(n, turbulence=turb)
             reps = 3 if n <= 100_000 else 2
@@ -233,23 +270,29 @@ def main() -> None:
             engine._run(arrays, 1, False, 1 << 16)
             t_kern1 = time.perf_counter() - t0
             rates[(turb, n)] = n / best
-            print(f"{label:>26s}  N = {n:>9,d}: evaluate {n / best:12,.0f} /s  ({best:.3f} s; "
-                  f"build {t_build:.3f} s, kernel {t_kern:.3f} s = {n / t_kern:,.0f} /s, "
-                  f"kernel 1 thread {n / t_kern1:,.0f} /s)")
+            print(
+                f"{label:>26s}  N = {n:>9,d}: evaluate {n / best:12,.0f} /s  ({best:.3f} s; "
+                f"build {t_build:.3f} s, kernel {t_kern:.3f} s = {n / t_kern:,.0f} /s, "
+                f"kernel 1 thread {n / t_kern1:,.0f} /s)"
+            )
     print(f"after evaluate runs: {load()}")
 
     print(f"== scipy solve_ivp loop (RK45, rtol = atol = 1e-8, leave-tail event), {n_ivp} cases")
     ivp = scipy_loop(n_ivp)
     n_top = sizes[-1]
-    print(f"solve_ivp {ivp:,.0f} /s;  evaluate(N = {n_top:,d}) / solve_ivp = "
-          f"{rates[(None, n_top)] / ivp:,.0f}x")
+    print(
+        f"solve_ivp {ivp:,.0f} /s;  evaluate(N = {n_top:,d}) / solve_ivp = "
+        f"{rates[(None, n_top)] / ivp:,.0f}x"
+    )
 
     print(f"== peak memory of an N = {n_mem:,d} evaluation (fresh subprocess, ru_maxrss)")
     for turb in ("none", "strong"):
         m = _run_child(["--child", "memory", str(n_mem), str(threads), turb])
-        print(f"turbulence {turb:>6s}: peak RSS {m['peak_kib'] / 1024:.0f} MiB (process before the "
-              f"call: RSS {m['before_rss_kib'] / 1024:.0f} MiB, peak {m['before_peak_kib'] / 1024:.0f} MiB; "
-              f"call {m['seconds']:.2f} s)")
+        print(
+            f"turbulence {turb:>6s}: peak RSS {m['peak_kib'] / 1024:.0f} MiB (process before the "
+            f"call: RSS {m['before_rss_kib'] / 1024:.0f} MiB, peak {m['before_peak_kib'] / 1024:.0f} MiB; "
+            f"call {m['seconds']:.2f} s)"
+        )
     print(f"end: {load()}")
     _ = np
 

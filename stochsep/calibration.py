@@ -30,9 +30,10 @@ def envelope_grid_samples(
     """A full-factorial grid over the envelope for one store and level (one realisation)."""
     env = cfg["envelope"]
     st = cfg["stores"][store]
+    (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
     V, A = np.meshgrid(
-        np.linspace(*env["airspeed"], n_airspeed),
-        np.linspace(*env["alpha"], n_alpha),
+        np.linspace(v0, v1, n_airspeed),
+        np.linspace(a0, a1, n_alpha),
         indexing="ij",
     )
     n = V.size
@@ -71,7 +72,7 @@ def calibrate(
     """Bisect ``key`` until the envelope impact probability of ``store`` equals ``target``.
 
     Defaults come from the config's ``calibrate`` section (key ``aircraft.tail.height``,
-    target 0.1943 = the paper's store I without turbulence, grid 31 x 91).
+    target 0.1943 = the paper's store I without turbulence, the study's envelope grid).
 
     Returns
     -------
@@ -97,7 +98,8 @@ def calibrate(
         raise ConfigError(
             f"config key 'calibrate.store': {store!r} is not one of the stores {list(cfg['stores'])}"
         )
-    samples = envelope_grid_samples(cfg, store, level, c["grid"]["airspeed"], c["grid"]["alpha"])
+    grid = c["grid"] or cfg["envelope"]["grid"]
+    samples = envelope_grid_samples(cfg, store, level, grid["airspeed"], grid["alpha"])
     configured = get_key(cfg, key)
     if configured is None and key == "aircraft.tail.height":
         configured = cfg["aircraft"]["tail"]["leading_edge"][1]
@@ -154,7 +156,7 @@ def calibrate(
             "store": store,
             "level": level,
             "tolerance": float(tol),
-            "grid": f"{c['grid']['airspeed']} x {c['grid']['alpha']}",
+            "grid": f"{grid['airspeed']} x {grid['alpha']}",
             "units": units,
         }
     )

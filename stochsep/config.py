@@ -39,7 +39,9 @@ def _fill_defaults(instance: dict[str, Any], sch: Mapping[str, Any]) -> None:
     for key, sub in sch.get("properties", {}).items():
         if key not in instance and "default" in sub:
             instance[key] = copy.deepcopy(sub["default"])
-        if isinstance(instance.get(key), dict) and sub.get("type") == "object":
+        kind = sub.get("type")
+        is_object = kind == "object" or (isinstance(kind, list) and "object" in kind)
+        if isinstance(instance.get(key), dict) and is_object:
             _fill_defaults(instance[key], sub)
     extra = sch.get("additionalProperties")
     if isinstance(extra, Mapping) and extra.get("type") == "object":

@@ -275,7 +275,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
         I[:, 0] = 1 if aero["model"] == "hoerner" else 2
     turb = cfg["turbulence"]
     spacing = _gust_spacing(cfg)
-    gust_rows = []
+    gust_rows: list[np.ndarray] = []
     present = set(np.unique(codes).tolist())
     row_of_code = np.full(len(LEVELS), -1, dtype=np.int64)
     for code, lv in enumerate(LEVELS):
@@ -343,7 +343,7 @@ def _run(
     flags = np.zeros(n, dtype=np.int64)
     old = numba.get_num_threads()
     if threads is not None:
-        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
     bar = None
     if progress and n > block:
         from tqdm import tqdm

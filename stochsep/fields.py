@@ -163,8 +163,9 @@ def impact_field(evaluations: xr.Dataset, config: Mapping[str, Any] | None = Non
     cfg = load_config(config)
     f = cfg["fields"]
     env = cfg["envelope"]
-    ve = bin_edges(*env["airspeed"], f["airspeed_bin"])
-    ae = bin_edges(*env["alpha"], f["alpha_bin"])
+    (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
+    ve = bin_edges(v0, v1, f["airspeed_bin"])
+    ae = bin_edges(a0, a1, f["alpha_bin"])
     ev = evaluations
     stores = list(dict.fromkeys(np.asarray(ev["store"].values).astype(str)))
     present = set(np.asarray(ev["turbulence"].values).astype(str))
@@ -298,3 +299,58 @@ def impact_table(
     g["paper_percent"] = g["paper_percent"].astype(float)
     g["difference_points"] = g["impact_percent"] - g["paper_percent"]
     return g.reset_index(drop=True)
+
+
+def turbulence_effect(evaluations: xr.Dataset) -> pd.DataFrame:
+    """How turbulence moves each trajectory relative to its calm twin at the same (V, alpha).
+
+    For every store and turbulent level: the mean and standard deviation of the change of
+    ``min_clearance`` against the ``none`` trajectory at the same airspeed and alpha, and the
+    fractions of trajectories that turbulence turns from clear to impact and from impact to
+    clear. The net change of the impact probability is their difference.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``store``, ``turbulence``, ``mean_change_m``, ``std_change_m``,
+        ``to_impact_percent``, ``to_clear_percent``, ``net_points``.
+    """
+    df = pd.DataFrame(
+        {
+            "store": np.asarray(evaluations["store"].values).astype(str),
+            "turbulence": np.asarray(evaluations["turbulence"].values).astype(str),
+            "airspeed": evaluations["airspeed"].values,
+            "alpha": evaluations["alpha"].values,
+            "c": evaluations["min_clearance"].values,
+            "impact": evaluations["impact"].values.astype(bool),
+        }
+    )
+    calm = df[df["turbulence"] == "none"][["store", "airspeed", "alpha", "c", "impact"]]
+    rows = []
+    turb = df[df["turbulence"] != "none"].merge(
+        calm, on=["store", "airspeed", "alpha"], suffixes=("", "_calm")
+    )
+    for (store, level), g in turb.groupby(["store", "turbulence"], sort=False):
+        d = g["c"] - g["c_calm"]
+        to_impact = 100.0 * float((g["impact"] & ~g["impact_calm"]).mean())
+        to_clear = 100.0 * float((~g["impact"] & g["impact_calm"]).mean())
+        rows.append(
+            {
+                "store": store,
+                "turbulence": level,
+                "mean_change_m": float(d.mean()),
+                "std_change_m": float(d.std()),
+                "to_impact_percent": to_impact,
+                "to_clear_percent": to_clear,
+                "net_points": to_impact - to_clear,
+            }
+        )
+    out = pd.DataFrame(rows)
+    if out.empty:
+        return out
+    order = {lv: i for i, lv in enumerate(LEVELS)}
+    return out.sort_values(
+        ["store", "turbulence"],
+        key=lambda c: c.map(order) if c.name == "turbulence" else c,
+        ignore_index=True,
+    )

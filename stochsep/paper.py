@@ -17,7 +17,14 @@ TABLE2: dict[str, dict[str, float]] = {
 }
 
 #: Figure 5: store II, strong turbulence, CFD-based aerodynamic model (%).
-FIGURE5 = {"store": "II", "level": "strong", "impact_percent": 3.80}
+FIGURE5_STORE = "II"
+FIGURE5_LEVEL = "strong"
+FIGURE5_PERCENT = 3.80
+FIGURE5: dict[str, str | float] = {
+    "store": FIGURE5_STORE,
+    "level": FIGURE5_LEVEL,
+    "impact_percent": FIGURE5_PERCENT,
+}
 
 #: Figure 3 remark: no risk below about 110 KTAS.
 FIGURE3_NO_RISK_BELOW_KTAS = 110.0

@@ -23,7 +23,7 @@ from stochsep.calibration import calibrate
 from stochsep.config import load_config
 from stochsep.engine import evaluate, trajectory
 from stochsep.errors import InputError
-from stochsep.fields import gather, impact_field, impact_table, provenance
+from stochsep.fields import gather, impact_field, impact_table, provenance, turbulence_effect
 from stochsep.io import atomic_path, open_dataset, write_netcdf
 from stochsep.sampling import envelope_design
 
@@ -191,9 +191,11 @@ def step_field_figure(field: str, outputs: Sequence[str], title: str) -> None:
     from stochsep.plots import plot_impact_field, save_figure
 
     ds = open_dataset(field, what="impact field")
-    pap = {(s, lv): v for s, row in paper.TABLE2.items() for lv, v in row.items()}
+    pap: dict[tuple[str, str], float] = {
+        (s, lv): v for s, row in paper.TABLE2.items() for lv, v in row.items()
+    }
     if ds.attrs.get("aero_model") == "cfd-paper":
-        pap = {(paper.FIGURE5["store"], paper.FIGURE5["level"]): paper.FIGURE5["impact_percent"]}
+        pap = {(paper.FIGURE5_STORE, paper.FIGURE5_LEVEL): paper.FIGURE5_PERCENT}
     for out in outputs:
         save_figure(plot_impact_field(ds, suptitle=title, paper=pap), out)
     log(f"figure -> {', '.join(outputs)}")
@@ -250,12 +252,12 @@ def step_calibrate(
     json_path: str,
     figure: str,
     threads: int = 1,
-    agreement: float = 0.01,
 ) -> None:
     """Bisection of the calibration key; writes the iterates, a JSON summary and a figure."""
     from stochsep.plots import plot_calibration, save_figure
 
     cfg = load_config(config)
+    agreement = cfg["calibrate"]["agreement"]
     ds = calibrate(cfg, threads=threads)
     a = ds.attrs
     diff = a["fitted_value"] - a["configured_value"]
@@ -303,7 +305,7 @@ def step_summary(
     calibration_json: str,
     output: str,
     sensitivity: str | None = None,
-    extra: Mapping[str, str] | None = None,
+    evaluations: str | None = None,
 ) -> None:
     """``results/summary.md``: headline numbers beside the paper's."""
     import pandas as pd
@@ -355,10 +357,29 @@ def step_summary(
         )
         + ".",
     ]
+    if evaluations:
+        eff = turbulence_effect(open_dataset(evaluations, what="evaluations"))
+        if not eff.empty:
+            lines += [
+                "",
+                "## What turbulence does to each trajectory",
+                "",
+                "Against the calm trajectory at the same airspeed and α_B: the change of the "
+                "minimum clearance, and the shares of trajectories that turbulence turns into "
+                "impacts and out of impacts. Zero-mean gusts push trajectories both ways, so "
+                "the envelope probability changes only by the small difference of the two.",
+                "",
+                "| store | turbulence | mean Δclearance (m) | std Δclearance (m) | clear → impact (%) | impact → clear (%) | net (points) |",
+                "|---|---|---|---|---|---|---|",
+            ]
+            for _, r in eff.iterrows():
+                lines.append(
+                    f"| {r['store']} | {r['turbulence']} | {r['mean_change_m']:+.3f} | "
+                    f"{r['std_change_m']:.3f} | {r['to_impact_percent']:.2f} | "
+                    f"{r['to_clear_percent']:.2f} | {r['net_points']:+.2f} |"
+                )
     if sensitivity:
         lines += ["", Path(sensitivity).read_text().strip()]
-    for title, text in (extra or {}).items():
-        lines += ["", f"## {title}", "", text]
     with atomic_path(output) as tmp:
         tmp.write_text("\n".join(lines) + "\n")
     log(f"summary -> {output}")

@@ -52,7 +52,7 @@ def plot_trajectories(
     if ax is None:
         fig, ax = plt.subplots(figsize=(8, 4.5))
     else:
-        fig = ax.figure
+        fig = ax.get_figure()  # type: ignore[assignment]
     first = trajs[0].attrs
     poly = _tail_polygon(
         first["tail_leading_edge"], first["tail_trailing_edge"], first["tail_thickness"]

@@ -285,7 +285,7 @@ def _check_power_of_two(value: Any, name: str) -> int:
     ok = (
         not isinstance(value, bool)
         and isinstance(value, numbers.Integral)
-        and value > 0
+        and int(value) > 0
         and (value & (value - 1)) == 0
     )
     if not ok:
@@ -404,7 +404,7 @@ def _output_matrix(outputs: xr.Dataset) -> tuple[list[str], np.ndarray]:
 def _is_constant(y: np.ndarray) -> bool:
     """True if ``y`` varies by no more than floating-point noise."""
     scale = max(float(np.max(np.abs(y))), np.finfo(float).tiny)
-    return float(np.ptp(y)) <= 8 * np.finfo(float).eps * scale
+    return bool(float(np.ptp(y)) <= 8 * np.finfo(float).eps * scale)
 
 
 def _warn_constant(name: str) -> None:

@@ -138,8 +138,9 @@ def envelope_metrics(
     cfg = load_config(config)
     env = cfg["envelope"]
     sg = cfg["sensitivity"]["grid"]
-    v = np.linspace(*env["airspeed"], sg["airspeed"])
-    a = np.linspace(*env["alpha"], sg["alpha"])
+    (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
+    v = np.linspace(v0, v1, sg["airspeed"])
+    a = np.linspace(a0, a1, sg["alpha"])
     V, A = np.meshgrid(v, a, indexing="ij")
     G = V.size
     n = samples.sizes["sample"]
@@ -308,8 +309,23 @@ def step_sens_figure(sobol: str, outputs: list[str]) -> None:
         )
 
 
-def sensitivity_summary(sobol: xr.Dataset, pce: xr.Dataset) -> str:
-    """Markdown: the ranking per design and output, whether length dominates, and why."""
+def sensitivity_summary(
+    sobol: xr.Dataset, pce: xr.Dataset, designs: Mapping[str, Mapping[str, Any]] | None = None
+) -> str:
+    """Markdown: the ranking per design and output, whether length dominates, and why.
+
+    ``designs`` (from :func:`expand_designs`) adds each parameter's relative span per design.
+    """
+    spans = []
+    for d, params in (designs or {}).items():
+        if d.startswith("relative"):
+            continue
+        parts = []
+        for q, spec in params.items():
+            dist = parse_distribution(spec, key=f"sensitivity.designs.{d}.parameters.{q}")
+            lo, hi = float(dist.inv(0.025)), float(dist.inv(0.975))  # central 95 % range
+            parts.append(f"{q} ±{100 * (hi - lo) / (hi + lo):.0f} %")
+        spans.append(f"{d}: central 95 % of " + ", ".join(parts) + " around the mid-range")
     lines = [
         "## Sensitivity to mass, length and diameter",
         "",
@@ -346,19 +362,25 @@ def sensitivity_summary(sobol: xr.Dataset, pce: xr.Dataset) -> str:
             else "; where it does not, the table says which parameter does."
         ),
         "",
-        "Why: in this model the length enters twice. The planform reference area S = L·D "
-        "scales lift and drag (so the lift-to-weight ratio ρV²S·C_L/(2mg) that lifts the store "
-        "toward the tail grows with L), and the bounding radius R = ½√(L² + D²) that must clear "
-        "the tail grows almost one for one with L (L > D). Mass acts only through the ballistic "
-        "coefficient; diameter enters S like length but barely changes R.",
+        "Why: mass, length and diameter enter the aerodynamics only through the ratio "
+        "S/m = L·D/m (the acceleration scale ρS/2m), so at equal relative spread they act "
+        "alike there; length alone also sets the bounding radius R = ½√(L² + D²) that must "
+        "clear the tail (L > D, so R grows almost one for one with L while D barely moves "
+        "it). That is why, in the relative designs (each parameter ±10 %), length comes "
+        "first and mass and diameter tie behind it, with sizeable interactions (ΣST > 1).",
+        "",
+        "A population design ranks by how widely each parameter varies as much as by its "
+        "effect: " + "; ".join(spans) + ".",
     ]
     return "\n".join(lines) + "\n"
 
 
-def step_sens_summary(sobol: str, pce: str, output: str) -> None:
+def step_sens_summary(sobol: str, pce: str, config: Mapping[str, Any], output: str) -> None:
     """The report section on sensitivity (``results/sensitivity/summary.md``)."""
     from stochsep.io import atomic_path, open_dataset
 
-    text = sensitivity_summary(open_dataset(sobol, what="sobol"), open_dataset(pce, what="pce"))
+    text = sensitivity_summary(
+        open_dataset(sobol, what="sobol"), open_dataset(pce, what="pce"), expand_designs(config)
+    )
     with atomic_path(output) as tmp:
         tmp.write_text(text)

@@ -28,8 +28,15 @@ def _samples(n: int, seed: int, levels: tuple[str, ...]):
     rng = np.random.default_rng(seed)
     names = rng.choice(list(PAPER_STORES), n)
     mld = np.array([PAPER_STORES[s] for s in names])
-    return make_samples(mld[:, 0], mld[:, 1], mld[:, 2], rng.uniform(50, 80, n),
-                        rng.uniform(0, 90, n), turbulence=rng.choice(levels, n), store=names)
+    return make_samples(
+        mld[:, 0],
+        mld[:, 1],
+        mld[:, 2],
+        rng.uniform(50, 80, n),
+        rng.uniform(0, 90, n),
+        turbulence=rng.choice(levels, n),
+        store=names,
+    )
 
 
 def _config(hold: str, model: str = "hoerner"):
@@ -98,8 +105,9 @@ def test_lanes_equal_run_one_bitwise(levels, hold):
         _assert_bit_identical(_batch(args, threads), ref)
 
 
-@pytest.mark.parametrize("levels,hold", [(("none",), "angle_of_attack"),
-                                         (("none", "strong"), "pitch_attitude")])
+@pytest.mark.parametrize(
+    "levels,hold", [(("none",), "angle_of_attack"), (("none", "strong"), "pitch_attitude")]
+)
 def test_lanes_independent_of_order_and_splits(levels, hold):
     args = _arrays(levels, hold, seed=11)
     ref = _batch(args, 2)
@@ -158,10 +166,18 @@ def test_engine_uses_the_lane_kernel_results():
     np.testing.assert_array_equal(res["impact"].values, (ref[1] & kernel.FLAG_IMPACT) != 0)
     # and a trajectory() record reproduces its sample of evaluate
     i = 7
-    tr = stochsep.trajectory(cfg, mass=float(ds.mass[i]), length=float(ds.length[i]),
-                             diameter=float(ds.diameter[i]), airspeed=float(ds.airspeed[i]),
-                             alpha=float(ds.alpha[i]), turbulence=str(ds.turbulence.values[i]),
-                             seed=cfg["seed"], sample=i, store=str(ds.store.values[i]))
+    tr = stochsep.trajectory(
+        cfg,
+        mass=float(ds.mass[i]),
+        length=float(ds.length[i]),
+        diameter=float(ds.diameter[i]),
+        airspeed=float(ds.airspeed[i]),
+        alpha=float(ds.alpha[i]),
+        turbulence=str(ds.turbulence.values[i]),
+        seed=cfg["seed"],
+        sample=i,
+        store=str(ds.store.values[i]),
+    )
     assert tr.attrs["min_clearance"] == res["min_clearance"].values[i]
 
 

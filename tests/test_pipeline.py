@@ -226,3 +226,29 @@ def test_bad_config_stops_the_run_naming_the_key(tmp_path):
     assert proc.returncode != 0
     assert "aircraft" in proc.stdout + proc.stderr and "mass" in proc.stdout + proc.stderr
     assert not (tmp_path / "results").exists()
+
+
+def test_turbulence_effect_counts_flips_against_the_calm_twin():
+    from stochsep.fields import turbulence_effect
+
+    # two points; calm clearances +0.2 (clear) and -0.1 (impact); three strong realisations each
+    c_calm = [0.2, -0.1]
+    c_strong = [-0.1, 0.3, 0.25, -0.2, 0.05, -0.3]  # point 0: 1 of 3 hits; point 1: 1 of 3 clears
+    ds = xr.Dataset(
+        {
+            "store": ("sample", ["I"] * 8),
+            "turbulence": ("sample", ["none"] * 2 + ["strong"] * 6),
+            "airspeed": ("sample", [60.0, 70.0] + [60.0] * 3 + [70.0] * 3),
+            "alpha": ("sample", [50.0] * 8),
+            "min_clearance": ("sample", np.array(c_calm + c_strong)),
+        },
+        coords={"sample": np.arange(8)},
+    )
+    ds["impact"] = ds["min_clearance"] <= 0
+    eff = turbulence_effect(ds).iloc[0]
+    assert eff["to_impact_percent"] == pytest.approx(100 / 6)
+    assert eff["to_clear_percent"] == pytest.approx(100 / 6)
+    assert eff["net_points"] == pytest.approx(0.0)
+    d = np.array(c_strong) - np.repeat(c_calm, 3)
+    assert eff["mean_change_m"] == pytest.approx(d.mean())
+    assert eff["std_change_m"] == pytest.approx(d.std(ddof=1))

@@ -292,7 +292,7 @@ def test_frozen_gusts_uses_engine_generator_and_documented_draw_order() -> None:
         # manual replay: the deviates of successive pairs, in order, three per grid point
         pending: list[float] = []
 
-        def deviate() -> float:
+        def deviate(pending: list[float] = pending, rng_b: np.ndarray = rng_b) -> float:
             if not pending:
                 pending.extend(next_normal_pair(rng_b))
             return pending.pop(0)
@@ -315,7 +315,9 @@ def test_frozen_gusts_uses_engine_generator_and_documented_draw_order() -> None:
             u = phi_u * u + b_u * zu
             sw = phi_w @ sw + lq_w @ np.array([zw1, zw2])
             sv = phi_v @ sv + lq_v @ np.array([zv1, zv2])
-            np.testing.assert_allclose([u_a, w_a, v_a], [u, c_w @ sw, c_v @ sv], rtol=1e-9, atol=1e-12)
+            np.testing.assert_allclose(
+                [u_a, w_a, v_a], [u, c_w @ sw, c_v @ sv], rtol=1e-9, atol=1e-12
+            )
             assert ds.u_g.values[r, k] == u_a
             assert ds.w_g.values[r, k] == w_a
             assert ds.v_g.values[r, k] == v_a
@@ -335,8 +337,9 @@ def test_frozen_gusts_are_the_engine_gusts() -> None:
     for r in range(2):
         # a kernel stream with spawn key (r,) fills its ring buffer with the same grid values
         buf, nbuf, gstate, pool, rng, _ = kernel.workspace()
-        kernel._start_gusts_key(np.array([r], dtype=np.uint32), params, seed_words(seed), pool,
-                                rng, gstate, buf, nbuf)
+        kernel._start_gusts_key(
+            np.array([r], dtype=np.uint32), params, seed_words(seed), pool, rng, gstate, buf, nbuf
+        )
         kernel._gust_fill(buf, nbuf, 0, ds.sizes["x"] - 1, params, rng, gstate)
         np.testing.assert_array_equal(buf[: ds.sizes["x"], 0], ds.u_g.values[r])
         np.testing.assert_array_equal(buf[: ds.sizes["x"], 1], ds.w_g.values[r])

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numba
 import numpy as np
-import pytest
 import xarray as xr
 
 import stochsep
@@ -123,7 +122,18 @@ def _constant_gust_params(sigma_u: float, sigma_w: float) -> np.ndarray:
     Starting from the stationary draw u = sigma_u z, w = C Ls z, every grid step keeps the
     state: phi_u = 1, b_u = 0, Phi_w = I, Lq_w = 0. The constant is read off the record.
     """
-    from stochsep.core.gusts import B_C, B_LQ, B_LS, B_PHI, P_BU, P_PHI_U, P_SIGMA_U, P_SPACING, P_W, P_ZERO
+    from stochsep.core.gusts import (
+        B_C,
+        B_LQ,
+        B_LS,
+        B_PHI,
+        P_BU,
+        P_PHI_U,
+        P_SIGMA_U,
+        P_SPACING,
+        P_W,
+        P_ZERO,
+    )
 
     gp = np.zeros(33)
     gp[P_SPACING] = 2.0
@@ -151,8 +161,19 @@ def _kernel_run(V, gust=None, *, cl=0.4, cd=0.8, kk=0.005, dt=0.02, t_max=2.0, s
     rec = np.full((n, 8), np.nan)
     out = np.zeros(kernel.NOUT)
     G = np.array([dt, t_max, 9.80665, 1.1, 0.26])
-    kernel.run_one(p, ip, G, np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1)), table,
-                   np.array([seed], np.uint32), out, rec, kernel.workspace())
+    kernel.run_one(
+        p,
+        ip,
+        G,
+        np.zeros(2),
+        np.zeros((4, 1)),
+        np.zeros((4, 1)),
+        table,
+        np.array([seed], np.uint32),
+        out,
+        rec,
+        kernel.workspace(),
+    )
     return rec[: int(out[5]) + 1]
 
 
@@ -179,10 +200,22 @@ def test_constant_vertical_gust_matches_an_independent_integration():
     def rhs(_t, y):
         wx, wz = y[2], y[3] - W
         wn = np.hypot(wx, wz)
-        return [y[2] - V, y[3], kk * wn * (-cd * wx - cl * wz), kk * wn * (-cd * wz + cl * wx) - 9.80665]
+        return [
+            y[2] - V,
+            y[3],
+            kk * wn * (-cd * wx - cl * wz),
+            kk * wn * (-cd * wz + cl * wx) - 9.80665,
+        ]
 
-    sol = solve_ivp(rhs, (0, rec[-1, 0]), [0, 0, V, 0], method="DOP853", rtol=1e-11, atol=1e-11,
-                    t_eval=rec[:, 0])
+    sol = solve_ivp(
+        rhs,
+        (0, rec[-1, 0]),
+        [0, 0, V, 0],
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-11,
+        t_eval=rec[:, 0],
+    )
     np.testing.assert_allclose(rec[:, 1], sol.y[0], atol=1e-6)
     np.testing.assert_allclose(rec[:, 2], sol.y[1], atol=1e-6)
 

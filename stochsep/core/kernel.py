@@ -433,7 +433,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
             wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-        a2x, a2z, f2 = _accel(v2x, v2z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
+        a2x, a2z, f2 = _accel(
+            v2x, v2z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
+        )
         k2px = v2x - V
         k2pz = v2z
         v3x = vx + 0.5 * h * a2x
@@ -446,7 +448,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
             wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-        a3x, a3z, f3 = _accel(v3x, v3z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
+        a3x, a3z, f3 = _accel(
+            v3x, v3z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
+        )
         k3px = v3x - V
         k3pz = v3z
         v4x = vx + h * a3x
@@ -459,7 +463,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
             wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-        a4x, a4z, f4 = _accel(v4x, v4z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
+        a4x, a4z, f4 = _accel(
+            v4x, v4z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
+        )
         k4px = v4x - V
         k4pz = v4z
         flags |= f1 | f2 | f3 | f4
@@ -616,8 +622,31 @@ def _lane_finish(F, L, l, out, flags):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_load(F, L, l, nxt, hi, P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags,
-               gbuf, nbuf, gst, pool, rngs, spawn, ws, rec):
+def _lane_load(
+    F,
+    L,
+    l,
+    nxt,
+    hi,
+    P,
+    I,
+    G,
+    tb,
+    tcl,
+    tcd,
+    gust_table,
+    seed_words,
+    out,
+    flags,
+    gbuf,
+    nbuf,
+    gst,
+    pool,
+    rngs,
+    spawn,
+    ws,
+    rec,
+):
     """Load the next trajectory of rows [nxt, hi) into lane l; returns the new nxt.
 
     Rows that take no step, and mode-2 (tabulated) rows, are finished here by run_one-like
@@ -703,7 +732,9 @@ def _lane_gusts(F, L, stage, gust_table, gbuf, nbuf, gst, rngs):
                 xe = px + h * F[_K3PX, l] + V * (t + h)
             k, f = _gust_pos(xe, F[_GDX, l])
             if nbuf[l] <= k + 1:
-                _gust_fill_lane(gbuf, nbuf, l, k + 1 + _GUST_AHEAD, gust_table[L[_GLEV, l]], rngs, gst)
+                _gust_fill_lane(
+                    gbuf, nbuf, l, k + 1 + _GUST_AHEAD, gust_table[L[_GLEV, l]], rngs, gst
+                )
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             F[_UG, l] = gbuf[l, i0, 0] + f * (gbuf[l, i1, 0] - gbuf[l, i0, 0])
@@ -711,8 +742,35 @@ def _lane_gusts(F, L, stage, gust_table, gbuf, nbuf, gst, rngs):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_close_step(F, l, px, pz, vx, vz, t, h, h6, V, k1px, k2px, k3px, k4px, k1pz, k2pz,
-                     k3pz, k4pz, a1x, a2x, a3x, a4x, a1z, a2z, a3z, a4z, t_max):
+def _lane_close_step(
+    F,
+    l,
+    px,
+    pz,
+    vx,
+    vz,
+    t,
+    h,
+    h6,
+    V,
+    k1px,
+    k2px,
+    k3px,
+    k4px,
+    k1pz,
+    k2pz,
+    k3pz,
+    k4pz,
+    a1x,
+    a2x,
+    a3x,
+    a4x,
+    a1z,
+    a2z,
+    a3z,
+    a4z,
+    t_max,
+):
     """RK4 combination, end-point clearance and the refinement / termination tests of a step."""
     p1x = px + h6 * (k1px + 2.0 * k2px + 2.0 * k3px + k4px)
     p1z = pz + h6 * (k1pz + 2.0 * k2pz + 2.0 * k3pz + k4pz)
@@ -753,7 +811,6 @@ def _lane_close_step(F, l, px, pz, vx, vz, t, h, h6, V, k1px, k2px, k3px, k4px, 
 def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GENERAL):
     """Run rows [lo, hi) on LANES lanes. GENERAL (a literal): modes 0/1 and turbulence per
     lane; otherwise every row is mode 0 without turbulence."""
-    dt = G[0]
     t_max = G[1]
     g = G[2]
     hk = G[3]
@@ -776,8 +833,31 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
     nxt = lo
     nact = 0
     for l in range(LANES):
-        nxt = _lane_load(F, L, l, nxt, hi, P, I, G, tb, tcl, tcd, gust_table, seed_words, out,
-                         flags, gbuf, nbuf, gst, pool, rngs, spawn, ws, rec)
+        nxt = _lane_load(
+            F,
+            L,
+            l,
+            nxt,
+            hi,
+            P,
+            I,
+            G,
+            tb,
+            tcl,
+            tcd,
+            gust_table,
+            seed_words,
+            out,
+            flags,
+            gbuf,
+            nbuf,
+            gst,
+            pool,
+            rngs,
+            spawn,
+            ws,
+            rec,
+        )
         nact += L[_ACTIVE, l]
     while nact > 0:
         if not GENERAL:
@@ -810,16 +890,56 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
                 a4x, a4z = _accel01(v4x, v4z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
                 k4px = v4x - V
                 k4pz = v4z
-                _lane_close_step(F, l, px, pz, vx, vz, t, h, F[_H6, l], V, k1px, k2px, k3px, k4px, k1pz,
-                                 k2pz, k3pz, k4pz, a1x, a2x, a3x, a4x, a1z, a2z, a3z, a4z, t_max)
+                _lane_close_step(
+                    F,
+                    l,
+                    px,
+                    pz,
+                    vx,
+                    vz,
+                    t,
+                    h,
+                    F[_H6, l],
+                    V,
+                    k1px,
+                    k2px,
+                    k3px,
+                    k4px,
+                    k1pz,
+                    k2pz,
+                    k3pz,
+                    k4pz,
+                    a1x,
+                    a2x,
+                    a3x,
+                    a4x,
+                    a1z,
+                    a2z,
+                    a3z,
+                    a4z,
+                    t_max,
+                )
         else:
             _lane_gusts(F, L, 0, gust_table, gbuf, nbuf, gst, rngs)
             for l in range(LANES):
                 vx = F[_VX, l]
                 vz = F[_VZ, l]
                 h = F[_H, l]
-                a1x, a1z = _accel01(vx, vz, F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l], F[_CD, l],
-                                    L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                a1x, a1z = _accel01(
+                    vx,
+                    vz,
+                    F[_UG, l],
+                    F[_WG, l],
+                    F[_KK, l],
+                    F[_CL, l],
+                    F[_CD, l],
+                    L[_MODE, l] != 0,
+                    F[_STH, l],
+                    F[_CTH, l],
+                    g,
+                    hk,
+                    hcd0,
+                )
                 F[_A1X, l] = a1x
                 F[_A1Z, l] = a1z
                 F[_K1PX, l] = vx - F[_V, l]
@@ -831,8 +951,21 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
                 vz = F[_VZ, l]
                 h = F[_H, l]
                 v2x = F[_V2X, l]
-                a2x, a2z = _accel01(v2x, F[_V2Z, l], F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l],
-                                    F[_CD, l], L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                a2x, a2z = _accel01(
+                    v2x,
+                    F[_V2Z, l],
+                    F[_UG, l],
+                    F[_WG, l],
+                    F[_KK, l],
+                    F[_CL, l],
+                    F[_CD, l],
+                    L[_MODE, l] != 0,
+                    F[_STH, l],
+                    F[_CTH, l],
+                    g,
+                    hk,
+                    hcd0,
+                )
                 F[_A2X, l] = a2x
                 F[_A2Z, l] = a2z
                 F[_K2PX, l] = v2x - F[_V, l]
@@ -844,8 +977,21 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
                 vz = F[_VZ, l]
                 h = F[_H, l]
                 v3x = F[_V3X, l]
-                a3x, a3z = _accel01(v3x, F[_V3Z, l], F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l],
-                                    F[_CD, l], L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                a3x, a3z = _accel01(
+                    v3x,
+                    F[_V3Z, l],
+                    F[_UG, l],
+                    F[_WG, l],
+                    F[_KK, l],
+                    F[_CL, l],
+                    F[_CD, l],
+                    L[_MODE, l] != 0,
+                    F[_STH, l],
+                    F[_CTH, l],
+                    g,
+                    hk,
+                    hcd0,
+                )
                 F[_A3X, l] = a3x
                 F[_A3Z, l] = a3z
                 F[_K3PX, l] = v3x - F[_V, l]
@@ -855,22 +1001,73 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
             for l in range(LANES):
                 v4x = F[_V4X, l]
                 v4z = F[_V4Z, l]
-                a4x, a4z = _accel01(v4x, v4z, F[_UG, l], F[_WG, l], F[_KK, l], F[_CL, l],
-                                    F[_CD, l], L[_MODE, l] != 0, F[_STH, l], F[_CTH, l], g, hk, hcd0)
+                a4x, a4z = _accel01(
+                    v4x,
+                    v4z,
+                    F[_UG, l],
+                    F[_WG, l],
+                    F[_KK, l],
+                    F[_CL, l],
+                    F[_CD, l],
+                    L[_MODE, l] != 0,
+                    F[_STH, l],
+                    F[_CTH, l],
+                    g,
+                    hk,
+                    hcd0,
+                )
                 V = F[_V, l]
-                _lane_close_step(F, l, F[_PX, l], F[_PZ, l], F[_VX, l], F[_VZ, l], F[_T, l],
-                                 F[_H, l], F[_H6, l], V, F[_K1PX, l], F[_K2PX, l], F[_K3PX, l], v4x - V,
-                                 F[_VZ, l], F[_V2Z, l], F[_V3Z, l], v4z, F[_A1X, l], F[_A2X, l],
-                                 F[_A3X, l], a4x, F[_A1Z, l], F[_A2Z, l], F[_A3Z, l], a4z, t_max)
+                _lane_close_step(
+                    F,
+                    l,
+                    F[_PX, l],
+                    F[_PZ, l],
+                    F[_VX, l],
+                    F[_VZ, l],
+                    F[_T, l],
+                    F[_H, l],
+                    F[_H6, l],
+                    V,
+                    F[_K1PX, l],
+                    F[_K2PX, l],
+                    F[_K3PX, l],
+                    v4x - V,
+                    F[_VZ, l],
+                    F[_V2Z, l],
+                    F[_V3Z, l],
+                    v4z,
+                    F[_A1X, l],
+                    F[_A2X, l],
+                    F[_A3X, l],
+                    a4x,
+                    F[_A1Z, l],
+                    F[_A2Z, l],
+                    F[_A3Z, l],
+                    a4z,
+                    t_max,
+                )
         # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
         for l in range(LANES):
             if L[_ACTIVE, l] == 0:
                 continue
             if F[_REF, l] != 0.0:
                 V = F[_V, l]
-                dm, sm, x, z = _refine(F[_H, l], F[_OPX, l], F[_OPZ, l], F[_OQX, l], F[_OQZ, l],
-                                       F[_PX, l], F[_PZ, l], F[_VX, l] - V, F[_VZ, l],
-                                       F[_AX, l], F[_AZ, l], F[_EX, l], F[_EZ, l], F[_IEE, l])
+                dm, sm, x, z = _refine(
+                    F[_H, l],
+                    F[_OPX, l],
+                    F[_OPZ, l],
+                    F[_OQX, l],
+                    F[_OQZ, l],
+                    F[_PX, l],
+                    F[_PZ, l],
+                    F[_VX, l] - V,
+                    F[_VZ, l],
+                    F[_AX, l],
+                    F[_AZ, l],
+                    F[_EX, l],
+                    F[_EZ, l],
+                    F[_IEE, l],
+                )
                 if dm < F[_BEST, l]:
                     F[_BEST, l] = dm
                     F[_TBEST, l] = F[_OT, l] + sm * F[_H, l]
@@ -878,8 +1075,31 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
                     F[_BPZ, l] = z
             if F[_DONE, l] != 0.0:
                 _lane_finish(F, L, l, out, flags)
-                nxt = _lane_load(F, L, l, nxt, hi, P, I, G, tb, tcl, tcd, gust_table, seed_words,
-                                 out, flags, gbuf, nbuf, gst, pool, rngs, spawn, ws, rec)
+                nxt = _lane_load(
+                    F,
+                    L,
+                    l,
+                    nxt,
+                    hi,
+                    P,
+                    I,
+                    G,
+                    tb,
+                    tcl,
+                    tcd,
+                    gust_table,
+                    seed_words,
+                    out,
+                    flags,
+                    gbuf,
+                    nbuf,
+                    gst,
+                    pool,
+                    rngs,
+                    spawn,
+                    ws,
+                    rec,
+                )
                 nact += L[_ACTIVE, l] - 1
             else:
                 _lane_h(F, l, G)
@@ -918,8 +1138,20 @@ def _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
     n = P.shape[0]
     nchunk = (n + _CHUNK - 1) // _CHUNK
     for c in prange(nchunk):
-        run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, c * _CHUNK,
-                  min(n, (c + 1) * _CHUNK))
+        run_chunk(
+            P,
+            I,
+            G,
+            tb,
+            tcl,
+            tcd,
+            gust_table,
+            seed_words,
+            out,
+            flags,
+            c * _CHUNK,
+            min(n, (c + 1) * _CHUNK),
+        )
 
 
 def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):

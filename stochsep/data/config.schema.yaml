@@ -212,9 +212,11 @@ properties:
         maxItems: 2
         default: [-2.0, 0.5]
       tolerance: {type: number, exclusiveMinimum: 0, default: 0.0005, description: "bisection stops when the bracket is narrower (key units)"}
+      agreement: {type: number, exclusiveMinimum: 0, default: 0.002, description: "largest accepted difference between the fitted and the configured value (key units)"}
       grid:
-        type: object
-        default: {}
+        type: [object, "null"]
+        default: null
+        description: "envelope grid of the calibration; null = the study's envelope.grid"
         additionalProperties: false
         properties:
           airspeed: {type: integer, minimum: 2, default: 31}

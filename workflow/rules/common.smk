@@ -79,6 +79,7 @@ def summary_inputs(wildcards):
     inputs = {
         "table": "results/tables/impact_probability.csv",
         "calibration": "results/calibration/calibration.json",
+        "evaluations": f"results/evaluations/{STUDY}.nc",
     }
     if SENSITIVITY:
         inputs["sensitivity"] = "results/sensitivity/summary.md"

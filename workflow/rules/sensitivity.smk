@@ -117,6 +117,8 @@ rule sensitivity_summary:
         pce="results/sensitivity/pce.nc",
     output:
         "results/sensitivity/summary.md",
+    params:
+        config=study_config(),
     log:
         "results/logs/sensitivity/summary.log",
     conda:

@@ -10,4 +10,5 @@ step_summary(
     snakemake.input.calibration,
     snakemake.output[0],
     sensitivity=snakemake.input.get("sensitivity"),
+    evaluations=snakemake.input.evaluations,
 )
