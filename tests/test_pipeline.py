@@ -252,3 +252,24 @@ def test_turbulence_effect_counts_flips_against_the_calm_twin():
     d = np.array(c_strong) - np.repeat(c_calm, 3)
     assert eff["mean_change_m"] == pytest.approx(d.mean())
     assert eff["std_change_m"] == pytest.approx(d.std(ddof=1))
+
+
+def test_default_study_builds_its_dag(tmp_path):
+    """The default config validates in Snakemake (defaults filled) and plans every output."""
+    cmd = [
+        *SNAKEMAKE,
+        "-s",
+        str(REPO / "Snakefile"),
+        "--configfile",
+        str(REPO / "config/config.yaml"),
+        "--directory",
+        str(tmp_path),
+        "-n",
+        "--quiet",
+        "rules",
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    out = proc.stdout + proc.stderr
+    for rule in ("evaluate", "impact_field", "calibrate", "sobol", "pce", "summary"):
+        assert rule in out

@@ -218,9 +218,10 @@ properties:
         default: null
         description: "envelope grid of the calibration; null = the study's envelope.grid"
         additionalProperties: false
+        required: [airspeed, alpha]
         properties:
-          airspeed: {type: integer, minimum: 2, default: 31}
-          alpha: {type: integer, minimum: 2, default: 91}
+          airspeed: {type: integer, minimum: 2}
+          alpha: {type: integer, minimum: 2}
   figures:
     type: object
     default: {}
