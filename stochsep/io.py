@@ -48,10 +48,13 @@ def open_dataset(path: str | os.PathLike[str], *, what: str = "input") -> xr.Dat
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path in the target's folder; rename it onto ``path`` on success.
 
-    Nothing is left behind on failure, and readers never see a partial file.
+    Nothing is left behind on failure, and readers never see a partial file. Temporary files
+    of an earlier writer of the same target that was killed (SIGKILL, power loss) are removed.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
+    for stale in target.parent.glob(f".{target.name}.*.part"):  # left by a killed writer
+        stale.unlink(missing_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
     os.close(fd)
     tmp_path = Path(tmp)

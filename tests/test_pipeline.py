@@ -273,3 +273,46 @@ def test_default_study_builds_its_dag(tmp_path):
     out = proc.stdout + proc.stderr
     for rule in ("evaluate", "impact_field", "calibrate", "sobol", "pce", "summary"):
         assert rule in out
+
+
+def test_run_killed_mid_way_then_rerun_completes_without_partial_files(tmp_path, tiny_run):
+    import signal
+    import time
+
+    work = tmp_path / "killed"
+    work.mkdir()
+    target = "results/evaluations/tiny.nc"
+    cmd = [
+        *SNAKEMAKE,
+        "-s",
+        str(REPO / "Snakefile"),
+        "--configfile",
+        str(TINY),
+        "--directory",
+        str(work),
+        "--cores",
+        "1",
+        target,
+    ]
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    chunks = work / "results/evaluations/tiny"
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and not list(chunks.glob("chunk-*.nc")):
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)  # mid-way: at least one chunk written, gather not yet
+    proc.wait(timeout=30)
+    assert list(chunks.glob("chunk-*.nc")) and not (work / target).exists()
+    snakemake(work, "--unlock", target)  # a hard kill leaves Snakemake's lock behind
+    snakemake(work, "--cores", "2", "--rerun-incomplete", target)
+    assert not list((work / "results").rglob("*.part"))
+    _data_equal(open_dataset(work / target), open_dataset(tiny_run / target))
+
+
+def test_atomic_write_removes_a_killed_writers_temporary_file(tmp_path):
+    target = tmp_path / "out.nc"
+    stale = tmp_path / ".out.nc.abc123.part"
+    stale.write_bytes(b"half a file")
+    write_netcdf(xr.Dataset({"x": ("a", [1.0])}), target)
+    assert not stale.exists() and open_dataset(target)["x"].values.tolist() == [1.0]

@@ -19,8 +19,8 @@ rule calibrate:
         "../envs/stochsep.yaml"
     threads: 2
     resources:
-        mem_mb=1000,
-        runtime=15,
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(15),
     params:
         config=study_config(),
     script:

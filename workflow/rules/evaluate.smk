@@ -5,6 +5,10 @@ rule compile_kernels:
         "results/logs/compile_kernels.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     script:
         "../scripts/compile_kernels.py"
 
@@ -39,8 +43,9 @@ rule gather_evaluations:
         "results/logs/gather/{run}.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
     resources:
-        mem_mb=4000,
-        runtime=10,
+        mem_mb=attempt_scaled(4000),
+        runtime=attempt_scaled(10),
     script:
         "../scripts/gather.py"

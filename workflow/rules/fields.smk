@@ -13,6 +13,10 @@ rule impact_field:
         field=f"impact_field|impact_field{CFD_SUFFIX}",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         config=study_config(),
         run=run_of_field,
@@ -35,6 +39,10 @@ rule tables:
         "results/logs/tables.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         config=study_config(),
     script:

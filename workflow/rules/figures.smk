@@ -12,6 +12,10 @@ rule figure3:
         "results/logs/figures/figure3.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         title="Impact probability over the release envelope (Figure 3 analogue)",
     script:
@@ -32,6 +36,10 @@ rule figure5:
         "results/logs/figures/figure5.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         title="Aero model cfd-paper: C_D = 1.2, C_L = 0 (Figure 5 analogue)",
     script:
@@ -53,6 +61,10 @@ rule example_trajectories:
         "results/logs/figures/examples.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         config=study_config(),
     script:

@@ -11,5 +11,9 @@ rule summary:
         "results/logs/summary.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     script:
         "../scripts/summary.py"

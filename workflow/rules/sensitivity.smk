@@ -7,6 +7,10 @@ rule sensitivity_sample:
         kind="sobol|pce",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         config=study_config(),
     script:
@@ -49,6 +53,10 @@ rule sensitivity_gather:
         kind="sobol|pce",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     script:
         "../scripts/gather.py"
 
@@ -66,6 +74,10 @@ rule sobol:
         "results/logs/sensitivity/sobol.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         config=study_config(),
         designs=SENS_DESIGNS_EXPANDED,
@@ -86,6 +98,10 @@ rule pce:
         "results/logs/sensitivity/pce.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     params:
         config=study_config(),
         designs=SENS_DESIGNS_EXPANDED,
@@ -107,6 +123,10 @@ rule sensitivity_figure:
         "results/logs/sensitivity/figure.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
     script:
         "../scripts/sensitivity_figure.py"
 
@@ -117,11 +137,15 @@ rule sensitivity_summary:
         pce="results/sensitivity/pce.nc",
     output:
         "results/sensitivity/summary.md",
-    params:
-        config=study_config(),
     log:
         "results/logs/sensitivity/summary.log",
     conda:
         "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(10),
+    params:
+        config=study_config(),
     script:
         "../scripts/sensitivity_summary.py"
