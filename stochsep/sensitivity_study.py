@@ -235,65 +235,58 @@ def _design_table(paths: Mapping[str, tuple[str, str]]) -> dict[str, tuple[xr.Da
     }
 
 
+def _write_indices(
+    per_design: Mapping[str, xr.Dataset], cfg: Mapping[str, Any], title: str, output: str
+) -> None:
+    """Stack per-design index Datasets along ``design`` and write them with provenance."""
+    from stochsep.fields import provenance
+    from stochsep.io import write_netcdf
+    from stochsep.pipeline import log
+
+    parts = [r.expand_dims(design=[d]) for d, r in per_design.items()]
+    ds = xr.concat(
+        parts,
+        dim="design",
+        data_vars="all",
+        coords="different",
+        compat="equals",
+        join="outer",
+        combine_attrs="drop_conflicts",
+    )
+    first = next(iter(per_design.values()))
+    ds.attrs.update(provenance(cfg, title))
+    ds.attrs["method"] = first.attrs.get("method", "")
+    write_netcdf(ds, output)
+    log(f"{title} {dict(ds.sizes)} -> {output}")
+
+
 def step_sobol(
     paths: Mapping[str, tuple[str, str]], config: Mapping[str, Any], output: str
 ) -> None:
     """SALib Sobol' indices of every design: ``results/sensitivity/sobol.nc``."""
-    from stochsep.fields import provenance
-    from stochsep.io import write_netcdf
-    from stochsep.pipeline import log
     from stochsep.sensitivity import sobol_analyze
 
     cfg = load_config(config)
-    res = []
-    for d, (design, outputs) in _design_table(paths).items():
-        r = sobol_analyze(
-            design,
-            outputs,
-            seed=design_seed(cfg, d, "bootstrap"),
-            n_resamples=cfg["sensitivity"]["n_resamples"],
-        )
-        res.append(r.expand_dims(design=[d]))
-    ds = xr.concat(
-        res,
-        dim="design",
-        data_vars="all",
-        coords="different",
-        compat="equals",
-        join="outer",
-        combine_attrs="drop_conflicts",
-    )
-    ds.attrs.update(provenance(cfg, "Sobol' sensitivity indices"))
-    ds.attrs["method"] = res[0].attrs.get("method", "sobol")
-    write_netcdf(ds, output)
-    log(f"Sobol' indices {dict(ds.sizes)} -> {output}")
+    n = cfg["sensitivity"]["n_resamples"]
+    res = {
+        d: sobol_analyze(design, outputs, seed=design_seed(cfg, d, "bootstrap"), n_resamples=n)
+        for d, (design, outputs) in _design_table(paths).items()
+    }
+    _write_indices(res, cfg, "Sobol' sensitivity indices", output)
 
 
 def step_pce(paths: Mapping[str, tuple[str, str]], config: Mapping[str, Any], output: str) -> None:
     """Polynomial-chaos Sobol' indices of every design: ``results/sensitivity/pce.nc``."""
-    from stochsep.fields import provenance
-    from stochsep.io import write_netcdf
-    from stochsep.pipeline import log
     from stochsep.sensitivity import pce_fit
 
     cfg = load_config(config)
     designs = expand_designs(cfg)
-    res = []
-    for d, (design, outputs) in _design_table(paths).items():
-        r = pce_fit(design, outputs, designs[d], order=cfg["sensitivity"]["pce_order"])
-        res.append(r.expand_dims(design=[d]))
-    ds = xr.concat(
-        res,
-        dim="design",
-        data_vars="all",
-        coords="different",
-        compat="equals",
-        join="outer",
-        combine_attrs="drop_conflicts",
-    )
-    ds.attrs.update(provenance(cfg, "polynomial-chaos sensitivity indices"))
-    write_netcdf(ds, output)
-    log(f"PCE indices {dict(ds.sizes)} -> {output}")
+    order = cfg["sensitivity"]["pce_order"]
+    res = {
+        d: pce_fit(design, outputs, designs[d], order=order)
+        for d, (design, outputs) in _design_table(paths).items()
+    }
+    _write_indices(res, cfg, "polynomial-chaos sensitivity indices", output)
 
 
 def step_sens_figure(sobol: str, outputs: list[str]) -> None:
