@@ -23,6 +23,22 @@ def make_samples(mass, length, diameter, airspeed, alpha, **extra) -> xr.Dataset
     return ds
 
 
+def random_paper_samples(n: int, seed: int, levels: tuple[str, ...] = ("none",)) -> xr.Dataset:
+    """n random releases of the paper's stores over the envelope, levels drawn from ``levels``."""
+    rng = np.random.default_rng(seed)
+    names = rng.choice(list(PAPER_STORES), n)
+    mld = np.array([PAPER_STORES[s] for s in names])
+    return make_samples(
+        mld[:, 0],
+        mld[:, 1],
+        mld[:, 2],
+        rng.uniform(50, 80, n),
+        rng.uniform(0, 90, n),
+        turbulence=rng.choice(levels, n),
+        store=names.astype(str),
+    )
+
+
 def envelope_grid(store: str, nv: int = 31, na: int = 91) -> xr.Dataset:
     m, L, D = PAPER_STORES[store]
     V, A = np.meshgrid(np.linspace(50, 80, nv), np.linspace(0, 90, na), indexing="ij")

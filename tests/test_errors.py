@@ -173,19 +173,24 @@ def test_cli_bad_input_exits_2_with_one_line_and_no_output(tmp_path, setup, fiel
     assert not out.parent.exists() or not any(out.parent.iterdir())
 
 
+STORE_ARGS = (
+    "trajectory",
+    "--mass",
+    "33",
+    "--length",
+    "0.9",
+    "--diameter",
+    "0.3",
+    "--airspeed",
+    "70",
+)
+
+
 def test_cli_trajectory_plot_and_errors(tmp_path):
     png = tmp_path / "p.png"
     nc = tmp_path / "t.nc"
     code, err = _cli(
-        "trajectory",
-        "--mass",
-        "33",
-        "--length",
-        "0.9",
-        "--diameter",
-        "0.3",
-        "--airspeed",
-        "70",
+        *STORE_ARGS,
         "--alpha",
         "55",
         "--plot",
@@ -197,15 +202,7 @@ def test_cli_trajectory_plot_and_errors(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and nc.exists()
     bad = tmp_path / "bad.png"
     code, err = _cli(
-        "trajectory",
-        "--mass",
-        "33",
-        "--length",
-        "0.9",
-        "--diameter",
-        "0.3",
-        "--airspeed",
-        "70",
+        *STORE_ARGS,
         "--alpha",
         "95",
         "--plot",

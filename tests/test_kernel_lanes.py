@@ -18,25 +18,14 @@ import stochsep
 from stochsep.core import kernel
 from stochsep.core.rng import init_stream, init_stream_into, seed_words
 from stochsep.engine import _build
-from tests.conftest import PAPER_STORES, make_samples
+from tests.conftest import random_paper_samples
 
 N = 3000
 KEYS = ("P", "I", "G", "tb", "tcl", "tcd", "gust_table", "seed_words")
 
 
 def _samples(n: int, seed: int, levels: tuple[str, ...]):
-    rng = np.random.default_rng(seed)
-    names = rng.choice(list(PAPER_STORES), n)
-    mld = np.array([PAPER_STORES[s] for s in names])
-    return make_samples(
-        mld[:, 0],
-        mld[:, 1],
-        mld[:, 2],
-        rng.uniform(50, 80, n),
-        rng.uniform(0, 90, n),
-        turbulence=rng.choice(levels, n),
-        store=names,
-    )
+    return random_paper_samples(n, seed, levels)
 
 
 def _config(hold: str, model: str = "hoerner"):

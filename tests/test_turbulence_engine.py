@@ -9,24 +9,13 @@ import xarray as xr
 import stochsep
 from stochsep.core import kernel
 from stochsep.turbulence import frozen_gusts
-from tests.conftest import PAPER_STORES, make_samples
+from tests.conftest import random_paper_samples
 
 OUT = ("impact", "min_clearance", "t_closest", "x_closest", "z_closest", "t_end")
 
 
 def _samples(n=600, level="strong", seed=3):
-    rng = np.random.default_rng(seed)
-    names = rng.choice(list(PAPER_STORES), n)
-    mld = np.array([PAPER_STORES[s] for s in names])
-    return make_samples(
-        mld[:, 0],
-        mld[:, 1],
-        mld[:, 2],
-        rng.uniform(50, 80, n),
-        rng.uniform(0, 90, n),
-        turbulence=np.array([level] * n),
-        store=names.astype(str),
-    )
+    return random_paper_samples(n, seed, (level,))
 
 
 def _same(a: xr.Dataset, b: xr.Dataset) -> None:
