@@ -159,33 +159,8 @@ def seedsequence_state(entropy_words, spawn_words, n_words):
     size (4 words) before the spawn words are appended; the assembled entropy is hashed into a
     4-word pool (``mix_entropy``) from which ``generate_state`` draws, cycling over the pool.
     """
-    n_ent = entropy_words.shape[0]
-    n_spawn = spawn_words.shape[0]
-    n_run = n_ent
-    if n_spawn > 0 and n_ent < POOL_SIZE:
-        n_run = POOL_SIZE
-    n_tot = n_run + n_spawn
-    assembled = np.zeros(n_tot, dtype=np.uint64)
-    for i in range(n_ent):
-        assembled[i] = np.uint64(entropy_words[i])
-    for i in range(n_spawn):
-        assembled[n_run + i] = np.uint64(spawn_words[i])
-
-    # mix_entropy
     pool = np.zeros(POOL_SIZE, dtype=np.uint64)
-    hash_const = _INIT_A
-    for i in range(POOL_SIZE):
-        val = assembled[i] if i < n_tot else np.uint64(0)
-        pool[i], hash_const = _hashmix(val, hash_const)
-    for i_src in range(POOL_SIZE):
-        for i_dst in range(POOL_SIZE):
-            if i_src != i_dst:
-                h, hash_const = _hashmix(pool[i_src], hash_const)
-                pool[i_dst] = _mix(pool[i_dst], h)
-    for i_src in range(POOL_SIZE, n_tot):
-        for i_dst in range(POOL_SIZE):
-            h, hash_const = _hashmix(assembled[i_src], hash_const)
-            pool[i_dst] = _mix(pool[i_dst], h)
+    _mix_entropy_into(entropy_words, spawn_words, pool)
 
     # generate_state
     out = np.empty(n_words, dtype=np.uint32)
@@ -324,21 +299,11 @@ def _assembled_word(entropy_words, spawn_words, n_run, i):
 
 
 @njit(cache=True, inline="always")
-def init_stream_into(entropy_words, spawn_words, pool, state):
-    """Allocation-free :func:`init_stream`: writes the stream's xoshiro256** state into ``state``.
+def _mix_entropy_into(entropy_words, spawn_words, pool):
+    """numpy's ``SeedSequence.mix_entropy``: hash the assembled entropy into ``pool[0:4]``.
 
-    Bit-identical to ``init_stream(entropy_words, spawn_words)`` (the same SeedSequence
-    ``mix_entropy`` / ``generate_state(8, uint32)`` arithmetic and the same all-zero guard) but
-    it allocates nothing, which matters when a kernel starts a stream per trajectory.
-
-    Parameters
-    ----------
-    entropy_words, spawn_words : numpy.ndarray
-        As for :func:`init_stream`.
-    pool : numpy.ndarray
-        ``uint64[>= 4]`` scratch (overwritten).
-    state : numpy.ndarray
-        ``uint64[>= 4]``; receives the state.
+    The assembled entropy is the run entropy (zero-padded to the pool size when a spawn key is
+    present) followed by the spawn words; nothing is allocated.
     """
     n_ent = entropy_words.shape[0]
     n_spawn = spawn_words.shape[0]
@@ -360,6 +325,26 @@ def init_stream_into(entropy_words, spawn_words, pool, state):
         for i_dst in range(POOL_SIZE):
             h, hash_const = _hashmix(w, hash_const)
             pool[i_dst] = _mix(pool[i_dst], h)
+
+
+@njit(cache=True, inline="always")
+def init_stream_into(entropy_words, spawn_words, pool, state):
+    """Allocation-free :func:`init_stream`: writes the stream's xoshiro256** state into ``state``.
+
+    Bit-identical to ``init_stream(entropy_words, spawn_words)`` (the same SeedSequence
+    ``mix_entropy`` / ``generate_state(8, uint32)`` arithmetic and the same all-zero guard) but
+    it allocates nothing, which matters when a kernel starts a stream per trajectory.
+
+    Parameters
+    ----------
+    entropy_words, spawn_words : numpy.ndarray
+        As for :func:`init_stream`.
+    pool : numpy.ndarray
+        ``uint64[>= 4]`` scratch (overwritten).
+    state : numpy.ndarray
+        ``uint64[>= 4]``; receives the state.
+    """
+    _mix_entropy_into(entropy_words, spawn_words, pool)
     hash_b = _INIT_B
     any_nonzero = False
     for j in range(4):
