@@ -36,14 +36,14 @@ release:
   velocity: [0.0, 0.0]    # m/s, ejection velocity added to (V, 0)
 
 integration:
-  dt: 0.05                # s, RK4 step
+  dt: 0.2                 # s, RK4 step
   t_max: 5.0              # s
 
 turbulence:
   level: none             # used when samples carry no level
   altitude: 150.0         # m above ground, for the Dryden scales
   paper_literal: false
-  spacing: 2.0            # m, gust grid
+  spacing: 5.0            # m, gust grid (<= min(L_u, L_w) / 15)
 
 stores:                   # the paper's Table 1
   I: {mass: 33.0, length: 0.90, diameter: 0.30}

@@ -111,7 +111,7 @@ def hoerner_coefficients(
     abs_s = np.abs(s)
     cn = k * s * abs_s
     cl = cn * np.cos(a)
-    cd = k * abs_s**3 + cd0 + delta_cd0
+    cd = k * (abs_s * abs_s * abs_s) + cd0 + delta_cd0
     return _scalar_or_array(cl), _scalar_or_array(cd)
 
 

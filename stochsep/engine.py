@@ -21,8 +21,8 @@ from stochsep.atmosphere import G0, air_density
 from stochsep.config import load_config
 from stochsep.core import kernel
 from stochsep.core.rng import seed_words
-from stochsep.errors import InputError
-from stochsep.turbulence import LEVELS, gust_parameters
+from stochsep.errors import ConfigError, InputError
+from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
 
 __all__ = [
     "evaluate",
@@ -110,6 +110,11 @@ def aircraft_pitch(airspeed: np.ndarray, cfg: Mapping[str, Any], rho: float) -> 
     return (cl - ac["cl0"]) / ac["cl_alpha"]
 
 
+def _rotated(c: np.ndarray, s: np.ndarray, xa: float, za: float) -> tuple[np.ndarray, np.ndarray]:
+    """Earth-axes components of the aircraft-axes point (xa, za) for pitch cos c, sin s."""
+    return c * xa - s * za, s * xa + c * za
+
+
 def tail_segment(pitch: np.ndarray, cfg: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     """Tail chord end points in door-relative earth axes, rotated by the pitch attitude.
 
@@ -118,12 +123,12 @@ def tail_segment(pitch: np.ndarray, cfg: Mapping[str, Any]) -> tuple[np.ndarray,
     le, te : ndarray, shape (n, 2)
         Leading and trailing edge ``Rot(alpha_A) p_A`` (m).
     """
-    c = np.cos(pitch)[:, None]
-    s = np.sin(pitch)[:, None]
+    c = np.cos(pitch)
+    s = np.sin(pitch)
     out = []
     for key in ("leading_edge", "trailing_edge"):
         xa, za = cfg["aircraft"]["tail"][key]
-        out.append(np.hstack([c * xa - s * za, s * xa + c * za]))
+        out.append(np.stack(_rotated(c, s, xa, za), axis=-1))
     return out[0], out[1]
 
 
@@ -199,11 +204,9 @@ def _level_codes(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
 def _coefficients(
     alpha: np.ndarray, aero: Mapping[str, Any], table: Any
 ) -> tuple[np.ndarray, np.ndarray]:
-    if aero["model"] == "hoerner":
-        cl, cd = aero_mod.hoerner_coefficients(
-            alpha, k=aero["k"], cd0=aero["cd0"], delta_cd0=aero["delta_cd0"]
-        )
-    elif aero["model"] == "cfd-paper":
+    """Constant C_L, C_D of the ``cfd-paper`` and ``tabulated`` models (Hoerner's are
+    computed by :func:`stochsep.core.kernel.fill_params`)."""
+    if aero["model"] == "cfd-paper":
         cl, cd = aero_mod.cfd_paper_coefficients(alpha)
     else:
         cl, cd = table.coefficients(alpha)
@@ -214,6 +217,27 @@ def _coefficients(
 
 def _gust_spacing(cfg: Mapping[str, Any]) -> float:
     return float(cfg["turbulence"]["spacing"])
+
+
+#: the gust grid must resolve the shortest Dryden scale the kernel uses (L_u, L_w) this finely
+SPACING_PER_SCALE = 15.0
+
+
+def _check_gust_spacing(turb: Mapping[str, Any], level: str, spacing: float) -> None:
+    """ConfigError when the gust grid is coarser than min(L_u, L_w) / SPACING_PER_SCALE.
+
+    At the default 150 m the scale is L_w = 75 m, and 5 m (its 1/15) reproduces a 1 m grid's
+    strong-turbulence impact probability within its Monte Carlo error (README, Speed).
+    """
+    p = dryden_parameters(turb["altitude"], level, paper_literal=turb["paper_literal"])
+    scale = min(p["L_u"], p["L_w"])
+    limit = scale / SPACING_PER_SCALE
+    if spacing > limit * (1.0 + 1e-12):
+        raise ConfigError(
+            f"config key 'turbulence.spacing': {spacing:g} m is too coarse for level {level!r} at "
+            f"turbulence.altitude {turb['altitude']:g} m (shortest Dryden scale {scale:.3g} m); "
+            f"allowed: <= {limit:.3g} m (1/{SPACING_PER_SCALE:g} of that scale)"
+        )
 
 
 def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
@@ -238,17 +262,14 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     aero = cfg["aero"]
     table = aero_mod.load_table(aero["table"]) if aero["model"] == "tabulated" else None
     alpha = np.radians(v["alpha"])
-    area = v["length"] * v["diameter"]
-    radius = 0.5 * np.hypot(v["length"], v["diameter"])
     pitch = aircraft_pitch(v["airspeed"], cfg, rho)
-    le, te = tail_segment(pitch, cfg)
     tail = cfg["aircraft"]["tail"]
     hold_pitch = aero["hold"] == "pitch_attitude"
 
-    P = np.zeros((n, kernel.NP))
-    P[:, 0] = v["airspeed"]
-    P[:, 1] = rho * area / (2.0 * v["mass"])
-    if not hold_pitch or aero["model"] == "cfd-paper":
+    # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
+    cl = cd = np.zeros(n if hold_pitch else 1)
+    hoerner = not hold_pitch and aero["model"] == "hoerner"  # computed in fill_params
+    if not hoerner and (not hold_pitch or aero["model"] == "cfd-paper"):
         if table is not None:
             lo, hi = np.radians(table.alpha_deg[0]), np.radians(table.alpha_deg[-1])
             _check(
@@ -257,42 +278,59 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
                 (alpha < lo - 1e-12) | (alpha > hi + 1e-12),
                 f"the aerodynamic table's range [{table.alpha_deg[0]:g}, {table.alpha_deg[-1]:g}] degree",
             )
-        P[:, 2], P[:, 3] = _coefficients(alpha, aero, table)
-    P[:, 4] = alpha
-    P[:, 5] = radius + 0.5 * tail["thickness"]
-    P[:, 6] = radius
-    P[:, 7:9] = le
-    P[:, 9:11] = te
-    P[:, 11] = np.cos(pitch)
-    P[:, 12] = np.sin(pitch)
-    P[:, 13] = tail["trailing_edge"][0] - radius - 1.0
-    P[:, 14:16] = cfg["release"]["offset"]
-    P[:, 16] = v["airspeed"] + cfg["release"]["velocity"][0]
-    P[:, 17] = cfg["release"]["velocity"][1]
+        cl, cd = _coefficients(alpha, aero, table)
+    consts = np.array(
+        [
+            rho,
+            0.5 * tail["thickness"],
+            *tail["leading_edge"],
+            *tail["trailing_edge"],
+            *cfg["release"]["offset"],
+            *cfg["release"]["velocity"],
+            aero["k"],
+            aero["cd0"] + aero["delta_cd0"],
+        ],
+        dtype=float,
+    )
+    Pt = np.empty((kernel.NP, n))
+    kernel.fill_params(
+        Pt,
+        v["airspeed"],
+        v["mass"],
+        v["length"],
+        v["diameter"],
+        alpha,
+        pitch,
+        cl,
+        cd,
+        consts,
+        hoerner,
+    )
 
-    I = np.zeros((n, kernel.NI), dtype=np.int64)
+    It = np.zeros((kernel.NI, n), dtype=np.int64)
     if hold_pitch and aero["model"] != "cfd-paper":
-        I[:, 0] = 1 if aero["model"] == "hoerner" else 2
+        It[0] = 1 if aero["model"] == "hoerner" else 2
     turb = cfg["turbulence"]
     spacing = _gust_spacing(cfg)
     gust_rows: list[np.ndarray] = []
-    present = set(np.unique(codes).tolist())
+    present = np.bincount(codes, minlength=len(LEVELS)) > 0
     row_of_code = np.full(len(LEVELS), -1, dtype=np.int64)
     for code, lv in enumerate(LEVELS):
-        if code > 0 and code in present:
+        if code > 0 and present[code]:
+            _check_gust_spacing(turb, lv, spacing)
             row_of_code[code] = len(gust_rows)
             gust_rows.append(
                 gust_parameters(turb["altitude"], lv, spacing, paper_literal=turb["paper_literal"])
             )
     gust_table = np.array(gust_rows) if gust_rows else np.zeros((1, 33))
-    I[:, 1] = row_of_code[codes]
-    I[:, 2] = _study_key(cfg["study"])
+    It[1] = row_of_code[codes]
+    It[2] = _study_key(cfg["study"])
     if stores is not None:
         uniq, inv = np.unique(stores, return_inverse=True)
-        I[:, 3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
-    I[:, 4] = codes
-    I[:, 5] = index
-    vmax = float(np.max(np.abs(P[:, 16]))) if n else 0.0
+        It[3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
+    It[4] = codes
+    It[5] = index
+    vmax = float(np.max(np.abs(Pt[16]))) if n else 0.0
     if gust_rows and 2.0 * vmax * cfg["integration"]["dt"] > 0.9 * kernel._GUST_BUF * spacing:
         raise InputError(
             f"config key 'turbulence.spacing': {spacing} m is too fine for dt = "
@@ -313,8 +351,8 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     else:
         tb, tcl, tcd = np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))
     return {
-        "P": P,
-        "I": I,
+        "P": Pt,
+        "I": It,
         "G": G,
         "tb": tb,
         "tcl": tcl,
@@ -332,14 +370,15 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
 def _run(
     arrays: dict[str, Any], threads: int | None, progress: bool, block: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Run the lane kernel over all rows; ``block`` rows per call only with a progress bar.
+    """Run the lane kernel over all trajectories; ``block`` per call only with a progress bar.
 
-    :func:`stochsep.core.kernel.run_batch` schedules small chunks of rows dynamically over the
-    threads and its results do not depend on the thread count or the blocking, so without a
-    bar all rows go in one call (one parallel launch, no idle thread at block ends).
+    :func:`stochsep.core.kernel.run_batch` schedules small chunks dynamically over the threads
+    and its results do not depend on the thread count or the blocking, so without a bar all
+    trajectories go in one call (one parallel launch, no idle thread at block ends).
+    Returns the kernel outputs ``out`` (NOUT, n) and ``flags`` (n,).
     """
-    n = arrays["P"].shape[0]
-    out = np.zeros((n, kernel.NOUT))
+    n = arrays["P"].shape[1]
+    out = np.zeros((kernel.NOUT, n))
     flags = np.zeros(n, dtype=np.int64)
     old = numba.get_num_threads()
     if threads is not None:
@@ -354,16 +393,18 @@ def _run(
         for lo in range(0, n, step):
             hi = min(n, lo + step)
             kernel.run_batch(
-                arrays["P"][lo:hi],
-                arrays["I"][lo:hi],
+                arrays["P"],
+                arrays["I"],
                 arrays["G"],
                 arrays["tb"],
                 arrays["tcl"],
                 arrays["tcd"],
                 arrays["gust_table"],
                 arrays["seed_words"],
-                out[lo:hi],
-                flags[lo:hi],
+                out,
+                flags,
+                lo,
+                hi,
             )
             if bar is not None:
                 bar.update(hi - lo)
@@ -441,7 +482,7 @@ def evaluate(
         res["turbulence"].attrs.update(SAMPLE_ATTRS["turbulence"])
     res["impact"] = ("sample", (flags & kernel.FLAG_IMPACT) != 0)
     for j, name in enumerate(("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")):
-        res[name] = ("sample", out[:, j].copy())
+        res[name] = ("sample", out[j])
     for name, attrs in OUTPUT_ATTRS.items():
         res[name].attrs.update(attrs)
     res["sample"].attrs.update({"long_name": "global sample index"})
@@ -507,8 +548,8 @@ def trajectory(
     rec = np.full((nrec, 8), np.nan)
     out = np.zeros(kernel.NOUT)
     flags = kernel.run_one(
-        arrays["P"][0],
-        arrays["I"][0],
+        np.ascontiguousarray(arrays["P"][:, 0]),
+        np.ascontiguousarray(arrays["I"][:, 0]),
         arrays["G"],
         arrays["tb"],
         arrays["tcl"],
@@ -552,7 +593,7 @@ def trajectory(
             "tail_leading_edge": list(tail["leading_edge"]),
             "tail_trailing_edge": list(tail["trailing_edge"]),
             "tail_thickness": tail["thickness"],
-            "store_radius": float(arrays["P"][0, 6]),
+            "store_radius": float(arrays["P"][6, 0]),
             "mass": mass,
             "length": length,
             "diameter": diameter,

@@ -112,6 +112,17 @@ def test_missing_variable_and_bad_turbulence_level():
         stochsep.evaluate(ds)
 
 
+def test_gust_grid_coarser_than_dryden_scale():
+    # low band: L_w = h / 2, so at 30 m the shortest scale is 15 m and 1/15 of it is 1 m
+    cfg = {"turbulence": {"altitude": 30.0, "spacing": 1.5}}
+    ds = make_samples(**{k: [v, v] for k, v in GOOD.items()}, turbulence=["none", "strong"])
+    with pytest.raises(ConfigError, match=r"'turbulence.spacing': 1.5 m .* allowed: <= 1 m"):
+        stochsep.evaluate(ds, cfg)
+    stochsep.evaluate(ds, {"turbulence": {"altitude": 30.0, "spacing": 1.0}})  # at the limit
+    # calm samples need no gust grid
+    stochsep.evaluate(make_samples(**GOOD), cfg)
+
+
 def test_alpha_outside_aero_table(tmp_path):
     table = tmp_path / "t.csv"
     table.write_text("alpha_deg,cl,cd\n0,0,0.3\n30,0.2,0.5\n")

@@ -43,16 +43,16 @@ def _arrays(levels, hold, seed=5, n=N, model="hoerner"):
 
 
 def _reference(args):
-    n = args[0].shape[0]
-    out = np.zeros((n, kernel.NOUT))
+    n = args[0].shape[1]
+    out = np.zeros((kernel.NOUT, n))
     flags = np.zeros(n, np.int64)
     kernel.run_serial(*args, out, flags)
     return out, flags
 
 
 def _batch(args, threads=None):
-    n = args[0].shape[0]
-    out = np.full((n, kernel.NOUT), np.nan)
+    n = args[0].shape[1]
+    out = np.full((kernel.NOUT, n), np.nan)
     flags = np.full(n, -1, np.int64)
     old = numba.get_num_threads()
     if threads is not None:
@@ -89,7 +89,7 @@ def test_lanes_equal_run_one_bitwise(levels, hold):
     assert np.all(np.isfinite(ref[0]))
     assert 0 < (ref[1] & kernel.FLAG_IMPACT).astype(bool).mean() < 1  # both outcomes occur
     if hold == "pitch_attitude":
-        assert np.all(args[1][:, 0] == 1)
+        assert np.all(args[1][0] == 1)
     for threads in (1, 2):
         _assert_bit_identical(_batch(args, threads), ref)
 
@@ -100,30 +100,30 @@ def test_lanes_equal_run_one_bitwise(levels, hold):
 def test_lanes_independent_of_order_and_splits(levels, hold):
     args = _arrays(levels, hold, seed=11)
     ref = _batch(args, 2)
-    n = args[0].shape[0]
+    n = args[0].shape[1]
     perm = np.random.default_rng(3).permutation(n)
-    shuffled = [x[perm] if i < 2 else x for i, x in enumerate(args)]
+    shuffled = [np.ascontiguousarray(x[:, perm]) if i < 2 else x for i, x in enumerate(args)]
     out, fl = _batch(shuffled, 2)
     inv = np.argsort(perm)
-    _assert_bit_identical((out[inv], fl[inv]), ref)
-    # sorted by airspeed (very uneven row costs), reversed, and odd-sized pieces
-    order = np.argsort(args[0][:, 0])[::-1]
-    sorted_args = [x[order] if i < 2 else x for i, x in enumerate(args)]
+    _assert_bit_identical((out[:, inv], fl[inv]), ref)
+    # sorted by airspeed (very uneven costs), reversed, and odd-sized pieces
+    order = np.argsort(args[0][0])[::-1]
+    sorted_args = [np.ascontiguousarray(x[:, order]) if i < 2 else x for i, x in enumerate(args)]
     out, fl = _batch(sorted_args, 1)
-    _assert_bit_identical((out[np.argsort(order)], fl[np.argsort(order)]), ref)
+    _assert_bit_identical((out[:, np.argsort(order)], fl[np.argsort(order)]), ref)
     pieces_out, pieces_fl = [], []
     for lo, hi in [(0, 1), (1, 8), (8, 9 + kernel._CHUNK), (9 + kernel._CHUNK, 1000), (1000, n)]:
-        part = [x[lo:hi] if i < 2 else x for i, x in enumerate(args)]
+        part = [np.ascontiguousarray(x[:, lo:hi]) if i < 2 else x for i, x in enumerate(args)]
         o, f = _batch(part, 2)
         pieces_out.append(o)
         pieces_fl.append(f)
-    _assert_bit_identical((np.vstack(pieces_out), np.concatenate(pieces_fl)), ref)
+    _assert_bit_identical((np.hstack(pieces_out), np.concatenate(pieces_fl)), ref)
 
 
 def test_run_chunk_arbitrary_ranges_and_lane_counts():
     args = _arrays(("none", "weak"), "angle_of_attack", seed=17, n=500)
     ref = _reference(args)
-    out = np.full((500, kernel.NOUT), np.nan)
+    out = np.full((kernel.NOUT, 500), np.nan)
     fl = np.full(500, -1, np.int64)
     for lo, hi in [(0, 3), (3, 3), (3, 4), (4, 11), (11, 500)]:
         kernel.run_chunk(*args, out, fl, lo, hi)
@@ -132,7 +132,7 @@ def test_run_chunk_arbitrary_ranges_and_lane_counts():
 
 def test_tabulated_rows_fall_back_to_run_one():
     args = _arrays(("none", "weak"), "pitch_attitude", seed=23, n=400, model="tabulated")
-    assert np.all(args[1][:, 0] == 2)
+    assert np.all(args[1][0] == 2)
     _assert_bit_identical(_batch(args, 2), _reference(args))
 
 
@@ -142,7 +142,7 @@ def test_zero_t_max_takes_no_step():
     args[2][1] = 0.0
     out, fl = _batch(args, 2)
     _assert_bit_identical((out, fl), _reference(args))
-    assert np.all(out[:, 5] == 0) and np.all(out[:, 4] == 0.0)
+    assert np.all(out[5] == 0) and np.all(out[4] == 0.0)
 
 
 def test_engine_uses_the_lane_kernel_results():
@@ -150,8 +150,8 @@ def test_engine_uses_the_lane_kernel_results():
     cfg = _config("angle_of_attack")
     res = stochsep.evaluate(ds, cfg, threads=2)
     ref = _reference([_build(ds, cfg)[k] for k in KEYS])
-    np.testing.assert_array_equal(res["min_clearance"].values, ref[0][:, 0])
-    np.testing.assert_array_equal(res["t_end"].values, ref[0][:, 4])
+    np.testing.assert_array_equal(res["min_clearance"].values, ref[0][0])
+    np.testing.assert_array_equal(res["t_end"].values, ref[0][4])
     np.testing.assert_array_equal(res["impact"].values, (ref[1] & kernel.FLAG_IMPACT) != 0)
     # and a trajectory() record reproduces its sample of evaluate
     i = 7
@@ -186,15 +186,15 @@ def test_init_stream_into_equals_init_stream(entropy, spawn):
     np.testing.assert_array_equal(_init_into(w, s), init_stream(w, s))
 
 
-def test_refinement_agrees_with_bisection():
-    """The Illinois root search finds the bisection's minimum (to its 2^-40 resolution)."""
+@pytest.mark.parametrize("h", [0.05, 0.2])
+def test_refinement_agrees_with_bisection(h):
+    """The Newton root search finds the bisection's minimum (to its 2^-40 resolution)."""
     rng = np.random.default_rng(8)
     ax, az, bx, bz = -10.0, -0.85, -13.5, -0.85
     ex, ez = bx - ax, bz - az
     iee = 1.0 / (ex * ex + ez * ez)
     n_done = 0
     for _ in range(3000):
-        h = 0.05
         p0 = np.array([rng.uniform(-14.5, -9.0), rng.uniform(-2.5, 0.8)])
         q0 = np.array([rng.uniform(-40.0, -5.0), rng.uniform(-15.0, 15.0)])
         q1 = q0 + rng.normal(0, 3.0, 2)
@@ -204,11 +204,11 @@ def test_refinement_agrees_with_bisection():
         if not (n0x * q0[0] + n0z * q0[1] < 0.0 and n1x * q1[0] + n1z * q1[1] > 0.0):
             continue
         args = (h, p0[0], p0[1], q0[0], q0[1], p1[0], p1[1], q1[0], q1[1], ax, az, ex, ez, iee)
-        d_il, s_il, *_ = kernel._refine(*args)
+        d_nw, s_nw, *_ = kernel._refine(*args)
         d_bi, s_bi, *_ = kernel._refine_sequential(*args)
-        assert np.sqrt(d_il) == pytest.approx(np.sqrt(d_bi), abs=1e-10)
-        assert d_il <= min(d0, d1) + 1e-15
+        assert np.sqrt(d_nw) == pytest.approx(np.sqrt(d_bi), abs=1e-10)
+        assert d_nw <= min(d0, d1) + 1e-15
         if d_bi > 1e-12:  # a unique smooth minimum: same place
-            assert s_il == pytest.approx(s_bi, abs=1e-6)
+            assert s_nw == pytest.approx(s_bi, abs=1e-6)
         n_done += 1
     assert n_done > 100

@@ -9,7 +9,9 @@ import pytest
 from numba import njit
 
 from stochsep.core.rng import (
+    finish_stream_into,
     init_stream,
+    mix_prefix_into,
     next_double,
     next_normal_pair,
     next_uint64,
@@ -220,3 +222,22 @@ def test_normal_moments() -> None:
     p3 = np.mean(np.abs(z) > 3.0)
     p_true = math.erfc(3 / math.sqrt(2))
     assert abs(p3 - p_true) < 5 * math.sqrt(p_true * (1 - p_true) / n)
+
+
+@njit
+def _prefix_then_finish(entropy, spawn, n_prefix):
+    pool = np.zeros(4, np.uint64)
+    state = np.zeros(4, np.uint64)
+    hc = mix_prefix_into(entropy, spawn, n_prefix, pool)
+    finish_stream_into(entropy, spawn, n_prefix, pool, hc, state)
+    return state
+
+
+@pytest.mark.parametrize("entropy", [0, 2024, 2**32 + 17, 2**127 + 3, 2**200 + 5])
+@pytest.mark.parametrize("spawn", [(), (7,), (7, 1), (5, 0, 2**31, 11), (1, 2, 3, 4, 5)])
+def test_prefix_then_finish_equals_init_stream(entropy, spawn):
+    """Hashing a shared key prefix once (the lane kernel's cache) gives the same stream."""
+    w = seed_words(entropy)
+    s = np.array(spawn, dtype=np.uint32)
+    for n_prefix in range(len(spawn) + 1):
+        np.testing.assert_array_equal(_prefix_then_finish(w, s, n_prefix), init_stream(w, s))

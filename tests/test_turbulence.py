@@ -336,7 +336,7 @@ def test_frozen_gusts_are_the_engine_gusts() -> None:
     params = gust_parameters(h, level, dx)
     for r in range(2):
         # a kernel stream with spawn key (r,) fills its ring buffer with the same grid values
-        buf, nbuf, gstate, pool, rng, _ = kernel.workspace()
+        buf, nbuf, gstate, pool, rng, *_ = kernel.workspace()
         kernel._start_gusts_key(
             np.array([r], dtype=np.uint32), params, seed_words(seed), pool, rng, gstate, buf, nbuf
         )

@@ -18,7 +18,7 @@ constant attitude) is minimised over it whenever the distance has an interior mi
 step (its derivative changes sign from negative to positive). That is a continuous check: a
 store that crosses the tail between two steps is caught.
 
-Per-trajectory parameter rows ``P[i, :]`` (float64), by column index:
+Per-trajectory parameter columns ``P[:, i]`` (float64; P has shape (NP, n)), by row index:
 
 ====  ==========  ====================================================================
   0   V           aircraft true airspeed (m/s)
@@ -37,13 +37,13 @@ Per-trajectory parameter rows ``P[i, :]`` (float64), by column index:
  16   vx0, 17 vz0 initial earth-frame velocity (m/s)
 ====  ==========  ====================================================================
 
-Integer rows ``I[i, :]``: 0 aero mode (0 constant coefficients, 1 Hoerner with the attitude
+Integer columns ``I[:, i]`` (shape (NI, n)): 0 aero mode (0 constant coefficients, 1 Hoerner with the attitude
 held, 2 tabulated with the attitude held), 1 turbulence level row in ``gust_table``
 (-1 none), 2..5 the four 32-bit spawn-key words of the trajectory's random stream.
 
 Globals ``G``: 0 dt (s), 1 t_max (s), 2 g (m/s^2), 3 Hoerner k, 4 cd0 + delta_cd0.
 
-Outputs ``out[i, :]``: 0 min distance to the chord minus reach = min clearance (m),
+Outputs ``out[:, i]`` (shape (NOUT, n)): 0 min distance to the chord minus reach = min clearance (m),
 1 t_closest (s), 2 x_closest, 3 z_closest (aircraft axes, m), 4 t_end (s), 5 steps taken.
 ``flags[i]``: bit 0 impact, bit 1 angle of attack left the aerodynamic table.
 """
@@ -57,7 +57,7 @@ import numpy as np
 from numba import njit, prange
 
 from stochsep.core.gusts import gust_next_uw, gust_start_uw
-from stochsep.core.rng import init_stream_into
+from stochsep.core.rng import finish_stream_into, init_stream_into, mix_prefix_into
 
 NP = 18
 NI = 6
@@ -108,6 +108,14 @@ def _pchip_eval(x, breaks, coef):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _hoerner(sa, ca, k, cd0):
+    """Hoerner's crossflow C_L, C_D (Eq. 4) from sin and cos of the angle of attack; k and
+    cd0 = C_D0 + dC_D0 (1). :func:`stochsep.aero.hoerner_coefficients` is the numpy form."""
+    a = abs(sa)
+    return k * sa * a * ca, k * (a * a * a) + cd0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _accel(vx, vz, ug, wg, kk, cl, cd, mode, st, ct, g, hk, hcd0, tb, tcl, tcd):
     """Earth-frame acceleration (m/s^2) and a table-range flag (st, ct: sin, cos of theta)."""
     wx = vx - ug
@@ -120,9 +128,7 @@ def _accel(vx, vz, ug, wg, kk, cl, cd, mode, st, ct, g, hk, hcd0, tb, tcl, tcd):
         sa = st * cg - ct * sg  # sin(theta - gamma)
         ca = ct * cg + st * sg  # cos(theta - gamma)
         if mode == 1:
-            cn = hk * sa * abs(sa)
-            cl = cn * ca
-            cd = hk * abs(sa) ** 3 + hcd0
+            cl, cd = _hoerner(sa, ca, hk, hcd0)
         else:
             a = math.atan2(sa, ca)
             if a < tb[0]:
@@ -150,12 +156,6 @@ def _gust_fill(buf, nbuf, j, kmax, gp, rng, gstate):
         buf[m, 0] = u
         buf[m, 1] = w
         nbuf[j] += 1
-
-
-@njit(cache=True, error_model="numpy")
-def _gust_fill_lane(gbuf, nbuf, l, kmax, gp, rngs, gst):
-    """:func:`_gust_fill` for lane l of the lane kernel's per-lane arrays."""
-    _gust_fill(gbuf[l], nbuf, l, kmax, gp, rngs[l], gst[l])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -221,6 +221,36 @@ def _slope(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
     return dm, nmx * dx + nmz * dz
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _slope2(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+    """:func:`_slope` and the slope's s-derivative, for Newton's method.
+
+    With ``n = p(s) - c(s)`` (c: nearest point of the chord) the slope is ``g = n . p'``; its
+    derivative is ``g' = |p'_n|^2 + n . p''``, where ``p'_n`` is p' itself when the nearest point
+    is an end point and the component of p' normal to the chord when it is interior.
+    """
+    x, z, dx, dz = _hermite(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
+    a00 = 12.0 * s - 6.0
+    a10 = (6.0 * s - 4.0) * h
+    a11 = (6.0 * s - 2.0) * h
+    ddx = a00 * px + a10 * q0x - a00 * p1x + a11 * q1x
+    ddz = a00 * pz + a10 * q0z - a00 * p1z + a11 * q1z
+    u = ((x - ax) * ex + (z - az) * ez) * iee
+    pp = dx * dx + dz * dz
+    if u <= 0.0:
+        nx = x - ax
+        nz = z - az
+    elif u >= 1.0:
+        nx = x - (ax + ex)
+        nz = z - (az + ez)
+    else:
+        nx = x - (ax + u * ex)
+        nz = z - (az + u * ez)
+        pe = dx * ex + dz * ez
+        pp = pp - pe * pe * iee
+    return nx * nx + nz * nz, nx * dx + nz * dz, pp + nx * ddx + nz * ddz
+
+
 @njit(cache=True, error_model="numpy")
 def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
     """Interior distance minimum over a step: the root of the distance's slope on [0, 1].
@@ -228,42 +258,38 @@ def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
     The slope ``g(s) = (p(s) - c(s)) . p'(s)`` (c: nearest point of the chord, p: the Hermite
     path) is half the derivative of the squared distance: continuous, negative at s = 0 and
     positive at s = 1 when this is called, with a simple root at the minimum, including a path
-    that crosses the chord (the distance is 0 there). The root is bracketed and found by the
-    Illinois variant of regula falsi (superlinear; about 6-10 evaluations instead of the 40 of
-    bisection), falling back to bisection when the secant point leaves the bracket, until the
-    bracket or the last correction is below 1e-13 (in s) or the distance is exactly 0.
+    that crosses the chord (the distance is 0 there). The root is bracketed and found by
+    Newton's method on g (analytic g', quadratic convergence: about 3-4 evaluations), started
+    from the secant point of the bracket and kept inside it: a Newton point that leaves the
+    bracket, or a non-positive g', falls back to the bisection point. It stops when the bracket
+    is below 1e-13 (in s), the distance is exactly 0, or a Newton correction is below 1e-8 (its
+    point is then taken: with quadratic convergence it lies within about 1e-15 of the root).
     Returns (squared distance, s in [0, 1], x, z) at the minimiser.
     """
     lo = 0.0
     hi = 1.0
-    dlo, glo = _slope(0.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
-    dhi, ghi = _slope(1.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+    dlo, glo, _ = _slope2(0.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+    dhi, ghi, _ = _slope2(1.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
     sm = 0.5
-    side = 0
     if glo < 0.0 and ghi > 0.0:
-        s_prev = 2.0
+        sm = (lo * ghi - hi * glo) / (ghi - glo)
         for _ in range(100):
-            sm = (lo * ghi - hi * glo) / (ghi - glo)
-            if not (lo < sm < hi):
-                sm = 0.5 * (lo + hi)
-            dm, gm = _slope(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+            dm, gm, gp = _slope2(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
             if dm == 0.0 or gm == 0.0:
                 break
             if gm < 0.0:
                 lo = sm
-                glo = gm
-                if side == -1:
-                    ghi *= 0.5
-                side = -1
             else:
                 hi = sm
-                ghi = gm
-                if side == 1:
-                    glo *= 0.5
-                side = 1
-            if hi - lo <= 1e-13 or abs(sm - s_prev) <= 1e-13:
+            if hi - lo <= 1e-13:
                 break
-            s_prev = sm
+            sn = sm - gm / gp if gp > 0.0 else 2.0
+            if not (lo < sn < hi):
+                sn = 0.5 * (lo + hi)
+            elif abs(sn - sm) <= 1e-8:
+                sm = sn  # quadratic convergence: this point is within ~1e-15 of the root
+                break
+            sm = sn
     x, z, dx, dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
     dm, nmx, nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
     return dm, sm, x, z
@@ -370,7 +396,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         cth = math.cos(theta)
 
     turbulent = level >= 0
-    buf, nbuf, gstate, pool, rng, spawn = ws
+    buf, nbuf, gstate, pool, rng, spawn, _p, _i, _o = ws
     gp = gust_table[max(level, 0)]
     dxg = gp[0]
     if turbulent:
@@ -536,7 +562,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
 @njit(cache=True, error_model="numpy")
 def workspace():
     """Scratch arrays for :func:`run_one`: gust ring buffer, counter, gust state, RNG pool,
-    RNG state and spawn key."""
+    RNG state and spawn key; and one parameter, integer and output column for
+    :func:`run_column`."""
     return (
         np.empty((_GUST_BUF, 2)),
         np.zeros(1, np.int64),
@@ -544,7 +571,27 @@ def workspace():
         np.zeros(4, np.uint64),
         np.zeros(4, np.uint64),
         np.zeros(4, np.uint32),
+        np.zeros(NP),
+        np.zeros(NI, np.int64),
+        np.zeros(NOUT),
     )
+
+
+@njit(cache=True, error_model="numpy")
+def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
+    """:func:`run_one` on column i of P (NP, n) and I (NI, n), writing column i of out
+    (NOUT, n); returns the flags. The column goes through ``ws``'s contiguous scratch rows."""
+    prow = ws[6]
+    irow = ws[7]
+    orow = ws[8]
+    for k in range(NP):
+        prow[k] = P[k, i]
+    for k in range(NI):
+        irow[k] = I[k, i]
+    fl = run_one(prow, irow, G, tb, tcl, tcd, gust_table, seed_words, orow, rec, ws)
+    for k in range(NOUT):
+        out[k, i] = orow[k]
+    return fl
 
 
 # ---------------------------------------------------------------------------------------------
@@ -565,7 +612,8 @@ _V, _KK, _CL, _CD, _REACH, _AX, _AZ, _EX, _EZ, _CA, _SA, _XLIM, _STH, _CTH = ran
 _OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE, _H6 = range(26, 39)
 _A1X, _A1Z, _A2X, _A2Z, _A3X, _A3Z, _A4X, _A4Z = range(39, 47)
 _K1PX, _K2PX, _K3PX, _K4PX, _V2X, _V2Z, _V3X, _V3Z, _V4X, _V4Z = range(47, 57)
-_NF = 57
+_GK, _GF = range(57, 59)
+_NF = 59
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG = range(6)
 _NIL = 6
@@ -582,9 +630,7 @@ def _accel01(vx, vz, ug, wg, kk, cl, cd, m1, st, ct, g, hk, hcd0):
         sg = wz / wn
         sa = st * cg - ct * sg  # sin(theta - gamma)
         ca = ct * cg + st * sg  # cos(theta - gamma)
-        cn = hk * sa * abs(sa)
-        cl = cn * ca
-        cd = hk * abs(sa) ** 3 + hcd0
+        cl, cd = _hoerner(sa, ca, hk, hcd0)
     f = kk * wn
     return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g
 
@@ -594,151 +640,194 @@ def _lane_h(F, l, G):
     """Step size (and h/6) of lane l's next step, exactly as run_one computes them."""
     dt = G[0]
     t_max = G[1]
-    t = F[_T, l]
+    t = F[_T * LANES + l]
     h = dt
     if t + h > t_max:
         h = t_max - t
-    F[_H, l] = h
-    F[_H6, l] = h / 6.0
+    F[_H * LANES + l] = h
+    F[_H6 * LANES + l] = h / 6.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _lane_finish(F, L, l, out, flags):
-    i = L[_ROW, l]
-    best = math.sqrt(F[_BEST, l])
-    reach = F[_REACH, l]
-    ca = F[_CA, l]
-    sa = F[_SA, l]
-    out[i, 0] = best - reach
-    out[i, 1] = F[_TBEST, l]
-    out[i, 2] = ca * F[_BPX, l] + sa * F[_BPZ, l]
-    out[i, 3] = -sa * F[_BPX, l] + ca * F[_BPZ, l]
-    out[i, 4] = F[_T, l]
-    out[i, 5] = F[_STEPS, l]
-    fl = L[_FLG, l]
+    i = L[_ROW * LANES + l]
+    best = math.sqrt(F[_BEST * LANES + l])
+    reach = F[_REACH * LANES + l]
+    ca = F[_CA * LANES + l]
+    sa = F[_SA * LANES + l]
+    out[0, i] = best - reach
+    out[1, i] = F[_TBEST * LANES + l]
+    out[2, i] = ca * F[_BPX * LANES + l] + sa * F[_BPZ * LANES + l]
+    out[3, i] = -sa * F[_BPX * LANES + l] + ca * F[_BPZ * LANES + l]
+    out[4, i] = F[_T * LANES + l]
+    out[5, i] = F[_STEPS * LANES + l]
+    fl = L[_FLG * LANES + l]
     if best <= reach:
         fl |= FLAG_IMPACT
     flags[i] = fl
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_load(
-    F,
-    L,
-    l,
-    nxt,
-    hi,
-    P,
-    I,
-    G,
-    tb,
-    tcl,
-    tcd,
-    gust_table,
-    seed_words,
-    out,
-    flags,
-    gbuf,
-    nbuf,
-    gst,
-    pool,
-    rngs,
-    spawn,
-    ws,
-    rec,
-):
-    """Load the next trajectory of rows [nxt, hi) into lane l; returns the new nxt.
+def _lane_eligible(I, i, t_max):
+    """Whether trajectory i runs on a lane: mode 0 or 1 and at least one step to take.
 
-    Rows that take no step, and mode-2 (tabulated) rows, are finished here by run_one-like
-    code paths; the lane is marked inactive when no rows remain.
+    The others (tabulated mode 2, or t_max <= 0) are run by :func:`run_column` before the lanes
+    start, so that the lane loader holds no call: a call site passing a dozen arrays costs
+    hundreds of nanoseconds per load in reference counting even when its branch is not taken.
     """
-    t_max = G[1]
-    while nxt < hi:
-        i = nxt
+    return I[0, i] != 2 and 0.0 < t_max - 1e-12
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_next(I, nxt, hi, t_max):
+    """The first lane-eligible trajectory index in [nxt, hi), or hi."""
+    while nxt < hi and not _lane_eligible(I, nxt, t_max):
         nxt += 1
-        if I[i, 0] == 2 or not (0.0 < t_max - 1e-12):
-            flags[i] = run_one(P[i], I[i], G, tb, tcl, tcd, gust_table, seed_words, out[i], rec, ws)
-            continue
-        p = P[i]
-        level = I[i, 1]
-        L[_ROW, l] = i
-        L[_ACTIVE, l] = 1
-        L[_MODE, l] = I[i, 0]
-        L[_TURB, l] = 1 if level >= 0 else 0
-        L[_GLEV, l] = max(level, 0)
-        L[_FLG, l] = 0
-        F[_V, l] = p[0]
-        F[_KK, l] = p[1]
-        F[_CL, l] = p[2]
-        F[_CD, l] = p[3]
-        if I[i, 0] != 0:
-            F[_STH, l] = math.sin(p[4])
-            F[_CTH, l] = math.cos(p[4])
-        F[_REACH, l] = p[5]
-        F[_AX, l] = p[7]
-        F[_AZ, l] = p[8]
-        ex = p[9] - p[7]
-        ez = p[10] - p[8]
-        iee = 1.0 / (ex * ex + ez * ez)
-        F[_EX, l] = ex
-        F[_EZ, l] = ez
-        F[_IEE, l] = iee
-        F[_CA, l] = p[11]
-        F[_SA, l] = p[12]
-        F[_XLIM, l] = p[13]
-        px = p[14]
-        pz = p[15]
-        F[_PX, l] = px
-        F[_PZ, l] = pz
-        F[_VX, l] = p[16]
-        F[_VZ, l] = p[17]
-        F[_T, l] = 0.0
-        F[_STEPS, l] = 0.0
-        d0, n0x, n0z = _seg_d2(px, pz, p[7], p[8], ex, ez, iee)
-        F[_BEST, l] = d0
-        F[_TBEST, l] = 0.0
-        F[_BPX, l] = px
-        F[_BPZ, l] = pz
-        F[_N0X, l] = n0x
-        F[_N0Z, l] = n0z
-        F[_UG, l] = 0.0
-        F[_WG, l] = 0.0
-        _lane_h(F, l, G)
-        if level >= 0:
-            gp = gust_table[level]
-            F[_GDX, l] = gp[0]
-            _start_gusts(I[i], gp, seed_words, spawn, pool, rngs[l], gst[l], gbuf[l], nbuf, l)
-        return nxt
-    L[_ACTIVE, l] = 0
     return nxt
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_gusts(F, L, stage, gust_table, gbuf, nbuf, gst, rngs):
-    """u_g, w_g of every turbulent lane at the earth x of RK4 stage ``stage`` (as run_one)."""
+def _lane_load(F, L, l, i, P, I, G):
+    """Load trajectory i (lane-eligible) into lane l. Gusts are started by the caller."""
+    level = I[1, i]
+    L[_ROW * LANES + l] = i
+    L[_ACTIVE * LANES + l] = 1
+    L[_MODE * LANES + l] = I[0, i]
+    L[_TURB * LANES + l] = 1 if level >= 0 else 0
+    L[_GLEV * LANES + l] = max(level, 0)
+    L[_FLG * LANES + l] = 0
+    F[_V * LANES + l] = P[0, i]
+    F[_KK * LANES + l] = P[1, i]
+    F[_CL * LANES + l] = P[2, i]
+    F[_CD * LANES + l] = P[3, i]
+    if I[0, i] != 0:
+        F[_STH * LANES + l] = math.sin(P[4, i])
+        F[_CTH * LANES + l] = math.cos(P[4, i])
+    F[_REACH * LANES + l] = P[5, i]
+    F[_AX * LANES + l] = P[7, i]
+    F[_AZ * LANES + l] = P[8, i]
+    ex = P[9, i] - P[7, i]
+    ez = P[10, i] - P[8, i]
+    iee = 1.0 / (ex * ex + ez * ez)
+    F[_EX * LANES + l] = ex
+    F[_EZ * LANES + l] = ez
+    F[_IEE * LANES + l] = iee
+    F[_CA * LANES + l] = P[11, i]
+    F[_SA * LANES + l] = P[12, i]
+    F[_XLIM * LANES + l] = P[13, i]
+    px = P[14, i]
+    pz = P[15, i]
+    F[_PX * LANES + l] = px
+    F[_PZ * LANES + l] = pz
+    F[_VX * LANES + l] = P[16, i]
+    F[_VZ * LANES + l] = P[17, i]
+    F[_T * LANES + l] = 0.0
+    F[_STEPS * LANES + l] = 0.0
+    d0, n0x, n0z = _seg_d2(px, pz, P[7, i], P[8, i], ex, ez, iee)
+    F[_BEST * LANES + l] = d0
+    F[_TBEST * LANES + l] = 0.0
+    F[_BPX * LANES + l] = px
+    F[_BPZ * LANES + l] = pz
+    F[_N0X * LANES + l] = n0x
+    F[_N0Z * LANES + l] = n0z
+    F[_UG * LANES + l] = 0.0
+    F[_WG * LANES + l] = 0.0
+    F[_GDX * LANES + l] = 1.0  # (a turbulent lane's spacing is set when its gusts start)
+    _lane_h(F, l, G)
+
+
+#: spawn words of a stream key shared by the streams of one study and store: hashed once
+_KEY_PREFIX = 2
+
+
+@njit(cache=True, error_model="numpy")
+def _lane_start_gusts(
+    F, L, l, i, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
+):
+    """Key lane l's random stream from trajectory i and write its gust grid point 0.
+
+    The stream state equals :func:`init_stream_into`'s (and so run_one's), but the hashing of
+    the seed and the first ``_KEY_PREFIX`` spawn words (study and store) is done once and kept
+    in ``pre`` (uint64[8]: valid flag, the two prefix words, hash constant, pool[4]) while
+    consecutive trajectories share them.
+    """
+    for q in range(4):
+        spawn[q] = np.uint32(I[2 + q, i])
+    if pre[0] == 0 or pre[1] != spawn[0] or pre[2] != spawn[1]:
+        hc = mix_prefix_into(seed_words, spawn, _KEY_PREFIX, pool)
+        pre[0] = 1
+        pre[1] = spawn[0]
+        pre[2] = spawn[1]
+        pre[3] = hc
+        for q in range(4):
+            pre[4 + q] = pool[q]
+    else:
+        for q in range(4):
+            pool[q] = pre[4 + q]
+    rng = rngs[l]
+    finish_stream_into(seed_words, spawn, _KEY_PREFIX, pool, pre[3], rng)
+    gp = gust_table[I[1, i]]
+    F[_GDX * LANES + l] = gp[0]
+    u, w = gust_start_uw(gp, rng, gst[l])
+    gbuf[l, 0, 0] = u
+    gbuf[l, 0, 1] = w
+    nbuf[l] = 1
+
+
+@njit(cache=True, error_model="numpy")
+def _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs):
+    """Generate the gust grid points that the turbulent lanes' cells (F[_GK]) need (out of
+    line: one call per RK stage at most, and only when some lane needs points)."""
     for l in range(LANES):
-        if L[_TURB, l] != 0:
-            px = F[_PX, l]
-            V = F[_V, l]
-            t = F[_T, l]
-            h = F[_H, l]
-            if stage == 0:
-                xe = px + V * t
-            elif stage == 1:
-                xe = px + 0.5 * h * F[_K1PX, l] + V * (t + 0.5 * h)
-            elif stage == 2:
-                xe = px + 0.5 * h * F[_K2PX, l] + V * (t + 0.5 * h)
-            else:
-                xe = px + h * F[_K3PX, l] + V * (t + h)
-            k, f = _gust_pos(xe, F[_GDX, l])
+        if L[_TURB * LANES + l] != 0:
+            k = int(F[_GK * LANES + l])
             if nbuf[l] <= k + 1:
-                _gust_fill_lane(
-                    gbuf, nbuf, l, k + 1 + _GUST_AHEAD, gust_table[L[_GLEV, l]], rngs, gst
+                _gust_fill(
+                    gbuf[l],
+                    nbuf,
+                    l,
+                    k + 1 + _GUST_AHEAD,
+                    gust_table[L[_GLEV * LANES + l]],
+                    rngs[l],
+                    gst[l],
                 )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_gusts(F, L, stage, nl, gust_table, gbuf, nbuf, gst, rngs):
+    """u_g, w_g of every turbulent lane at the earth x of RK4 stage ``stage`` (as run_one).
+
+    Three passes: the grid cell of every lane (straight arithmetic), one out-of-line call that
+    generates missing grid points when any lane needs them, and the interpolation.
+    """
+    need = 0
+    for l in range(nl):
+        px = F[_PX * LANES + l]
+        V = F[_V * LANES + l]
+        t = F[_T * LANES + l]
+        h = F[_H * LANES + l]
+        if stage == 0:
+            xe = px + V * t
+        elif stage == 1:
+            xe = px + 0.5 * h * F[_K1PX * LANES + l] + V * (t + 0.5 * h)
+        elif stage == 2:
+            xe = px + 0.5 * h * F[_K2PX * LANES + l] + V * (t + 0.5 * h)
+        else:
+            xe = px + h * F[_K3PX * LANES + l] + V * (t + h)
+        k, f = _gust_pos(xe, F[_GDX * LANES + l])
+        F[_GK * LANES + l] = k
+        F[_GF * LANES + l] = f
+        need += L[_TURB * LANES + l] * (nbuf[l] <= k + 1)
+    if need > 0:
+        _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs)
+    for l in range(LANES):
+        if L[_TURB * LANES + l] != 0:
+            k = int(F[_GK * LANES + l])
+            f = F[_GF * LANES + l]
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
-            F[_UG, l] = gbuf[l, i0, 0] + f * (gbuf[l, i1, 0] - gbuf[l, i0, 0])
-            F[_WG, l] = gbuf[l, i0, 1] + f * (gbuf[l, i1, 1] - gbuf[l, i0, 1])
+            F[_UG * LANES + l] = gbuf[l, i0, 0] + f * (gbuf[l, i1, 0] - gbuf[l, i0, 0])
+            F[_WG * LANES + l] = gbuf[l, i0, 1] + f * (gbuf[l, i1, 1] - gbuf[l, i0, 1])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -770,8 +859,10 @@ def _lane_close_step(
     a3z,
     a4z,
     t_max,
+    dt,
 ):
-    """RK4 combination, end-point clearance and the refinement / termination tests of a step."""
+    """RK4 combination, end-point clearance, the refinement / termination tests of a step, and
+    the size of the lane's next step (as :func:`_lane_h`)."""
     p1x = px + h6 * (k1px + 2.0 * k2px + 2.0 * k3px + k4px)
     p1z = pz + h6 * (k1pz + 2.0 * k2pz + 2.0 * k3pz + k4pz)
     v1x = vx + h6 * (a1x + 2.0 * a2x + 2.0 * a3x + a4x)
@@ -780,43 +871,59 @@ def _lane_close_step(
     q0z = vz
     q1x = v1x - V
     q1z = v1z
-    d1, n1x, n1z = _seg_d2(p1x, p1z, F[_AX, l], F[_AZ, l], F[_EX, l], F[_EZ, l], F[_IEE, l])
-    best = F[_BEST, l]
+    d1, n1x, n1z = _seg_d2(
+        p1x,
+        p1z,
+        F[_AX * LANES + l],
+        F[_AZ * LANES + l],
+        F[_EX * LANES + l],
+        F[_EZ * LANES + l],
+        F[_IEE * LANES + l],
+    )
+    best = F[_BEST * LANES + l]
     better = d1 < best
     tn = t + h
-    F[_BEST, l] = d1 if better else best
-    F[_TBEST, l] = tn if better else F[_TBEST, l]
-    F[_BPX, l] = p1x if better else F[_BPX, l]
-    F[_BPZ, l] = p1z if better else F[_BPZ, l]
-    ref = (F[_N0X, l] * q0x + F[_N0Z, l] * q0z < 0.0) & (n1x * q1x + n1z * q1z > 0.0)
-    F[_REF, l] = 1.0 if ref else 0.0
-    F[_OPX, l] = px
-    F[_OPZ, l] = pz
-    F[_OQX, l] = q0x
-    F[_OQZ, l] = q0z
-    F[_OT, l] = t
-    F[_PX, l] = p1x
-    F[_PZ, l] = p1z
-    F[_VX, l] = v1x
-    F[_VZ, l] = v1z
-    F[_N0X, l] = n1x
-    F[_N0Z, l] = n1z
-    F[_T, l] = tn
-    F[_STEPS, l] = F[_STEPS, l] + 1.0
-    done = (F[_CA, l] * p1x + F[_SA, l] * p1z < F[_XLIM, l]) | (not (tn < t_max - 1e-12))
-    F[_DONE, l] = 1.0 if done else 0.0
+    F[_BEST * LANES + l] = d1 if better else best
+    F[_TBEST * LANES + l] = tn if better else F[_TBEST * LANES + l]
+    F[_BPX * LANES + l] = p1x if better else F[_BPX * LANES + l]
+    F[_BPZ * LANES + l] = p1z if better else F[_BPZ * LANES + l]
+    ref = (F[_N0X * LANES + l] * q0x + F[_N0Z * LANES + l] * q0z < 0.0) & (
+        n1x * q1x + n1z * q1z > 0.0
+    )
+    F[_REF * LANES + l] = 1.0 if ref else 0.0
+    F[_OPX * LANES + l] = px
+    F[_OPZ * LANES + l] = pz
+    F[_OQX * LANES + l] = q0x
+    F[_OQZ * LANES + l] = q0z
+    F[_OT * LANES + l] = t
+    F[_PX * LANES + l] = p1x
+    F[_PZ * LANES + l] = p1z
+    F[_VX * LANES + l] = v1x
+    F[_VZ * LANES + l] = v1z
+    F[_N0X * LANES + l] = n1x
+    F[_N0Z * LANES + l] = n1z
+    F[_T * LANES + l] = tn
+    F[_STEPS * LANES + l] = F[_STEPS * LANES + l] + 1.0
+    done = (F[_CA * LANES + l] * p1x + F[_SA * LANES + l] * p1z < F[_XLIM * LANES + l]) | (
+        not (tn < t_max - 1e-12)
+    )
+    F[_DONE * LANES + l] = 1.0 if done else 0.0
+    hn = t_max - tn if tn + dt > t_max else dt
+    F[_H * LANES + l] = hn
+    F[_H6 * LANES + l] = hn / 6.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GENERAL):
+def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, GENERAL):
     """Run rows [lo, hi) on LANES lanes. GENERAL (a literal): modes 0/1 and turbulence per
     lane; otherwise every row is mode 0 without turbulence."""
+    dt = G[0]
     t_max = G[1]
     g = G[2]
     hk = G[3]
     hcd0 = G[4]
-    F = np.zeros((_NF, LANES))
-    L = np.zeros((_NIL, LANES), np.int64)
+    F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
+    L = np.zeros(_NIL * LANES, np.int64)
     if GENERAL:
         gbuf = np.empty((LANES, _GUST_BUF, 2))
         gst = np.zeros((LANES, 8))
@@ -828,50 +935,38 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
     nbuf = np.zeros(LANES, np.int64)
     pool = np.zeros(4, np.uint64)
     spawn = np.zeros(4, np.uint32)
+    pre = np.zeros(8, np.uint64)
     ws = workspace()
     rec = np.zeros((0, 8))
-    nxt = lo
+    for i in range(lo, hi):
+        if not _lane_eligible(I, i, t_max):
+            flags[i] = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws)
+    nxt = _lane_next(I, lo, hi, t_max)
     nact = 0
     for l in range(LANES):
-        nxt = _lane_load(
-            F,
-            L,
-            l,
-            nxt,
-            hi,
-            P,
-            I,
-            G,
-            tb,
-            tcl,
-            tcd,
-            gust_table,
-            seed_words,
-            out,
-            flags,
-            gbuf,
-            nbuf,
-            gst,
-            pool,
-            rngs,
-            spawn,
-            ws,
-            rec,
-        )
-        nact += L[_ACTIVE, l]
+        if nxt < hi:
+            _lane_load(F, L, l, nxt, P, I, G)
+            if GENERAL and I[1, nxt] >= 0:
+                _lane_start_gusts(
+                    F, L, l, nxt, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
+                )
+            nxt = _lane_next(I, nxt + 1, hi, t_max)
+        else:
+            L[_ACTIVE * LANES + l] = 0
+        nact += L[_ACTIVE * LANES + l]
     while nact > 0:
         if not GENERAL:
-            for l in range(LANES):
-                px = F[_PX, l]
-                pz = F[_PZ, l]
-                vx = F[_VX, l]
-                vz = F[_VZ, l]
-                t = F[_T, l]
-                V = F[_V, l]
-                kk = F[_KK, l]
-                cl = F[_CL, l]
-                cd = F[_CD, l]
-                h = F[_H, l]
+            for l in range(nl):
+                px = F[_PX * LANES + l]
+                pz = F[_PZ * LANES + l]
+                vx = F[_VX * LANES + l]
+                vz = F[_VZ * LANES + l]
+                t = F[_T * LANES + l]
+                V = F[_V * LANES + l]
+                kk = F[_KK * LANES + l]
+                cl = F[_CL * LANES + l]
+                cd = F[_CD * LANES + l]
+                h = F[_H * LANES + l]
                 a1x, a1z = _accel01(vx, vz, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
                 k1px = vx - V
                 k1pz = vz
@@ -899,7 +994,7 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
                     vz,
                     t,
                     h,
-                    F[_H6, l],
+                    F[_H6 * LANES + l],
                     V,
                     k1px,
                     k2px,
@@ -918,225 +1013,282 @@ def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, GE
                     a3z,
                     a4z,
                     t_max,
+                    dt,
                 )
         else:
-            _lane_gusts(F, L, 0, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(LANES):
-                vx = F[_VX, l]
-                vz = F[_VZ, l]
-                h = F[_H, l]
+            _lane_gusts(F, L, 0, nl, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(nl):
+                vx = F[_VX * LANES + l]
+                vz = F[_VZ * LANES + l]
+                h = F[_H * LANES + l]
                 a1x, a1z = _accel01(
                     vx,
                     vz,
-                    F[_UG, l],
-                    F[_WG, l],
-                    F[_KK, l],
-                    F[_CL, l],
-                    F[_CD, l],
-                    L[_MODE, l] != 0,
-                    F[_STH, l],
-                    F[_CTH, l],
+                    F[_UG * LANES + l],
+                    F[_WG * LANES + l],
+                    F[_KK * LANES + l],
+                    F[_CL * LANES + l],
+                    F[_CD * LANES + l],
+                    L[_MODE * LANES + l] != 0,
+                    F[_STH * LANES + l],
+                    F[_CTH * LANES + l],
                     g,
                     hk,
                     hcd0,
                 )
-                F[_A1X, l] = a1x
-                F[_A1Z, l] = a1z
-                F[_K1PX, l] = vx - F[_V, l]
-                F[_V2X, l] = vx + 0.5 * h * a1x
-                F[_V2Z, l] = vz + 0.5 * h * a1z
-            _lane_gusts(F, L, 1, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(LANES):
-                vx = F[_VX, l]
-                vz = F[_VZ, l]
-                h = F[_H, l]
-                v2x = F[_V2X, l]
+                F[_A1X * LANES + l] = a1x
+                F[_A1Z * LANES + l] = a1z
+                F[_K1PX * LANES + l] = vx - F[_V * LANES + l]
+                F[_V2X * LANES + l] = vx + 0.5 * h * a1x
+                F[_V2Z * LANES + l] = vz + 0.5 * h * a1z
+            _lane_gusts(F, L, 1, nl, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(nl):
+                vx = F[_VX * LANES + l]
+                vz = F[_VZ * LANES + l]
+                h = F[_H * LANES + l]
+                v2x = F[_V2X * LANES + l]
                 a2x, a2z = _accel01(
                     v2x,
-                    F[_V2Z, l],
-                    F[_UG, l],
-                    F[_WG, l],
-                    F[_KK, l],
-                    F[_CL, l],
-                    F[_CD, l],
-                    L[_MODE, l] != 0,
-                    F[_STH, l],
-                    F[_CTH, l],
+                    F[_V2Z * LANES + l],
+                    F[_UG * LANES + l],
+                    F[_WG * LANES + l],
+                    F[_KK * LANES + l],
+                    F[_CL * LANES + l],
+                    F[_CD * LANES + l],
+                    L[_MODE * LANES + l] != 0,
+                    F[_STH * LANES + l],
+                    F[_CTH * LANES + l],
                     g,
                     hk,
                     hcd0,
                 )
-                F[_A2X, l] = a2x
-                F[_A2Z, l] = a2z
-                F[_K2PX, l] = v2x - F[_V, l]
-                F[_V3X, l] = vx + 0.5 * h * a2x
-                F[_V3Z, l] = vz + 0.5 * h * a2z
-            _lane_gusts(F, L, 2, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(LANES):
-                vx = F[_VX, l]
-                vz = F[_VZ, l]
-                h = F[_H, l]
-                v3x = F[_V3X, l]
+                F[_A2X * LANES + l] = a2x
+                F[_A2Z * LANES + l] = a2z
+                F[_K2PX * LANES + l] = v2x - F[_V * LANES + l]
+                F[_V3X * LANES + l] = vx + 0.5 * h * a2x
+                F[_V3Z * LANES + l] = vz + 0.5 * h * a2z
+            _lane_gusts(F, L, 2, nl, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(nl):
+                vx = F[_VX * LANES + l]
+                vz = F[_VZ * LANES + l]
+                h = F[_H * LANES + l]
+                v3x = F[_V3X * LANES + l]
                 a3x, a3z = _accel01(
                     v3x,
-                    F[_V3Z, l],
-                    F[_UG, l],
-                    F[_WG, l],
-                    F[_KK, l],
-                    F[_CL, l],
-                    F[_CD, l],
-                    L[_MODE, l] != 0,
-                    F[_STH, l],
-                    F[_CTH, l],
+                    F[_V3Z * LANES + l],
+                    F[_UG * LANES + l],
+                    F[_WG * LANES + l],
+                    F[_KK * LANES + l],
+                    F[_CL * LANES + l],
+                    F[_CD * LANES + l],
+                    L[_MODE * LANES + l] != 0,
+                    F[_STH * LANES + l],
+                    F[_CTH * LANES + l],
                     g,
                     hk,
                     hcd0,
                 )
-                F[_A3X, l] = a3x
-                F[_A3Z, l] = a3z
-                F[_K3PX, l] = v3x - F[_V, l]
-                F[_V4X, l] = vx + h * a3x
-                F[_V4Z, l] = vz + h * a3z
-            _lane_gusts(F, L, 3, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(LANES):
-                v4x = F[_V4X, l]
-                v4z = F[_V4Z, l]
+                F[_A3X * LANES + l] = a3x
+                F[_A3Z * LANES + l] = a3z
+                F[_K3PX * LANES + l] = v3x - F[_V * LANES + l]
+                F[_V4X * LANES + l] = vx + h * a3x
+                F[_V4Z * LANES + l] = vz + h * a3z
+            _lane_gusts(F, L, 3, nl, gust_table, gbuf, nbuf, gst, rngs)
+            for l in range(nl):
+                v4x = F[_V4X * LANES + l]
+                v4z = F[_V4Z * LANES + l]
                 a4x, a4z = _accel01(
                     v4x,
                     v4z,
-                    F[_UG, l],
-                    F[_WG, l],
-                    F[_KK, l],
-                    F[_CL, l],
-                    F[_CD, l],
-                    L[_MODE, l] != 0,
-                    F[_STH, l],
-                    F[_CTH, l],
+                    F[_UG * LANES + l],
+                    F[_WG * LANES + l],
+                    F[_KK * LANES + l],
+                    F[_CL * LANES + l],
+                    F[_CD * LANES + l],
+                    L[_MODE * LANES + l] != 0,
+                    F[_STH * LANES + l],
+                    F[_CTH * LANES + l],
                     g,
                     hk,
                     hcd0,
                 )
-                V = F[_V, l]
+                V = F[_V * LANES + l]
                 _lane_close_step(
                     F,
                     l,
-                    F[_PX, l],
-                    F[_PZ, l],
-                    F[_VX, l],
-                    F[_VZ, l],
-                    F[_T, l],
-                    F[_H, l],
-                    F[_H6, l],
+                    F[_PX * LANES + l],
+                    F[_PZ * LANES + l],
+                    F[_VX * LANES + l],
+                    F[_VZ * LANES + l],
+                    F[_T * LANES + l],
+                    F[_H * LANES + l],
+                    F[_H6 * LANES + l],
                     V,
-                    F[_K1PX, l],
-                    F[_K2PX, l],
-                    F[_K3PX, l],
+                    F[_K1PX * LANES + l],
+                    F[_K2PX * LANES + l],
+                    F[_K3PX * LANES + l],
                     v4x - V,
-                    F[_VZ, l],
-                    F[_V2Z, l],
-                    F[_V3Z, l],
+                    F[_VZ * LANES + l],
+                    F[_V2Z * LANES + l],
+                    F[_V3Z * LANES + l],
                     v4z,
-                    F[_A1X, l],
-                    F[_A2X, l],
-                    F[_A3X, l],
+                    F[_A1X * LANES + l],
+                    F[_A2X * LANES + l],
+                    F[_A3X * LANES + l],
                     a4x,
-                    F[_A1Z, l],
-                    F[_A2Z, l],
-                    F[_A3Z, l],
+                    F[_A1Z * LANES + l],
+                    F[_A2Z * LANES + l],
+                    F[_A3Z * LANES + l],
                     a4z,
                     t_max,
+                    dt,
                 )
         # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
         for l in range(LANES):
-            if L[_ACTIVE, l] == 0:
+            if L[_ACTIVE * LANES + l] == 0:
                 continue
-            if F[_REF, l] != 0.0:
-                V = F[_V, l]
+            if F[_REF * LANES + l] != 0.0:
+                V = F[_V * LANES + l]
                 dm, sm, x, z = _refine(
-                    F[_H, l],
-                    F[_OPX, l],
-                    F[_OPZ, l],
-                    F[_OQX, l],
-                    F[_OQZ, l],
-                    F[_PX, l],
-                    F[_PZ, l],
-                    F[_VX, l] - V,
-                    F[_VZ, l],
-                    F[_AX, l],
-                    F[_AZ, l],
-                    F[_EX, l],
-                    F[_EZ, l],
-                    F[_IEE, l],
+                    F[_H * LANES + l],
+                    F[_OPX * LANES + l],
+                    F[_OPZ * LANES + l],
+                    F[_OQX * LANES + l],
+                    F[_OQZ * LANES + l],
+                    F[_PX * LANES + l],
+                    F[_PZ * LANES + l],
+                    F[_VX * LANES + l] - V,
+                    F[_VZ * LANES + l],
+                    F[_AX * LANES + l],
+                    F[_AZ * LANES + l],
+                    F[_EX * LANES + l],
+                    F[_EZ * LANES + l],
+                    F[_IEE * LANES + l],
                 )
-                if dm < F[_BEST, l]:
-                    F[_BEST, l] = dm
-                    F[_TBEST, l] = F[_OT, l] + sm * F[_H, l]
-                    F[_BPX, l] = x
-                    F[_BPZ, l] = z
-            if F[_DONE, l] != 0.0:
+                if dm < F[_BEST * LANES + l]:
+                    F[_BEST * LANES + l] = dm
+                    F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_H * LANES + l]
+                    F[_BPX * LANES + l] = x
+                    F[_BPZ * LANES + l] = z
+            if F[_DONE * LANES + l] != 0.0:
                 _lane_finish(F, L, l, out, flags)
-                nxt = _lane_load(
-                    F,
-                    L,
-                    l,
-                    nxt,
-                    hi,
-                    P,
-                    I,
-                    G,
-                    tb,
-                    tcl,
-                    tcd,
-                    gust_table,
-                    seed_words,
-                    out,
-                    flags,
-                    gbuf,
-                    nbuf,
-                    gst,
-                    pool,
-                    rngs,
-                    spawn,
-                    ws,
-                    rec,
-                )
-                nact += L[_ACTIVE, l] - 1
-            else:
-                _lane_h(F, l, G)
+                if nxt < hi:
+                    _lane_load(F, L, l, nxt, P, I, G)
+                    if GENERAL and I[1, nxt] >= 0:
+                        _lane_start_gusts(
+                            F,
+                            L,
+                            l,
+                            nxt,
+                            I,
+                            gust_table,
+                            seed_words,
+                            spawn,
+                            pool,
+                            rngs,
+                            gst,
+                            gbuf,
+                            nbuf,
+                            pre,
+                        )
+                    nxt = _lane_next(I, nxt + 1, hi, t_max)
+                else:
+                    L[_ACTIVE * LANES + l] = 0
+                nact += L[_ACTIVE * LANES + l] - 1
 
 
 @njit(cache=True, error_model="numpy")
-def _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, False)
+def _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl):
+    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, False)
 
 
 @njit(cache=True, error_model="numpy")
-def _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, True)
+def _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl):
+    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, True)
 
 
 @njit(cache=True, error_model="numpy")
 def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
     """Rows [lo, hi) on the lane kernel (serially), picking the plain or general variant."""
+    # The lane count reaches the lane loops as a value LLVM cannot fold to the constant LANES:
+    # with a constant trip count of 8 it unrolls them fully and leaves scalar code; with a
+    # run-time one its loop vectoriser emits packed (AVX) arithmetic across the lanes.
+    nl = LANES if hi > lo else 0
     general = False
     for i in range(lo, hi):
-        if I[i, 0] != 0 or I[i, 1] >= 0:
+        if I[0, i] != 0 or I[1, i] >= 0:
             general = True
             break
     if general:
-        _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+        _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl)
     else:
-        _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+        _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl)
 
 
-#: rows per parallel work item (many small items: row costs vary with airspeed and alpha)
+@njit(cache=True, parallel=True, error_model="numpy")
+def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
+    """Fill the parameter columns P (NP, n) from per-trajectory inputs, in one parallel pass.
+
+    Parameters
+    ----------
+    P : float64 array, shape (NP, n)
+        Written (see the module docstring for the rows).
+    V, m, L, D : float64 arrays, shape (n,)
+        Airspeed (m/s), store mass (kg), length (m), diameter (m).
+    alpha, pitch : float64 arrays, shape (n,)
+        Store angle of attack or attitude (rad); aircraft pitch attitude (rad).
+    cl, cd : float64 arrays, shape (n,) (or any length when ``hoerner``)
+        Constant lift and drag coefficients (1; zero when the kernel computes them in flight).
+    consts : float64 array, shape (10,)
+        rho (kg/m^3), tail half-thickness (m), leading edge x_A, z_A, trailing edge x_A, z_A
+        (m), release offset x, z (m), release velocity x, z (m/s, relative to the aircraft),
+        Hoerner k and C_D0 + dC_D0 (1).
+    hoerner : bool
+        Compute the constant coefficients from alpha with Hoerner's model (:func:`_hoerner`)
+        instead of taking cl, cd.
+    """
+    rho = consts[0]
+    half_t = consts[1]
+    lex = consts[2]
+    lez = consts[3]
+    tex = consts[4]
+    tez = consts[5]
+    for i in prange(P.shape[1]):
+        R = 0.5 * math.hypot(L[i], D[i])
+        c = math.cos(pitch[i])
+        s = math.sin(pitch[i])
+        P[0, i] = V[i]
+        P[1, i] = rho * (L[i] * D[i]) / (2.0 * m[i])
+        if hoerner:
+            P[2, i], P[3, i] = _hoerner(
+                math.sin(alpha[i]), math.cos(alpha[i]), consts[10], consts[11]
+            )
+        else:
+            P[2, i] = cl[i]
+            P[3, i] = cd[i]
+        P[4, i] = alpha[i]
+        P[5, i] = R + half_t
+        P[6, i] = R
+        P[7, i] = c * lex - s * lez
+        P[8, i] = s * lex + c * lez
+        P[9, i] = c * tex - s * tez
+        P[10, i] = s * tex + c * tez
+        P[11, i] = c
+        P[12, i] = s
+        P[13, i] = tex - R - 1.0
+        P[14, i] = consts[6]
+        P[15, i] = consts[7]
+        P[16, i] = V[i] + consts[8]
+        P[17, i] = consts[9]
+
+
+#: trajectories per parallel work item (many small items: costs vary with airspeed and alpha)
 _CHUNK = 128
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
-    n = P.shape[0]
-    nchunk = (n + _CHUNK - 1) // _CHUNK
+def _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    nchunk = (hi - lo + _CHUNK - 1) // _CHUNK
     for c in prange(nchunk):
         run_chunk(
             P,
@@ -1149,28 +1301,32 @@ def _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
             seed_words,
             out,
             flags,
-            c * _CHUNK,
-            min(n, (c + 1) * _CHUNK),
+            lo + c * _CHUNK,
+            min(hi, lo + (c + 1) * _CHUNK),
         )
 
 
-def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
-    """Integrate ``P.shape[0]`` independent trajectories in parallel (see :func:`run_one`).
+def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
+    """Integrate the independent trajectories ``lo:hi`` (default: all) in parallel.
 
-    Chunks of ``_CHUNK`` rows go to the lane kernel (:func:`run_chunk`), dynamically scheduled
-    one chunk at a time (row costs vary a lot with airspeed and alpha). Per trajectory the
-    arithmetic is exactly run_one's and the random stream depends only on its own rows, so the
-    results are bit-identical to run_one's, whatever the thread count, the chunking or the
-    order of the rows. ``out`` (n, NOUT) and ``flags`` (n,) are written in place.
+    ``P`` (NP, n), ``I`` (NI, n): one column per trajectory (see the module docstring and
+    :func:`run_one`). Chunks of ``_CHUNK`` columns go to the lane kernel (:func:`run_chunk`),
+    dynamically scheduled one chunk at a time (costs vary a lot with airspeed and alpha). Per
+    trajectory the arithmetic is exactly run_one's and the random stream depends only on its
+    own column, so the results are bit-identical to run_one's, whatever the thread count, the
+    chunking or the order of the columns. ``out`` (NOUT, n) and ``flags`` (n,) are written in
+    place.
     """
+    if hi is None:
+        hi = P.shape[1]
     with numba.parallel_chunksize(1):
-        _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags)
+        _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
 
 
 @njit(cache=True, error_model="numpy")
 def run_serial(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
-    """The reference batch: run_one row by row (one thread). For tests and benchmarks."""
+    """The reference batch: run_one column by column (one thread). For tests and benchmarks."""
     ws = workspace()
     rec = np.zeros((0, 8))
-    for i in range(P.shape[0]):
-        flags[i] = run_one(P[i], I[i], G, tb, tcl, tcd, gust_table, seed_words, out[i], rec, ws)
+    for i in range(P.shape[1]):
+        flags[i] = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws)

@@ -32,8 +32,10 @@ from stochsep.errors import InputError
 
 __all__ = [
     "POOL_SIZE",
+    "finish_stream_into",
     "init_stream",
     "init_stream_into",
+    "mix_prefix_into",
     "next_double",
     "next_normal_pair",
     "next_uint64",
@@ -299,17 +301,25 @@ def _assembled_word(entropy_words, spawn_words, n_run, i):
 
 
 @njit(cache=True, inline="always")
-def _mix_entropy_into(entropy_words, spawn_words, pool):
-    """numpy's ``SeedSequence.mix_entropy``: hash the assembled entropy into ``pool[0:4]``.
-
-    The assembled entropy is the run entropy (zero-padded to the pool size when a spawn key is
-    present) followed by the spawn words; nothing is allocated.
-    """
+def _n_run(entropy_words, spawn_words):
+    """Length of the run entropy in the assembled entropy (padded to the pool size when a
+    spawn key is present)."""
     n_ent = entropy_words.shape[0]
+    if spawn_words.shape[0] > 0 and n_ent < POOL_SIZE:
+        return POOL_SIZE
+    return n_ent
+
+
+@njit(cache=True, inline="always")
+def mix_prefix_into(entropy_words, spawn_words, n_prefix, pool):
+    """numpy's ``SeedSequence.mix_entropy`` up to and including spawn word ``n_prefix - 1``.
+
+    Hashes the run entropy and the first ``n_prefix`` spawn words into ``pool[0:4]`` and
+    returns the running hash constant; :func:`finish_stream_into` continues from there. Words
+    shared by many streams (the study seed and the study's own key words) can so be hashed once.
+    """
     n_spawn = spawn_words.shape[0]
-    n_run = n_ent
-    if n_spawn > 0 and n_ent < POOL_SIZE:
-        n_run = POOL_SIZE
+    n_run = _n_run(entropy_words, spawn_words)
     n_tot = n_run + n_spawn
     hash_const = _INIT_A
     for i in range(POOL_SIZE):
@@ -320,11 +330,67 @@ def _mix_entropy_into(entropy_words, spawn_words, pool):
             if i_src != i_dst:
                 h, hash_const = _hashmix(pool[i_src], hash_const)
                 pool[i_dst] = _mix(pool[i_dst], h)
-    for i_src in range(POOL_SIZE, n_tot):
+    return _mix_words_into(
+        entropy_words, spawn_words, POOL_SIZE, n_run + n_prefix, pool, hash_const
+    )
+
+
+@njit(cache=True, inline="always")
+def _mix_words_into(entropy_words, spawn_words, lo, hi, pool, hash_const):
+    """mix_entropy's tail loop over assembled words [lo, hi) (lo >= POOL_SIZE)."""
+    n_run = _n_run(entropy_words, spawn_words)
+    for i_src in range(max(lo, POOL_SIZE), hi):
         w = _assembled_word(entropy_words, spawn_words, n_run, i_src)
         for i_dst in range(POOL_SIZE):
             h, hash_const = _hashmix(w, hash_const)
             pool[i_dst] = _mix(pool[i_dst], h)
+    return hash_const
+
+
+@njit(cache=True, inline="always")
+def _mix_entropy_into(entropy_words, spawn_words, pool):
+    """numpy's ``SeedSequence.mix_entropy``: hash the assembled entropy into ``pool[0:4]``.
+
+    The assembled entropy is the run entropy (zero-padded to the pool size when a spawn key is
+    present) followed by the spawn words; nothing is allocated.
+    """
+    mix_prefix_into(entropy_words, spawn_words, spawn_words.shape[0], pool)
+
+
+@njit(cache=True, inline="always")
+def _state_from_pool_into(pool, state):
+    """SeedSequence ``generate_state(8, uint32)`` from the mixed pool, as a xoshiro256** state
+    (little-endian word pairs), with :func:`init_stream`'s all-zero guard."""
+    hash_b = _INIT_B
+    any_nonzero = False
+    for j in range(4):
+        word = np.uint64(0)
+        for half in range(2):
+            data_val = pool[(2 * j + half) % POOL_SIZE]
+            data_val = (data_val ^ hash_b) & _M32
+            hash_b = (hash_b * _MULT_B) & _M32
+            data_val = (data_val * hash_b) & _M32
+            data_val ^= data_val >> _XSHIFT
+            word |= (data_val & _M32) << np.uint64(32 * half)
+        state[j] = word
+        if word != np.uint64(0):
+            any_nonzero = True
+    if not any_nonzero:
+        for j in range(4):
+            state[j] = _NONZERO_STATE[j]
+
+
+@njit(cache=True, inline="always")
+def finish_stream_into(entropy_words, spawn_words, n_prefix, pool, hash_const, state):
+    """Complete :func:`init_stream_into` from a pool and hash constant that
+    :func:`mix_prefix_into` returned for the same run entropy and the same first ``n_prefix``
+    spawn words: hash the remaining spawn words into ``pool`` (overwritten) and write the
+    stream's xoshiro256** state into ``state``. Bit-identical to ``init_stream_into``."""
+    n_run = _n_run(entropy_words, spawn_words)
+    _mix_words_into(
+        entropy_words, spawn_words, n_run + n_prefix, n_run + spawn_words.shape[0], pool, hash_const
+    )
+    _state_from_pool_into(pool, state)
 
 
 @njit(cache=True, inline="always")
@@ -345,20 +411,4 @@ def init_stream_into(entropy_words, spawn_words, pool, state):
         ``uint64[>= 4]``; receives the state.
     """
     _mix_entropy_into(entropy_words, spawn_words, pool)
-    hash_b = _INIT_B
-    any_nonzero = False
-    for j in range(4):
-        word = np.uint64(0)
-        for half in range(2):
-            data_val = pool[(2 * j + half) % POOL_SIZE]
-            data_val = (data_val ^ hash_b) & _M32
-            hash_b = (hash_b * _MULT_B) & _M32
-            data_val = (data_val * hash_b) & _M32
-            data_val ^= data_val >> _XSHIFT
-            word |= (data_val & _M32) << np.uint64(32 * half)
-        state[j] = word
-        if word != np.uint64(0):
-            any_nonzero = True
-    if not any_nonzero:
-        for j in range(4):
-            state[j] = _NONZERO_STATE[j]
+    _state_from_pool_into(pool, state)

@@ -109,7 +109,7 @@ properties:
     default: {}
     additionalProperties: false
     properties:
-      dt: {type: number, exclusiveMinimum: 0, maximum: 0.2, default: 0.05, description: "RK4 step (s)"}
+      dt: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.2, description: "RK4 step (s)"}
       t_max: {type: number, exclusiveMinimum: 0, maximum: 60, default: 5.0, description: "longest trajectory (s)"}
   turbulence:
     type: object
@@ -119,7 +119,7 @@ properties:
       level: {enum: [none, weak, moderate, strong], default: none}
       altitude: {type: number, minimum: 0, maximum: 20000, default: 150.0, description: "height above ground for the Dryden scales (m)"}
       paper_literal: {type: boolean, default: false}
-      spacing: {type: number, exclusiveMinimum: 0, maximum: 50, default: 2.0, description: "gust grid spacing along x (m)"}
+      spacing: {type: number, exclusiveMinimum: 0, maximum: 50, default: 5.0, description: "gust grid spacing along x (m); at most 1/15 of min(L_u, L_w)"}
   stores:
     type: object
     default:
