@@ -70,7 +70,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from stochsep.core.rng import next_normal_pair
+from stochsep.core.rng import next_normal_pair, normal_pair_step
 
 __all__ = [
     "N_GSTATE",
@@ -82,6 +82,7 @@ __all__ = [
     "P_V",
     "P_W",
     "P_ZERO",
+    "gust_fill_uw",
     "gust_next_uw",
     "gust_next_v",
     "gust_start_uw",
@@ -118,17 +119,40 @@ def _second_order_start(params, off, gstate, i0, z1, z2):
 
 
 @njit(cache=True, inline="always")
-def _second_order_step(params, off, gstate, i0, z1, z2):
-    s1 = gstate[i0]
-    s2 = gstate[i0 + 1]
+def _so_step(params, off, s1, s2, z1, z2):
+    """One exact step of a second-order block on state (s1, s2): new state and output."""
     p = off + B_PHI
     q = off + B_LQ
     n1 = params[p] * s1 + params[p + 1] * s2 + params[q] * z1
     n2 = params[p + 2] * s1 + params[p + 3] * s2 + params[q + 2] * z1 + params[q + 3] * z2
+    c = off + B_C
+    return n1, n2, params[c] * n1 + params[c + 1] * n2
+
+
+@njit(cache=True, inline="always")
+def _second_order_step(params, off, gstate, i0, z1, z2):
+    n1, n2, out = _so_step(params, off, gstate[i0], gstate[i0 + 1], z1, z2)
     gstate[i0] = n1
     gstate[i0 + 1] = n2
-    c = off + B_C
-    return params[c] * n1 + params[c + 1] * n2
+    return out
+
+
+@njit(cache=True, inline="always")
+def _three_local(zp, pending, s0, s1, s2, s3):
+    """The next three deviates of the u/w generator's sequence (see the draw order), with the
+    pending deviate ``zp`` (valid when ``pending``) and the xoshiro state in locals.
+
+    Returns ``(z0, z1, z2, zp, pending, s0, s1, s2, s3)``.
+    """
+    if pending:
+        z0 = zp
+        z1, z2, s0, s1, s2, s3 = normal_pair_step(s0, s1, s2, s3)
+        pending = False
+    else:
+        z0, z1, s0, s1, s2, s3 = normal_pair_step(s0, s1, s2, s3)
+        z2, zp, s0, s1, s2, s3 = normal_pair_step(s0, s1, s2, s3)
+        pending = True
+    return z0, z1, z2, zp, pending, s0, s1, s2, s3
 
 
 @njit(cache=True, inline="always")
@@ -137,15 +161,11 @@ def _three_deviates(rng, gstate):
 
     ``gstate[3]`` holds a deviate left over from the previous pair when ``gstate[4]`` is 1.0.
     """
-    if gstate[4] != 0.0:
-        z0 = gstate[3]
-        z1, z2 = next_normal_pair(rng)
-        gstate[4] = 0.0
-    else:
-        z0, z1 = next_normal_pair(rng)
-        z2, zp = next_normal_pair(rng)
-        gstate[3] = zp
-        gstate[4] = 1.0
+    z0, z1, z2, zp, pending, rng[0], rng[1], rng[2], rng[3] = _three_local(
+        gstate[3], gstate[4] != 0.0, rng[0], rng[1], rng[2], rng[3]
+    )
+    gstate[3] = zp
+    gstate[4] = 1.0 if pending else 0.0
     return z0, z1, z2
 
 
@@ -187,6 +207,46 @@ def gust_next_uw(params, rng, gstate):
     u = params[P_PHI_U] * gstate[0] + params[P_BU] * z_u
     gstate[0] = u
     return u, _second_order_step(params, P_W, gstate, 1, z_w1, z_w2)
+
+
+@njit(cache=True, inline="always")
+def gust_fill_uw(params, rng, gstate, buf, k0, k1, mask):
+    """:func:`gust_next_uw` for grid points k0 + 1 .. k1 in a row, written to ``buf[k & mask]``.
+
+    The same draws and arithmetic as k1 - k0 calls of :func:`gust_next_uw` (bit for bit), with
+    the random and filter states in locals between the points: about half the time per point.
+    """
+    if params[P_ZERO] != 0.0:
+        for k in range(k0 + 1, k1 + 1):
+            buf[k & mask, 0] = 0.0
+            buf[k & mask, 1] = 0.0
+        return
+    phi = params[P_PHI_U]
+    bu = params[P_BU]
+    u = gstate[0]
+    w1 = gstate[1]
+    w2 = gstate[2]
+    zp = gstate[3]
+    pending = gstate[4] != 0.0
+    s0 = rng[0]
+    s1 = rng[1]
+    s2 = rng[2]
+    s3 = rng[3]
+    for k in range(k0 + 1, k1 + 1):
+        z_u, z_w1, z_w2, zp, pending, s0, s1, s2, s3 = _three_local(zp, pending, s0, s1, s2, s3)
+        u = phi * u + bu * z_u
+        w1, w2, w = _so_step(params, P_W, w1, w2, z_w1, z_w2)
+        buf[k & mask, 0] = u
+        buf[k & mask, 1] = w
+    gstate[0] = u
+    gstate[1] = w1
+    gstate[2] = w2
+    gstate[3] = zp
+    gstate[4] = 1.0 if pending else 0.0
+    rng[0] = s0
+    rng[1] = s1
+    rng[2] = s2
+    rng[3] = s3
 
 
 @njit(cache=True, inline="always")

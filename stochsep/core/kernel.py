@@ -56,7 +56,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from stochsep.core.gusts import gust_next_uw, gust_start_uw
+from stochsep.core.gusts import gust_fill_uw, gust_start_uw
 from stochsep.core.rng import finish_stream_into, init_stream_into, mix_prefix_into
 
 NP = 18
@@ -150,12 +150,9 @@ _GUST_AHEAD = 7
 @njit(cache=True, error_model="numpy")
 def _gust_fill(buf, nbuf, j, kmax, gp, rng, gstate):
     """Generate gust grid points up to index kmax into the ring buffer (out of line: rare)."""
-    while nbuf[j] <= kmax:
-        u, w = gust_next_uw(gp, rng, gstate)
-        m = nbuf[j] & _GUST_MASK
-        buf[m, 0] = u
-        buf[m, 1] = w
-        nbuf[j] += 1
+    if nbuf[j] <= kmax:
+        gust_fill_uw(gp, rng, gstate, buf, nbuf[j] - 1, kmax, _GUST_MASK)
+        nbuf[j] = kmax + 1
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -39,9 +39,11 @@ __all__ = [
     "next_double",
     "next_normal_pair",
     "next_uint64",
+    "normal_pair_step",
     "seed_words",
     "seedsequence_state",
     "xoshiro_state_from_words",
+    "xoshiro_step",
 ]
 
 #: Number of uint32 words in numpy's SeedSequence entropy pool (its default ``pool_size``).
@@ -231,6 +233,25 @@ def _rotl(x, k, k_comp):
     return (x << k) | (x >> k_comp)
 
 
+@njit(cache=True, inline="always")
+def xoshiro_step(s0, s1, s2, s3):
+    """One xoshiro256** step on a state held in four uint64 locals.
+
+    Returns ``(output, s0, s1, s2, s3)``. Generators that draw many numbers in a row keep the
+    state in locals (registers) this way instead of in an array that every draw loads and
+    stores (and that the compiler must assume other stores may alias).
+    """
+    result = _rotl(s1 * _U5, _U7, _U57) * _U9
+    t = s1 << _U17
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    s3 = _rotl(s3, _U45, _U19)
+    return result, s0, s1, s2, s3
+
+
 @njit(cache=True)
 def next_uint64(state):
     """Next xoshiro256** output; advances ``state`` (``uint64[4]``) in place.
@@ -240,22 +261,9 @@ def next_uint64(state):
     numpy.uint64
         Uniform on ``[0, 2**64)``.
     """
-    s0 = state[0]
-    s1 = state[1]
-    s2 = state[2]
-    s3 = state[3]
-    result = _rotl(s1 * _U5, _U7, _U57) * _U9
-    t = s1 << _U17
-    s2 ^= s0
-    s3 ^= s1
-    s1 ^= s2
-    s0 ^= s3
-    s2 ^= t
-    s3 = _rotl(s3, _U45, _U19)
-    state[0] = s0
-    state[1] = s1
-    state[2] = s2
-    state[3] = s3
+    result, state[0], state[1], state[2], state[3] = xoshiro_step(
+        state[0], state[1], state[2], state[3]
+    )
     return result
 
 
@@ -281,13 +289,25 @@ def next_normal_pair(state):
     tuple of float
         ``(z1, z2)``.
     """
+    a, b, state[0], state[1], state[2], state[3] = normal_pair_step(
+        state[0], state[1], state[2], state[3]
+    )
+    return a, b
+
+
+@njit(cache=True, inline="always")
+def normal_pair_step(s0, s1, s2, s3):
+    """:func:`next_normal_pair` on a state in four uint64 locals (see :func:`xoshiro_step`):
+    returns ``(z1, z2, s0, s1, s2, s3)``, the same deviates from the same draws."""
     while True:
-        a = 2.0 * next_double(state) - 1.0
-        b = 2.0 * next_double(state) - 1.0
+        r, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+        a = 2.0 * (float(r >> _U11) * _TWO_M53) - 1.0
+        r, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+        b = 2.0 * (float(r >> _U11) * _TWO_M53) - 1.0
         s = a * a + b * b
         if 0.0 < s < 1.0:
             f = np.sqrt(-2.0 * np.log(s) / s)
-            return a * f, b * f
+            return a * f, b * f, s0, s1, s2, s3
 
 
 @njit(cache=True, inline="always")
