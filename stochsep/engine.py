@@ -367,6 +367,20 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+#: the kernel's input arrays in :func:`_build`'s result, in the kernel functions' argument order
+_KERNEL_INPUTS = ("P", "I", "G", "tb", "tcl", "tcd", "gust_table", "seed_words")
+
+
+_Arr = np.ndarray
+_KernelInputs = tuple[_Arr, _Arr, _Arr, _Arr, _Arr, _Arr, _Arr, _Arr]
+
+
+def _kernel_inputs(arrays: Mapping[str, Any]) -> _KernelInputs:
+    """The kernel's leading arguments (see :mod:`stochsep.core.kernel`) from :func:`_build`."""
+    P, I, G, tb, tcl, tcd, gust_table, seed_words_ = (arrays[k] for k in _KERNEL_INPUTS)
+    return P, I, G, tb, tcl, tcd, gust_table, seed_words_
+
+
 def _run(
     arrays: dict[str, Any], threads: int | None, progress: bool, block: int
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -392,20 +406,7 @@ def _run(
     try:
         for lo in range(0, n, step):
             hi = min(n, lo + step)
-            kernel.run_batch(
-                arrays["P"],
-                arrays["I"],
-                arrays["G"],
-                arrays["tb"],
-                arrays["tcl"],
-                arrays["tcd"],
-                arrays["gust_table"],
-                arrays["seed_words"],
-                out,
-                flags,
-                lo,
-                hi,
-            )
+            kernel.run_batch(*_kernel_inputs(arrays), out, flags, lo, hi)
             if bar is not None:
                 bar.update(hi - lo)
     finally:
@@ -547,15 +548,11 @@ def trajectory(
     nrec = int(math.ceil(cfg["integration"]["t_max"] / cfg["integration"]["dt"])) + 2
     rec = np.full((nrec, 8), np.nan)
     out = np.zeros(kernel.NOUT)
+    inputs = _kernel_inputs(arrays)
     flags = kernel.run_one(
-        np.ascontiguousarray(arrays["P"][:, 0]),
-        np.ascontiguousarray(arrays["I"][:, 0]),
-        arrays["G"],
-        arrays["tb"],
-        arrays["tcl"],
-        arrays["tcd"],
-        arrays["gust_table"],
-        arrays["seed_words"],
+        np.ascontiguousarray(inputs[0][:, 0]),
+        np.ascontiguousarray(inputs[1][:, 0]),
+        *inputs[2:],
         out,
         rec,
         kernel.workspace(),

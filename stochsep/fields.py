@@ -107,6 +107,20 @@ def provenance(cfg: Mapping[str, Any], what: str) -> dict[str, Any]:
     }
 
 
+def concat(parts: Sequence[xr.Dataset], dim: str) -> xr.Dataset:
+    """``xarray.concat`` along ``dim`` with every variable stacked, shared coordinates and
+    attributes checked for equality, and conflicting attributes dropped."""
+    return xr.concat(
+        parts,
+        dim=dim,
+        data_vars="all",
+        coords="different",
+        compat="equals",
+        join="outer",
+        combine_attrs="drop_conflicts",
+    )
+
+
 def gather(chunks: Sequence[xr.Dataset], *, expected: int | None = None) -> xr.Dataset:
     """Concatenate evaluation chunks by their ``sample`` coordinate, in sample order.
 
@@ -120,15 +134,7 @@ def gather(chunks: Sequence[xr.Dataset], *, expected: int | None = None) -> xr.D
         c.assign({k: c[k].astype(object) for k in c.data_vars if c[k].dtype.kind == "U"})
         for c in chunks
     ]
-    ds = xr.concat(
-        parts,
-        dim="sample",
-        data_vars="all",
-        coords="different",
-        compat="equals",
-        join="outer",
-        combine_attrs="drop_conflicts",
-    )
+    ds = concat(parts, "sample")
     for k in ds.data_vars:
         if ds[k].dtype == object:
             ds[k] = ds[k].astype(str)

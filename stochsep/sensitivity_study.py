@@ -20,6 +20,7 @@ import xarray as xr
 
 from stochsep.config import load_config
 from stochsep.engine import evaluate
+from stochsep.fields import concat
 from stochsep.sensitivity import parse_distribution
 
 __all__ = ["expand_designs", "envelope_metrics", "fraction_below_zero", "OUTPUT_ATTRS"]
@@ -244,15 +245,7 @@ def _write_indices(
     from stochsep.pipeline import log
 
     parts = [r.expand_dims(design=[d]) for d, r in per_design.items()]
-    ds = xr.concat(
-        parts,
-        dim="design",
-        data_vars="all",
-        coords="different",
-        compat="equals",
-        join="outer",
-        combine_attrs="drop_conflicts",
-    )
+    ds = concat(parts, "design")
     first = next(iter(per_design.values()))
     ds.attrs.update(provenance(cfg, title))
     ds.attrs["method"] = first.attrs.get("method", "")

@@ -17,11 +17,10 @@ import pytest
 import stochsep
 from stochsep.core import kernel
 from stochsep.core.rng import init_stream, init_stream_into, seed_words
-from stochsep.engine import _build
+from stochsep.engine import _build, _kernel_inputs
 from tests.conftest import random_paper_samples
 
 N = 3000
-KEYS = ("P", "I", "G", "tb", "tcl", "tcd", "gust_table", "seed_words")
 
 
 def _samples(n: int, seed: int, levels: tuple[str, ...]):
@@ -39,7 +38,7 @@ def _config(hold: str, model: str = "hoerner"):
 
 def _arrays(levels, hold, seed=5, n=N, model="hoerner"):
     a = _build(_samples(n, seed, levels), _config(hold, model))
-    return [a[k] for k in KEYS]
+    return list(_kernel_inputs(a))
 
 
 def _reference(args):
@@ -149,7 +148,7 @@ def test_engine_uses_the_lane_kernel_results():
     ds = _samples(400, 31, ("none", "strong"))
     cfg = _config("angle_of_attack")
     res = stochsep.evaluate(ds, cfg, threads=2)
-    ref = _reference([_build(ds, cfg)[k] for k in KEYS])
+    ref = _reference(_kernel_inputs(_build(ds, cfg)))
     np.testing.assert_array_equal(res["min_clearance"].values, ref[0][0])
     np.testing.assert_array_equal(res["t_end"].values, ref[0][4])
     np.testing.assert_array_equal(res["impact"].values, (ref[1] & kernel.FLAG_IMPACT) != 0)

@@ -23,9 +23,9 @@ TINY = REPO / "tests" / "data" / "tiny_config.yaml"
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 
-def snakemake(workdir: Path, *args: str, timeout: int = 300) -> subprocess.CompletedProcess:
-    workdir.mkdir(parents=True, exist_ok=True)
-    cmd = [
+def snakemake_cmd(workdir: Path, *args: str) -> list[str]:
+    """The Snakemake command line for the tiny config in ``workdir``."""
+    return [
         *SNAKEMAKE,
         "-s",
         str(REPO / "Snakefile"),
@@ -35,6 +35,11 @@ def snakemake(workdir: Path, *args: str, timeout: int = 300) -> subprocess.Compl
         str(workdir),
         *args,
     ]
+
+
+def snakemake(workdir: Path, *args: str, timeout: int = 300) -> subprocess.CompletedProcess:
+    workdir.mkdir(parents=True, exist_ok=True)
+    cmd = snakemake_cmd(workdir, *args)
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ.get('PATH', '')}"}
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
@@ -282,18 +287,7 @@ def test_run_killed_mid_way_then_rerun_completes_without_partial_files(tmp_path,
     work = tmp_path / "killed"
     work.mkdir()
     target = "results/evaluations/tiny.nc"
-    cmd = [
-        *SNAKEMAKE,
-        "-s",
-        str(REPO / "Snakefile"),
-        "--configfile",
-        str(TINY),
-        "--directory",
-        str(work),
-        "--cores",
-        "1",
-        target,
-    ]
+    cmd = snakemake_cmd(work, "--cores", "1", target)
     proc = subprocess.Popen(
         cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
     )
