@@ -9,15 +9,18 @@ import pytest
 from numba import njit
 
 from stochsep.core.rng import (
+    ZIGGURAT_R,
+    ZIGGURAT_V,
     finish_stream_into,
     init_stream,
     mix_prefix_into,
     next_double,
-    next_normal_pair,
+    next_normal,
     next_uint64,
     seed_words,
     seedsequence_state,
     xoshiro_state_from_words,
+    ziggurat_tables,
 )
 from stochsep.errors import InputError
 
@@ -134,35 +137,60 @@ def test_next_double_is_53_bit_top_of_uint64() -> None:
         assert 0.0 <= x < 1.0
 
 
-def _polar_reference(u: list[float]) -> tuple[tuple[float, float], int]:
-    """Marsaglia polar method from a list of uniforms; returns the pair and uniforms used."""
-    i = 0
-    while True:
-        a, b = 2 * u[i] - 1, 2 * u[i + 1] - 1
-        i += 2
-        s = a * a + b * b
-        if 0 < s < 1:
-            f = math.sqrt(-2 * math.log(s) / s)
-            return (a * f, b * f), i
+def test_ziggurat_tables_cut_equal_areas() -> None:
+    """Every layer has area v and so has the base (rectangle plus tail); the layers stack up
+    to f(0) = 1: the tables cover the area under exp(-x²/2), x >= 0, in 256 equal pieces."""
+    k, w, f = ziggurat_tables()
+    m = 2.0**52
+    x = w * m  # x_i = right edge of layer i (x_0 is the base's pseudo-width v / f(r))
+    r = ZIGGURAT_R
+    assert x[255] == r
+    # layers 1..255: width x_i, height f(x_{i-1}) - f(x_i), with x_0 = 0 for the top layer
+    edges = np.concatenate([[0.0], x[1:]])
+    fx = np.exp(-0.5 * edges**2)
+    np.testing.assert_allclose(f[1:], fx[1:], rtol=1e-15)
+    areas = x[1:] * (fx[:-1] - fx[1:])
+    np.testing.assert_allclose(areas, ZIGGURAT_V, rtol=1e-8)
+    # base: rectangle r f(r) plus the tail integral sqrt(pi/2) erfc(r/sqrt 2)
+    base = r * math.exp(-0.5 * r * r) + math.sqrt(math.pi / 2) * math.erfc(r / math.sqrt(2))
+    assert base == pytest.approx(ZIGGURAT_V, rel=1e-9)
+    # the 256 pieces cover the half-Gaussian area sqrt(pi / 2): 99.3 % of draws are kept
+    assert 0.99 < math.sqrt(math.pi / 2) / (256 * ZIGGURAT_V) < 1.0
+    # immediate acceptance: m < k_i  <=>  m w_i < x_{i-1} (the part of layer i under the curve)
+    np.testing.assert_allclose(k[2:].astype(float) / m, x[1:-1] / x[2:], rtol=1e-15, atol=2.0**-52)
+    assert k[1] == 0
+    assert k[0] / m == pytest.approx(r / x[0], rel=1e-15)
 
 
-def test_next_normal_pair_is_polar_and_deterministic() -> None:
-    n_rejected = 0
-    for r in range(200):
+@njit
+def _normal_and_outputs(state, n):
+    """n deviates; and the uint64 outputs of a copy of the stream, for the consumption check."""
+    copy = state.copy()
+    z = np.empty(n)
+    for i in range(n):
+        z[i] = next_normal(state)
+    o = np.empty(n, np.uint64)
+    for i in range(n):
+        o[i] = next_uint64(copy)
+    return z, o
+
+
+def test_ziggurat_fast_path_is_one_output_per_deviate() -> None:
+    """Fast draws are ±(o >> 12) w[o & 255], sign from bit 8, one uint64 each; a rejected draw
+    consumes more (checked by where the streams part)."""
+    k, w, _f = ziggurat_tables()
+    for r in range(20):
         s = init_stream(seed_words(3), np.array([r], dtype=np.uint32))
-        s_copy = s.copy()
-        s_again = s.copy()
-        z = next_normal_pair(s)
-        assert next_normal_pair(s_again) == z
-        uniforms = [next_double(s_copy) for _ in range(40)]
-        ref, used = _polar_reference(uniforms)
-        n_rejected += used // 2 - 1
-        assert z == pytest.approx(ref, rel=1e-14, abs=1e-15)
-        replay = init_stream(seed_words(3), np.array([r], dtype=np.uint32))
-        for _ in range(used):
-            next_double(replay)
-        np.testing.assert_array_equal(s, replay)  # consumed exactly 2 uint64 per attempt
-    assert n_rejected > 0  # the rejection branch was exercised
+        z, o = _normal_and_outputs(s.copy(), 40)
+        for j in range(40):
+            i, mag = int(o[j]) & 0xFF, int(o[j]) >> 12
+            if mag >= int(k[i]):  # the slow branch: the streams no longer line up
+                break
+            expect = mag * w[i] * (-1.0 if int(o[j]) & 0x100 else 1.0)
+            assert z[j] == expect
+        s1, s2 = s.copy(), s.copy()
+        assert next_normal(s1) == next_normal(s2)  # deterministic
+        np.testing.assert_array_equal(s1, s2)
 
 
 # ---------------------------------------------------------------- statistical moments
@@ -177,12 +205,10 @@ def _draw_uniform(state, n):
 
 
 @njit
-def _draw_normal(state, n_pairs):
-    out = np.empty(2 * n_pairs)
-    for i in range(n_pairs):
-        a, b = next_normal_pair(state)
-        out[2 * i] = a
-        out[2 * i + 1] = b
+def _draw_normal(state, n):
+    out = np.empty(n)
+    for i in range(n):
+        out[i] = next_normal(state)
     return out
 
 
@@ -202,9 +228,8 @@ def test_uniform_moments() -> None:
 
 
 def test_normal_moments() -> None:
-    n_pairs = 1_000_000
-    z = _draw_normal(init_stream(seed_words(77), np.array([5], dtype=np.uint32)), n_pairs)
-    n = z.size
+    n = 2_000_000
+    z = _draw_normal(init_stream(seed_words(77), np.array([5], dtype=np.uint32)), n)
     m = z.mean()
     var = z.var()
     skew = np.mean((z - m) ** 3) / var**1.5
@@ -215,13 +240,32 @@ def test_normal_moments() -> None:
     assert abs(var - 1.0) < 5 * math.sqrt(2 / n)
     assert abs(skew) < 5 * math.sqrt(6 / n)
     assert abs(exkurt) < 5 * math.sqrt(24 / n)
-    # the two members of a pair are uncorrelated
-    r12 = np.corrcoef(z[0::2], z[1::2])[0, 1]
-    assert abs(r12) < 5 / math.sqrt(n_pairs)
-    # tail probability P(|z| > 3) = 0.0026998
-    p3 = np.mean(np.abs(z) > 3.0)
-    p_true = math.erfc(3 / math.sqrt(2))
-    assert abs(p3 - p_true) < 5 * math.sqrt(p_true * (1 - p_true) / n)
+    # successive deviates are uncorrelated
+    r12 = np.corrcoef(z[:-1], z[1:])[0, 1]
+    assert abs(r12) < 5 / math.sqrt(n)
+
+
+def test_normal_distribution_against_the_exact_cdf() -> None:
+    """Kolmogorov-Smirnov over 2e6 deviates, bin probabilities in the wedges, the base layer
+    and the tail (beyond r = 3.654) against Phi: a wrong table or branch shows up here."""
+    n = 2_000_000
+    z = _draw_normal(init_stream(seed_words(78), np.array([1], dtype=np.uint32)), n)
+    zs = np.sort(z)
+    cdf = 0.5 * np.array([math.erfc(-v / math.sqrt(2)) for v in zs[:: n // 20000]])
+    emp = (np.arange(n)[:: n // 20000] + 0.5) / n
+    assert np.max(np.abs(emp - cdf)) < 1.63 / math.sqrt(n) * 1.5  # KS, well beyond 1 %
+    # bin counts in |z|: narrow bins near 0 (the top, wedge-only layer), a middle band, the
+    # edge of the base layer and the tail
+    edges = [0.0, 0.05, 0.2152, 1.0, 2.0, 3.0, 3.5, ZIGGURAT_R, 4.0, 4.5, np.inf]
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        p = math.erfc(lo / math.sqrt(2)) - (math.erfc(hi / math.sqrt(2)) if hi < np.inf else 0.0)
+        c = np.count_nonzero((np.abs(z) >= lo) & (np.abs(z) < hi))
+        se = math.sqrt(n * p * (1 - p))
+        assert abs(c - n * p) < 5 * se + 1, (lo, hi, c, n * p)
+    # both signs alike in the tail
+    assert abs(
+        np.count_nonzero(z > ZIGGURAT_R) - np.count_nonzero(z < -ZIGGURAT_R)
+    ) < 5 * math.sqrt(n * math.erfc(ZIGGURAT_R / math.sqrt(2)))
 
 
 @njit

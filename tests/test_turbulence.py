@@ -27,7 +27,7 @@ from stochsep.core.gusts import (
     gust_start_uw,
     gust_start_v,
 )
-from stochsep.core.rng import init_stream, next_normal_pair, seed_words
+from stochsep.core.rng import init_stream, next_normal, seed_words
 from stochsep.errors import InputError
 from stochsep.turbulence import (
     LEVELS,
@@ -289,18 +289,15 @@ def test_frozen_gusts_uses_engine_generator_and_documented_draw_order() -> None:
         rng_a, rng_b = rng_ref.copy(), rng_ref.copy()
         rng_va, rng_vb = rng_v_ref.copy(), rng_v_ref.copy()
         gs, gs_v = np.zeros(5), np.zeros(5)
-        # manual replay: the deviates of successive pairs, in order, three per grid point
-        pending: list[float] = []
+        # manual replay: the stream's deviates in order, three per grid point
 
-        def deviate(pending: list[float] = pending, rng_b: np.ndarray = rng_b) -> float:
-            if not pending:
-                pending.extend(next_normal_pair(rng_b))
-            return pending.pop(0)
+        def deviate(rng_b: np.ndarray = rng_b) -> float:
+            return next_normal(rng_b)
 
         u_a, w_a = gust_start_uw(params, rng_a, gs)
         v_a = gust_start_v(params, rng_va, gs_v)
         zu, zw1, zw2 = deviate(), deviate(), deviate()
-        zv1, zv2 = next_normal_pair(rng_vb)
+        zv1, zv2 = next_normal(rng_vb), next_normal(rng_vb)
         u = s_u * zu
         sw = ls_w @ np.array([zw1, zw2])
         sv = ls_v @ np.array([zv1, zv2])
@@ -311,7 +308,7 @@ def test_frozen_gusts_uses_engine_generator_and_documented_draw_order() -> None:
             u_a, w_a = gust_next_uw(params, rng_a, gs)
             v_a = gust_next_v(params, rng_va, gs_v)
             zu, zw1, zw2 = deviate(), deviate(), deviate()
-            zv1, zv2 = next_normal_pair(rng_vb)
+            zv1, zv2 = next_normal(rng_vb), next_normal(rng_vb)
             u = phi_u * u + b_u * zu
             sw = phi_w @ sw + lq_w @ np.array([zw1, zw2])
             sv = phi_v @ sv + lq_v @ np.array([zv1, zv2])
@@ -321,8 +318,8 @@ def test_frozen_gusts_uses_engine_generator_and_documented_draw_order() -> None:
             assert ds.u_g.values[r, k] == u_a
             assert ds.w_g.values[r, k] == w_a
             assert ds.v_g.values[r, k] == v_a
-        # three pairs per two grid points: 21 points consume 32 pairs (the last deviate pending)
-        assert ds.sizes["x"] == 21 and len(pending) == 1
+        # three deviates per grid point and nothing else: the streams end in the same state
+        assert ds.sizes["x"] == 21
         np.testing.assert_array_equal(rng_a, rng_b)
         np.testing.assert_array_equal(rng_va, rng_vb)
 

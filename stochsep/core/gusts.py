@@ -34,23 +34,17 @@ Parameter vector
 Gust state
 ----------
 ``gstate`` (``float64``, length >= :data:`N_GSTATE` = 5): ``[0]`` u_g, ``[1:3]`` w shaping-filter
-state, ``[3:5]`` v shaping-filter state (the v generator). The
-u/w generator uses ``[3]`` for a pending normal deviate and ``[4]`` as its flag (1.0 when one is
-pending) instead.
+state, ``[3:5]`` v shaping-filter state (the v generator; the u/w generator leaves them alone).
 
 Draw order (fixed)
 ------------------
-Normal deviates come from :func:`stochsep.core.rng.next_normal_pair` (Marsaglia polar: two uint64
-outputs per attempt).
+Normal deviates come from :func:`stochsep.core.rng.normal_step` (a ziggurat: one uint64 output
+per deviate, except in its rare rejection branch).
 
-u/w generator (the engine's): the deviates of successive pairs form one sequence
-``z_1, z_2, z_3, ...`` (both deviates of every pair are used, in order; a deviate left over at
-the end of a grid point is the first one of the next point). Every grid point (the start and
-each step) takes exactly three consecutive deviates ``(z_u, z_w1, z_w2)``: point 0 uses pair 1
-(both) and the first deviate of pair 2, point 1 the second deviate of pair 2 and pair 3, and so
-on (three pairs per two grid points).
+u/w generator (the engine's): every grid point (the start and each step) takes the next three
+deviates of its stream, ``(z_u, z_w1, z_w2)``, in that order.
 
-v generator (its own stream): one pair per grid point, ``(z_v1, z_v2)``.
+v generator (its own stream): the next two deviates per grid point, ``(z_v1, z_v2)``.
 
 In both generators u uses ``z_u``, w uses ``(z_w1, z_w2)``, v uses ``(z_v1, z_v2)``. At the start
 ``s = Ls · z``, ``u = σ_u z_u``; at a step ``s ← Φ s + Lq · z``, ``u ← φ_u u + b_u z_u``. When the
@@ -70,7 +64,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from stochsep.core.rng import next_normal_pair, normal_pair_step
+from stochsep.core.rng import next_normal, normal_step
 
 __all__ = [
     "N_GSTATE",
@@ -138,34 +132,19 @@ def _second_order_step(params, off, gstate, i0, z1, z2):
 
 
 @njit(cache=True, inline="always")
-def _three_local(zp, pending, s0, s1, s2, s3):
-    """The next three deviates of the u/w generator's sequence (see the draw order), with the
-    pending deviate ``zp`` (valid when ``pending``) and the xoshiro state in locals.
-
-    Returns ``(z0, z1, z2, zp, pending, s0, s1, s2, s3)``.
-    """
-    if pending:
-        z0 = zp
-        z1, z2, s0, s1, s2, s3 = normal_pair_step(s0, s1, s2, s3)
-        pending = False
-    else:
-        z0, z1, s0, s1, s2, s3 = normal_pair_step(s0, s1, s2, s3)
-        z2, zp, s0, s1, s2, s3 = normal_pair_step(s0, s1, s2, s3)
-        pending = True
-    return z0, z1, z2, zp, pending, s0, s1, s2, s3
+def _three_local(s0, s1, s2, s3):
+    """The next three deviates ``(z_u, z_w1, z_w2)`` of the u/w generator's stream, with the
+    xoshiro state in locals. Returns ``(z0, z1, z2, s0, s1, s2, s3)``."""
+    z0, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
+    z1, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
+    z2, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
+    return z0, z1, z2, s0, s1, s2, s3
 
 
 @njit(cache=True, inline="always")
-def _three_deviates(rng, gstate):
-    """The next three deviates of the u/w generator's sequence (see the draw order).
-
-    ``gstate[3]`` holds a deviate left over from the previous pair when ``gstate[4]`` is 1.0.
-    """
-    z0, z1, z2, zp, pending, rng[0], rng[1], rng[2], rng[3] = _three_local(
-        gstate[3], gstate[4] != 0.0, rng[0], rng[1], rng[2], rng[3]
-    )
-    gstate[3] = zp
-    gstate[4] = 1.0 if pending else 0.0
+def _three_deviates(rng):
+    """The next three deviates of the u/w generator's stream (see the draw order)."""
+    z0, z1, z2, rng[0], rng[1], rng[2], rng[3] = _three_local(rng[0], rng[1], rng[2], rng[3])
     return z0, z1, z2
 
 
@@ -180,16 +159,14 @@ def gust_start_uw(params, rng, gstate):
     rng : numpy.ndarray
         ``uint64[4]`` xoshiro256** state, advanced in place (three deviates, see the draw order).
     gstate : numpy.ndarray
-        ``float64[>= 5]``, overwritten (``[0:3]`` u and w state, ``[3:5]`` pending deviate).
+        ``float64[>= 3]``, ``[0:3]`` overwritten with the u and w state.
     """
-    gstate[3] = 0.0
-    gstate[4] = 0.0
     if params[P_ZERO] != 0.0:
         gstate[0] = 0.0
         gstate[1] = 0.0
         gstate[2] = 0.0
         return 0.0, 0.0
-    z_u, z_w1, z_w2 = _three_deviates(rng, gstate)
+    z_u, z_w1, z_w2 = _three_deviates(rng)
     u = params[P_SIGMA_U] * z_u
     gstate[0] = u
     return u, _second_order_start(params, P_W, gstate, 1, z_w1, z_w2)
@@ -203,7 +180,7 @@ def gust_next_uw(params, rng, gstate):
     """
     if params[P_ZERO] != 0.0:
         return 0.0, 0.0
-    z_u, z_w1, z_w2 = _three_deviates(rng, gstate)
+    z_u, z_w1, z_w2 = _three_deviates(rng)
     u = params[P_PHI_U] * gstate[0] + params[P_BU] * z_u
     gstate[0] = u
     return u, _second_order_step(params, P_W, gstate, 1, z_w1, z_w2)
@@ -226,14 +203,12 @@ def gust_fill_uw(params, rng, gstate, buf, k0, k1, mask):
     u = gstate[0]
     w1 = gstate[1]
     w2 = gstate[2]
-    zp = gstate[3]
-    pending = gstate[4] != 0.0
     s0 = rng[0]
     s1 = rng[1]
     s2 = rng[2]
     s3 = rng[3]
     for k in range(k0 + 1, k1 + 1):
-        z_u, z_w1, z_w2, zp, pending, s0, s1, s2, s3 = _three_local(zp, pending, s0, s1, s2, s3)
+        z_u, z_w1, z_w2, s0, s1, s2, s3 = _three_local(s0, s1, s2, s3)
         u = phi * u + bu * z_u
         w1, w2, w = _so_step(params, P_W, w1, w2, z_w1, z_w2)
         buf[k & mask, 0] = u
@@ -241,8 +216,6 @@ def gust_fill_uw(params, rng, gstate, buf, k0, k1, mask):
     gstate[0] = u
     gstate[1] = w1
     gstate[2] = w2
-    gstate[3] = zp
-    gstate[4] = 1.0 if pending else 0.0
     rng[0] = s0
     rng[1] = s1
     rng[2] = s2
@@ -253,13 +226,14 @@ def gust_fill_uw(params, rng, gstate, buf, k0, k1, mask):
 def gust_start_v(params, rng, gstate):
     """Stationary initial state of the lateral component from its own stream; return v_g at x = 0.
 
-    ``gstate[3:5]`` receives the v shaping-filter state; one normal pair is drawn.
+    ``gstate[3:5]`` receives the v shaping-filter state; two deviates are drawn.
     """
     if params[P_ZERO] != 0.0:
         gstate[3] = 0.0
         gstate[4] = 0.0
         return 0.0
-    z_v1, z_v2 = next_normal_pair(rng)
+    z_v1 = next_normal(rng)
+    z_v2 = next_normal(rng)
     return _second_order_start(params, P_V, gstate, 3, z_v1, z_v2)
 
 
@@ -268,5 +242,6 @@ def gust_next_v(params, rng, gstate):
     """Advance the lateral state (``gstate[3:5]``) by Δx; return v_g at the next point."""
     if params[P_ZERO] != 0.0:
         return 0.0
-    z_v1, z_v2 = next_normal_pair(rng)
+    z_v1 = next_normal(rng)
+    z_v2 = next_normal(rng)
     return _second_order_step(params, P_V, gstate, 3, z_v1, z_v2)

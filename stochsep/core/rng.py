@@ -11,7 +11,8 @@ numba, the part of it that matters:
 The stream itself is xoshiro256** (Blackman & Vigna, https://prng.di.unimi.it/xoshiro256starstar.c)
 whose 4 x uint64 state is ``generate_state(8, np.uint32)`` viewed as 4 little-endian uint64 words
 (exactly what ``generate_state(4, np.uint64)`` returns). A state is a ``np.uint64`` array of
-length 4 that the ``next_*`` functions mutate in place.
+length 4 that the ``next_*`` functions mutate in place. Normal deviates come from a 256-layer
+ziggurat (Marsaglia & Tsang 2000) on one xoshiro output each (:func:`normal_step`).
 
 Assumptions
 -----------
@@ -36,10 +37,13 @@ __all__ = [
     "init_stream",
     "init_stream_into",
     "mix_prefix_into",
+    "ZIGGURAT_R",
+    "ZIGGURAT_V",
     "next_double",
-    "next_normal_pair",
+    "next_normal",
     "next_uint64",
-    "normal_pair_step",
+    "normal_step",
+    "ziggurat_tables",
     "seed_words",
     "seedsequence_state",
     "xoshiro_state_from_words",
@@ -71,6 +75,9 @@ _U45 = np.uint64(45)
 _U19 = np.uint64(19)
 _U11 = np.uint64(11)
 _TWO_M53 = 1.0 / 9007199254740992.0  # 2**-53
+_U8BITS = np.uint64(0xFF)
+_U256 = np.uint64(256)
+_U12 = np.uint64(12)
 # Replacement state if a seed ever hashes to all zeros (xoshiro's one forbidden state);
 # the words are splitmix64 outputs of 0, as the reference implementation recommends.
 _NONZERO_STATE = (
@@ -273,41 +280,115 @@ def next_double(state):
     return float(next_uint64(state) >> _U11) * _TWO_M53
 
 
-@njit(cache=True, inline="always")
-def next_normal_pair(state):
-    """Two independent standard normal deviates by Marsaglia's polar method.
+#: Ziggurat with 256 layers: the base layer's right edge r and the common layer area v (the
+#: area under exp(-x²/2), x >= 0, is cut into 256 pieces of area v: 255 rectangles and a base
+#: rectangle with the tail beyond r). Marsaglia & Tsang, J. Stat. Softw. 5(8), 2000.
+ZIGGURAT_R = 3.6541528853610088
+ZIGGURAT_V = 4.92867323399e-3
 
-    Each attempt consumes exactly two uint64 outputs (via :func:`next_double`):
-    ``a = 2 u1 - 1``, ``b = 2 u2 - 1``, ``s = a² + b²``; the attempt is rejected unless
-    ``0 < s < 1`` (probability 1 - π/4 ≈ 21.5 %), and the result is
-    ``(a f, b f)`` with ``f = sqrt(-2 ln s / s)``. No trigonometric functions are needed
-    (≈ 2.5x faster than Box–Muller here). Deterministic given the state; the number of uint64
-    consumed is 2 × (number of attempts).
+
+def ziggurat_tables(r: float = ZIGGURAT_R, v: float = ZIGGURAT_V) -> tuple[np.ndarray, ...]:
+    """Tables of the 256-layer ziggurat for a 52-bit magnitude.
+
+    Layer i (1..255) is the rectangle of width ``x_i`` between the heights ``f(x_i)`` and
+    ``f(x_{i-1})``, ``f(x) = exp(-x²/2)``, ``x_255 = r``, ``x_0 = 0``, each of area v; layer 0
+    is the base rectangle of height ``f(r)`` and width ``v / f(r)`` (it carries the tail).
 
     Returns
     -------
-    tuple of float
-        ``(z1, z2)``.
+    k : numpy.ndarray
+        ``uint64[256]``: a 52-bit magnitude ``m`` in layer i is accepted at once when
+        ``m < k[i]`` (the point lies under the curve for certain): ``k[i] = 2**52 x_{i-1} / x_i``,
+        ``k[0] = 2**52 r f(r) / v``, ``k[1] = 0``.
+    w : numpy.ndarray
+        ``float64[256]``: ``x = m w[i]`` maps the magnitude onto the layer, ``w[i] = x_i / 2**52``
+        (``w[0] = v / f(r) / 2**52``).
+    f : numpy.ndarray
+        ``float64[256]``: ``f[i] = f(x_i)`` (``f[0] = 1``).
     """
-    a, b, state[0], state[1], state[2], state[3] = normal_pair_step(
-        state[0], state[1], state[2], state[3]
-    )
-    return a, b
+    m = 2.0**52
+    k = np.zeros(256, np.uint64)
+    w = np.zeros(256)
+    f = np.zeros(256)
+    dn = r
+    tn = r
+    q = v / np.exp(-0.5 * dn * dn)
+    k[0] = np.uint64((dn / q) * m)
+    k[1] = 0
+    w[0] = q / m
+    w[255] = dn / m
+    f[0] = 1.0
+    f[255] = np.exp(-0.5 * dn * dn)
+    for i in range(254, 0, -1):
+        dn = np.sqrt(-2.0 * np.log(v / dn + np.exp(-0.5 * dn * dn)))
+        k[i + 1] = np.uint64((dn / tn) * m)
+        tn = dn
+        f[i] = np.exp(-0.5 * dn * dn)
+        w[i] = dn / m
+    return k, w, f
+
+
+_ZIG_K, _ZIG_W, _ZIG_F = ziggurat_tables()
+_ZIG_RINV = 1.0 / ZIGGURAT_R
 
 
 @njit(cache=True, inline="always")
-def normal_pair_step(s0, s1, s2, s3):
-    """:func:`next_normal_pair` on a state in four uint64 locals (see :func:`xoshiro_step`):
-    returns ``(z1, z2, s0, s1, s2, s3)``, the same deviates from the same draws."""
+def normal_step(s0, s1, s2, s3):
+    """One standard normal deviate by the ziggurat, on a xoshiro256** state in four uint64
+    locals (see :func:`xoshiro_step`): returns ``(z, s0, s1, s2, s3)``.
+
+    One output ``o`` gives the layer ``i = o & 0xFF``, the sign (bit 8) and a 52-bit magnitude
+    ``m = o >> 12``; ``z = ±m w[i]`` is returned at once when ``m < k[i]`` (98.8 % of draws, one
+    uint64 consumed). Otherwise :func:`_normal_slow` decides with further outputs (the wedge
+    test, or Marsaglia's tail method for layer 0). Exact in distribution up to the 52-bit
+    resolution; no transcendental function on the fast path.
+    """
+    o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+    i = np.intp(o & _U8BITS)
+    m = o >> _U12
+    x = float(np.int64(m)) * _ZIG_W[i]
+    x = -x if (o & _U256) != 0 else x
+    if m >= _ZIG_K[i]:
+        x, s0, s1, s2, s3 = _normal_slow(x, i, (o & _U256) != 0, s0, s1, s2, s3)
+    return x, s0, s1, s2, s3
+
+
+@njit(cache=True)
+def _normal_slow(x, i, neg, s0, s1, s2, s3):
+    """The ziggurat's rare branch for a rejected fast draw ``x`` in layer ``i`` (out of line:
+    scalar arguments only, so the call is cheap). Returns ``(z, s0, s1, s2, s3)``."""
     while True:
-        r, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
-        a = 2.0 * (float(r >> _U11) * _TWO_M53) - 1.0
-        r, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
-        b = 2.0 * (float(r >> _U11) * _TWO_M53) - 1.0
-        s = a * a + b * b
-        if 0.0 < s < 1.0:
-            f = np.sqrt(-2.0 * np.log(s) / s)
-            return a * f, b * f, s0, s1, s2, s3
+        if i == 0:
+            # tail beyond r: x = r + e1 / r with e1, e2 ~ Exp(1), accepted when 2 e2 > (e1 / r)²
+            while True:
+                o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+                xx = -_ZIG_RINV * np.log1p(-(float(o >> _U11) * _TWO_M53))
+                o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+                yy = -np.log1p(-(float(o >> _U11) * _TWO_M53))
+                if yy + yy > xx * xx:
+                    z = ZIGGURAT_R + xx
+                    return (-z if neg else z), s0, s1, s2, s3
+        # wedge: accept when a uniform height in layer i falls under the curve at x
+        o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+        y = _ZIG_F[i] + (float(o >> _U11) * _TWO_M53) * (_ZIG_F[i - 1] - _ZIG_F[i])
+        if y < np.exp(-0.5 * x * x):
+            return x, s0, s1, s2, s3
+        # rejected: a fresh draw
+        o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+        i = np.intp(o & _U8BITS)
+        neg = (o & _U256) != 0
+        m = o >> _U12
+        x = float(np.int64(m)) * _ZIG_W[i]
+        x = -x if neg else x
+        if m < _ZIG_K[i]:
+            return x, s0, s1, s2, s3
+
+
+@njit(cache=True, inline="always")
+def next_normal(state):
+    """One standard normal deviate (:func:`normal_step`); advances ``state`` (``uint64[4]``)."""
+    z, state[0], state[1], state[2], state[3] = normal_step(state[0], state[1], state[2], state[3])
+    return z
 
 
 @njit(cache=True, inline="always")
