@@ -190,15 +190,19 @@ def _level_codes(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
     """Each sample's turbulence level as its index in ``LEVELS`` (int64, shape (n,))."""
     if "turbulence" not in ds:
         return np.full(n, LEVELS.index(cfg["turbulence"]["level"]), dtype=np.int64)
-    uniq, inv = np.unique(np.asarray(ds["turbulence"].values).astype(str), return_inverse=True)
-    for u in uniq:
-        if u not in LEVELS:
-            i = int(np.argmax(inv == np.searchsorted(uniq, u)))
-            raise InputError(
-                f"samples variable 'turbulence': {str(u)!r} at sample index {i} is not one of "
-                + ", ".join(LEVELS)
-            )
-    return np.array([LEVELS.index(u) for u in uniq], dtype=np.int64)[inv.ravel()]
+    # one vectorised comparison per level (a sort-based np.unique of 10⁶ strings took 0.3 s)
+    names = np.asarray(ds["turbulence"].values).astype(str).ravel()
+    codes = np.full(names.shape, -1, dtype=np.int64)
+    for code, lv in enumerate(LEVELS):
+        codes[names == lv] = code
+    bad = np.flatnonzero(codes < 0)
+    if bad.size:
+        i = int(bad[0])
+        raise InputError(
+            f"samples variable 'turbulence': {str(names[i])!r} at sample index {i} is not one of "
+            + ", ".join(LEVELS)
+        )
+    return codes
 
 
 def _coefficients(
