@@ -910,298 +910,325 @@ def _lane_close_step(
     F[_H6 * LANES + l] = hn / 6.0
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, GENERAL):
-    """Run rows [lo, hi) on LANES lanes. GENERAL (a literal): modes 0/1 and turbulence per
-    lane; otherwise every row is mode 0 without turbulence."""
-    dt = G[0]
-    t_max = G[1]
-    g = G[2]
-    hk = G[3]
-    hcd0 = G[4]
-    F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
-    L = np.zeros(_NIL * LANES, np.int64)
-    if GENERAL:
-        gbuf = np.empty((LANES, _GUST_BUF, 2))
-        gst = np.zeros((LANES, 8))
-        rngs = np.zeros((LANES, 4), np.uint64)
-    else:
-        gbuf = np.empty((LANES, 1, 2))
-        gst = np.zeros((LANES, 8))
-        rngs = np.zeros((LANES, 4), np.uint64)
-    nbuf = np.zeros(LANES, np.int64)
-    pool = np.zeros(4, np.uint64)
-    spawn = np.zeros(4, np.uint32)
-    pre = np.zeros(8, np.uint64)
-    ws = workspace()
-    rec = np.zeros((0, 8))
-    for i in range(lo, hi):
-        if not _lane_eligible(I, i, t_max):
-            flags[i] = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws)
-    nxt = _lane_next(I, lo, hi, t_max)
-    nact = 0
-    for l in range(LANES):
-        if nxt < hi:
-            _lane_load(F, L, l, nxt, P, I, G)
-            if GENERAL and I[1, nxt] >= 0:
-                _lane_start_gusts(
-                    F, L, l, nxt, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
-                )
-            nxt = _lane_next(I, nxt + 1, hi, t_max)
+def _lanes_variant(GENERAL):
+    """The lane kernel for rows [lo, hi), compiled on its own for one value of ``GENERAL``.
+
+    GENERAL (a constant of the closure): modes 0/1 and turbulence per lane; otherwise every row
+    is mode 0 without turbulence. Each variant is a separate numba function rather than an
+    ``inline="always"`` body in two wrappers: numba's IR inliner deep-copies the callee block by
+    block together with its whole variable scope, which is quadratic in the size of this
+    function and took most of the cold compilation time.
+    """
+
+    def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl):
+        """Run rows [lo, hi) on LANES lanes (see :func:`_lanes_variant`)."""
+        dt = G[0]
+        t_max = G[1]
+        g = G[2]
+        hk = G[3]
+        hcd0 = G[4]
+        F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
+        L = np.zeros(_NIL * LANES, np.int64)
+        if GENERAL:
+            gbuf = np.empty((LANES, _GUST_BUF, 2))
+            gst = np.zeros((LANES, 8))
+            rngs = np.zeros((LANES, 4), np.uint64)
         else:
-            L[_ACTIVE * LANES + l] = 0
-        nact += L[_ACTIVE * LANES + l]
-    while nact > 0:
-        if not GENERAL:
-            for l in range(nl):
-                px = F[_PX * LANES + l]
-                pz = F[_PZ * LANES + l]
-                vx = F[_VX * LANES + l]
-                vz = F[_VZ * LANES + l]
-                t = F[_T * LANES + l]
-                V = F[_V * LANES + l]
-                kk = F[_KK * LANES + l]
-                cl = F[_CL * LANES + l]
-                cd = F[_CD * LANES + l]
-                h = F[_H * LANES + l]
-                a1x, a1z = _accel01(vx, vz, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                k1px = vx - V
-                k1pz = vz
-                v2x = vx + 0.5 * h * a1x
-                v2z = vz + 0.5 * h * a1z
-                a2x, a2z = _accel01(v2x, v2z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                k2px = v2x - V
-                k2pz = v2z
-                v3x = vx + 0.5 * h * a2x
-                v3z = vz + 0.5 * h * a2z
-                a3x, a3z = _accel01(v3x, v3z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                k3px = v3x - V
-                k3pz = v3z
-                v4x = vx + h * a3x
-                v4z = vz + h * a3z
-                a4x, a4z = _accel01(v4x, v4z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                k4px = v4x - V
-                k4pz = v4z
-                _lane_close_step(
-                    F,
-                    l,
-                    px,
-                    pz,
-                    vx,
-                    vz,
-                    t,
-                    h,
-                    F[_H6 * LANES + l],
-                    V,
-                    k1px,
-                    k2px,
-                    k3px,
-                    k4px,
-                    k1pz,
-                    k2pz,
-                    k3pz,
-                    k4pz,
-                    a1x,
-                    a2x,
-                    a3x,
-                    a4x,
-                    a1z,
-                    a2z,
-                    a3z,
-                    a4z,
-                    t_max,
-                    dt,
+            gbuf = np.empty((LANES, 1, 2))
+            gst = np.zeros((LANES, 8))
+            rngs = np.zeros((LANES, 4), np.uint64)
+        nbuf = np.zeros(LANES, np.int64)
+        pool = np.zeros(4, np.uint64)
+        spawn = np.zeros(4, np.uint32)
+        pre = np.zeros(8, np.uint64)
+        ws = workspace()
+        rec = np.zeros((0, 8))
+        for i in range(lo, hi):
+            if not _lane_eligible(I, i, t_max):
+                flags[i] = run_column(
+                    P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws
                 )
-        else:
-            _lane_gusts(F, L, 0, nl, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(nl):
-                vx = F[_VX * LANES + l]
-                vz = F[_VZ * LANES + l]
-                h = F[_H * LANES + l]
-                a1x, a1z = _accel01(
-                    vx,
-                    vz,
-                    F[_UG * LANES + l],
-                    F[_WG * LANES + l],
-                    F[_KK * LANES + l],
-                    F[_CL * LANES + l],
-                    F[_CD * LANES + l],
-                    L[_MODE * LANES + l] != 0,
-                    F[_STH * LANES + l],
-                    F[_CTH * LANES + l],
-                    g,
-                    hk,
-                    hcd0,
-                )
-                F[_A1X * LANES + l] = a1x
-                F[_A1Z * LANES + l] = a1z
-                F[_K1PX * LANES + l] = vx - F[_V * LANES + l]
-                F[_V2X * LANES + l] = vx + 0.5 * h * a1x
-                F[_V2Z * LANES + l] = vz + 0.5 * h * a1z
-            _lane_gusts(F, L, 1, nl, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(nl):
-                vx = F[_VX * LANES + l]
-                vz = F[_VZ * LANES + l]
-                h = F[_H * LANES + l]
-                v2x = F[_V2X * LANES + l]
-                a2x, a2z = _accel01(
-                    v2x,
-                    F[_V2Z * LANES + l],
-                    F[_UG * LANES + l],
-                    F[_WG * LANES + l],
-                    F[_KK * LANES + l],
-                    F[_CL * LANES + l],
-                    F[_CD * LANES + l],
-                    L[_MODE * LANES + l] != 0,
-                    F[_STH * LANES + l],
-                    F[_CTH * LANES + l],
-                    g,
-                    hk,
-                    hcd0,
-                )
-                F[_A2X * LANES + l] = a2x
-                F[_A2Z * LANES + l] = a2z
-                F[_K2PX * LANES + l] = v2x - F[_V * LANES + l]
-                F[_V3X * LANES + l] = vx + 0.5 * h * a2x
-                F[_V3Z * LANES + l] = vz + 0.5 * h * a2z
-            _lane_gusts(F, L, 2, nl, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(nl):
-                vx = F[_VX * LANES + l]
-                vz = F[_VZ * LANES + l]
-                h = F[_H * LANES + l]
-                v3x = F[_V3X * LANES + l]
-                a3x, a3z = _accel01(
-                    v3x,
-                    F[_V3Z * LANES + l],
-                    F[_UG * LANES + l],
-                    F[_WG * LANES + l],
-                    F[_KK * LANES + l],
-                    F[_CL * LANES + l],
-                    F[_CD * LANES + l],
-                    L[_MODE * LANES + l] != 0,
-                    F[_STH * LANES + l],
-                    F[_CTH * LANES + l],
-                    g,
-                    hk,
-                    hcd0,
-                )
-                F[_A3X * LANES + l] = a3x
-                F[_A3Z * LANES + l] = a3z
-                F[_K3PX * LANES + l] = v3x - F[_V * LANES + l]
-                F[_V4X * LANES + l] = vx + h * a3x
-                F[_V4Z * LANES + l] = vz + h * a3z
-            _lane_gusts(F, L, 3, nl, gust_table, gbuf, nbuf, gst, rngs)
-            for l in range(nl):
-                v4x = F[_V4X * LANES + l]
-                v4z = F[_V4Z * LANES + l]
-                a4x, a4z = _accel01(
-                    v4x,
-                    v4z,
-                    F[_UG * LANES + l],
-                    F[_WG * LANES + l],
-                    F[_KK * LANES + l],
-                    F[_CL * LANES + l],
-                    F[_CD * LANES + l],
-                    L[_MODE * LANES + l] != 0,
-                    F[_STH * LANES + l],
-                    F[_CTH * LANES + l],
-                    g,
-                    hk,
-                    hcd0,
-                )
-                V = F[_V * LANES + l]
-                _lane_close_step(
-                    F,
-                    l,
-                    F[_PX * LANES + l],
-                    F[_PZ * LANES + l],
-                    F[_VX * LANES + l],
-                    F[_VZ * LANES + l],
-                    F[_T * LANES + l],
-                    F[_H * LANES + l],
-                    F[_H6 * LANES + l],
-                    V,
-                    F[_K1PX * LANES + l],
-                    F[_K2PX * LANES + l],
-                    F[_K3PX * LANES + l],
-                    v4x - V,
-                    F[_VZ * LANES + l],
-                    F[_V2Z * LANES + l],
-                    F[_V3Z * LANES + l],
-                    v4z,
-                    F[_A1X * LANES + l],
-                    F[_A2X * LANES + l],
-                    F[_A3X * LANES + l],
-                    a4x,
-                    F[_A1Z * LANES + l],
-                    F[_A2Z * LANES + l],
-                    F[_A3Z * LANES + l],
-                    a4z,
-                    t_max,
-                    dt,
-                )
-        # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
+        nxt = _lane_next(I, lo, hi, t_max)
+        nact = 0
         for l in range(LANES):
-            if L[_ACTIVE * LANES + l] == 0:
-                continue
-            if F[_REF * LANES + l] != 0.0:
-                V = F[_V * LANES + l]
-                dm, sm, x, z = _refine(
-                    F[_H * LANES + l],
-                    F[_OPX * LANES + l],
-                    F[_OPZ * LANES + l],
-                    F[_OQX * LANES + l],
-                    F[_OQZ * LANES + l],
-                    F[_PX * LANES + l],
-                    F[_PZ * LANES + l],
-                    F[_VX * LANES + l] - V,
-                    F[_VZ * LANES + l],
-                    F[_AX * LANES + l],
-                    F[_AZ * LANES + l],
-                    F[_EX * LANES + l],
-                    F[_EZ * LANES + l],
-                    F[_IEE * LANES + l],
-                )
-                if dm < F[_BEST * LANES + l]:
-                    F[_BEST * LANES + l] = dm
-                    F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_H * LANES + l]
-                    F[_BPX * LANES + l] = x
-                    F[_BPZ * LANES + l] = z
-            if F[_DONE * LANES + l] != 0.0:
-                _lane_finish(F, L, l, out, flags)
-                if nxt < hi:
-                    _lane_load(F, L, l, nxt, P, I, G)
-                    if GENERAL and I[1, nxt] >= 0:
-                        _lane_start_gusts(
-                            F,
-                            L,
-                            l,
-                            nxt,
-                            I,
-                            gust_table,
-                            seed_words,
-                            spawn,
-                            pool,
-                            rngs,
-                            gst,
-                            gbuf,
-                            nbuf,
-                            pre,
-                        )
-                    nxt = _lane_next(I, nxt + 1, hi, t_max)
-                else:
-                    L[_ACTIVE * LANES + l] = 0
-                nact += L[_ACTIVE * LANES + l] - 1
+            if nxt < hi:
+                _lane_load(F, L, l, nxt, P, I, G)
+                if GENERAL and I[1, nxt] >= 0:
+                    _lane_start_gusts(
+                        F,
+                        L,
+                        l,
+                        nxt,
+                        I,
+                        gust_table,
+                        seed_words,
+                        spawn,
+                        pool,
+                        rngs,
+                        gst,
+                        gbuf,
+                        nbuf,
+                        pre,
+                    )
+                nxt = _lane_next(I, nxt + 1, hi, t_max)
+            else:
+                L[_ACTIVE * LANES + l] = 0
+            nact += L[_ACTIVE * LANES + l]
+        while nact > 0:
+            if not GENERAL:
+                for l in range(nl):
+                    px = F[_PX * LANES + l]
+                    pz = F[_PZ * LANES + l]
+                    vx = F[_VX * LANES + l]
+                    vz = F[_VZ * LANES + l]
+                    t = F[_T * LANES + l]
+                    V = F[_V * LANES + l]
+                    kk = F[_KK * LANES + l]
+                    cl = F[_CL * LANES + l]
+                    cd = F[_CD * LANES + l]
+                    h = F[_H * LANES + l]
+                    a1x, a1z = _accel01(vx, vz, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                    k1px = vx - V
+                    k1pz = vz
+                    v2x = vx + 0.5 * h * a1x
+                    v2z = vz + 0.5 * h * a1z
+                    a2x, a2z = _accel01(
+                        v2x, v2z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0
+                    )
+                    k2px = v2x - V
+                    k2pz = v2z
+                    v3x = vx + 0.5 * h * a2x
+                    v3z = vz + 0.5 * h * a2z
+                    a3x, a3z = _accel01(
+                        v3x, v3z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0
+                    )
+                    k3px = v3x - V
+                    k3pz = v3z
+                    v4x = vx + h * a3x
+                    v4z = vz + h * a3z
+                    a4x, a4z = _accel01(
+                        v4x, v4z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0
+                    )
+                    k4px = v4x - V
+                    k4pz = v4z
+                    _lane_close_step(
+                        F,
+                        l,
+                        px,
+                        pz,
+                        vx,
+                        vz,
+                        t,
+                        h,
+                        F[_H6 * LANES + l],
+                        V,
+                        k1px,
+                        k2px,
+                        k3px,
+                        k4px,
+                        k1pz,
+                        k2pz,
+                        k3pz,
+                        k4pz,
+                        a1x,
+                        a2x,
+                        a3x,
+                        a4x,
+                        a1z,
+                        a2z,
+                        a3z,
+                        a4z,
+                        t_max,
+                        dt,
+                    )
+            else:
+                _lane_gusts(F, L, 0, nl, gust_table, gbuf, nbuf, gst, rngs)
+                for l in range(nl):
+                    vx = F[_VX * LANES + l]
+                    vz = F[_VZ * LANES + l]
+                    h = F[_H * LANES + l]
+                    a1x, a1z = _accel01(
+                        vx,
+                        vz,
+                        F[_UG * LANES + l],
+                        F[_WG * LANES + l],
+                        F[_KK * LANES + l],
+                        F[_CL * LANES + l],
+                        F[_CD * LANES + l],
+                        L[_MODE * LANES + l] != 0,
+                        F[_STH * LANES + l],
+                        F[_CTH * LANES + l],
+                        g,
+                        hk,
+                        hcd0,
+                    )
+                    F[_A1X * LANES + l] = a1x
+                    F[_A1Z * LANES + l] = a1z
+                    F[_K1PX * LANES + l] = vx - F[_V * LANES + l]
+                    F[_V2X * LANES + l] = vx + 0.5 * h * a1x
+                    F[_V2Z * LANES + l] = vz + 0.5 * h * a1z
+                _lane_gusts(F, L, 1, nl, gust_table, gbuf, nbuf, gst, rngs)
+                for l in range(nl):
+                    vx = F[_VX * LANES + l]
+                    vz = F[_VZ * LANES + l]
+                    h = F[_H * LANES + l]
+                    v2x = F[_V2X * LANES + l]
+                    a2x, a2z = _accel01(
+                        v2x,
+                        F[_V2Z * LANES + l],
+                        F[_UG * LANES + l],
+                        F[_WG * LANES + l],
+                        F[_KK * LANES + l],
+                        F[_CL * LANES + l],
+                        F[_CD * LANES + l],
+                        L[_MODE * LANES + l] != 0,
+                        F[_STH * LANES + l],
+                        F[_CTH * LANES + l],
+                        g,
+                        hk,
+                        hcd0,
+                    )
+                    F[_A2X * LANES + l] = a2x
+                    F[_A2Z * LANES + l] = a2z
+                    F[_K2PX * LANES + l] = v2x - F[_V * LANES + l]
+                    F[_V3X * LANES + l] = vx + 0.5 * h * a2x
+                    F[_V3Z * LANES + l] = vz + 0.5 * h * a2z
+                _lane_gusts(F, L, 2, nl, gust_table, gbuf, nbuf, gst, rngs)
+                for l in range(nl):
+                    vx = F[_VX * LANES + l]
+                    vz = F[_VZ * LANES + l]
+                    h = F[_H * LANES + l]
+                    v3x = F[_V3X * LANES + l]
+                    a3x, a3z = _accel01(
+                        v3x,
+                        F[_V3Z * LANES + l],
+                        F[_UG * LANES + l],
+                        F[_WG * LANES + l],
+                        F[_KK * LANES + l],
+                        F[_CL * LANES + l],
+                        F[_CD * LANES + l],
+                        L[_MODE * LANES + l] != 0,
+                        F[_STH * LANES + l],
+                        F[_CTH * LANES + l],
+                        g,
+                        hk,
+                        hcd0,
+                    )
+                    F[_A3X * LANES + l] = a3x
+                    F[_A3Z * LANES + l] = a3z
+                    F[_K3PX * LANES + l] = v3x - F[_V * LANES + l]
+                    F[_V4X * LANES + l] = vx + h * a3x
+                    F[_V4Z * LANES + l] = vz + h * a3z
+                _lane_gusts(F, L, 3, nl, gust_table, gbuf, nbuf, gst, rngs)
+                for l in range(nl):
+                    v4x = F[_V4X * LANES + l]
+                    v4z = F[_V4Z * LANES + l]
+                    a4x, a4z = _accel01(
+                        v4x,
+                        v4z,
+                        F[_UG * LANES + l],
+                        F[_WG * LANES + l],
+                        F[_KK * LANES + l],
+                        F[_CL * LANES + l],
+                        F[_CD * LANES + l],
+                        L[_MODE * LANES + l] != 0,
+                        F[_STH * LANES + l],
+                        F[_CTH * LANES + l],
+                        g,
+                        hk,
+                        hcd0,
+                    )
+                    V = F[_V * LANES + l]
+                    _lane_close_step(
+                        F,
+                        l,
+                        F[_PX * LANES + l],
+                        F[_PZ * LANES + l],
+                        F[_VX * LANES + l],
+                        F[_VZ * LANES + l],
+                        F[_T * LANES + l],
+                        F[_H * LANES + l],
+                        F[_H6 * LANES + l],
+                        V,
+                        F[_K1PX * LANES + l],
+                        F[_K2PX * LANES + l],
+                        F[_K3PX * LANES + l],
+                        v4x - V,
+                        F[_VZ * LANES + l],
+                        F[_V2Z * LANES + l],
+                        F[_V3Z * LANES + l],
+                        v4z,
+                        F[_A1X * LANES + l],
+                        F[_A2X * LANES + l],
+                        F[_A3X * LANES + l],
+                        a4x,
+                        F[_A1Z * LANES + l],
+                        F[_A2Z * LANES + l],
+                        F[_A3Z * LANES + l],
+                        a4z,
+                        t_max,
+                        dt,
+                    )
+            # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
+            for l in range(LANES):
+                if L[_ACTIVE * LANES + l] == 0:
+                    continue
+                if F[_REF * LANES + l] != 0.0:
+                    V = F[_V * LANES + l]
+                    dm, sm, x, z = _refine(
+                        F[_H * LANES + l],
+                        F[_OPX * LANES + l],
+                        F[_OPZ * LANES + l],
+                        F[_OQX * LANES + l],
+                        F[_OQZ * LANES + l],
+                        F[_PX * LANES + l],
+                        F[_PZ * LANES + l],
+                        F[_VX * LANES + l] - V,
+                        F[_VZ * LANES + l],
+                        F[_AX * LANES + l],
+                        F[_AZ * LANES + l],
+                        F[_EX * LANES + l],
+                        F[_EZ * LANES + l],
+                        F[_IEE * LANES + l],
+                    )
+                    if dm < F[_BEST * LANES + l]:
+                        F[_BEST * LANES + l] = dm
+                        F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_H * LANES + l]
+                        F[_BPX * LANES + l] = x
+                        F[_BPZ * LANES + l] = z
+                if F[_DONE * LANES + l] != 0.0:
+                    _lane_finish(F, L, l, out, flags)
+                    if nxt < hi:
+                        _lane_load(F, L, l, nxt, P, I, G)
+                        if GENERAL and I[1, nxt] >= 0:
+                            _lane_start_gusts(
+                                F,
+                                L,
+                                l,
+                                nxt,
+                                I,
+                                gust_table,
+                                seed_words,
+                                spawn,
+                                pool,
+                                rngs,
+                                gst,
+                                gbuf,
+                                nbuf,
+                                pre,
+                            )
+                        nxt = _lane_next(I, nxt + 1, hi, t_max)
+                    else:
+                        L[_ACTIVE * LANES + l] = 0
+                    nact += L[_ACTIVE * LANES + l] - 1
+
+    return njit(cache=True, error_model="numpy")(_lanes)
 
 
-@njit(cache=True, error_model="numpy")
-def _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl):
-    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, False)
-
-
-@njit(cache=True, error_model="numpy")
-def _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl):
-    _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, True)
+#: rows [lo, hi) when every row is mode 0 without turbulence
+_lanes_plain = _lanes_variant(False)
+#: rows [lo, hi) with modes 0/1 and turbulence per lane
+_lanes_general = _lanes_variant(True)
 
 
 @njit(cache=True, error_model="numpy")
