@@ -129,6 +129,28 @@ def test_run_chunk_arbitrary_ranges_and_lane_counts():
     _assert_bit_identical((out, fl), ref)
 
 
+def test_turbulent_path_overrun_falls_back_to_the_general_path():
+    """The turbulent lane path generates each step's gust points up to a bound on the step's
+    advance and reads them from an 8-point window; a stage outside either makes it give up
+    (returning the step it reached), and run_chunk then runs the rows on the general path."""
+    args = _arrays(("weak", "strong"), "angle_of_attack", seed=31, n=300)
+    ref = _reference(args)
+    n = 300
+    out = np.full((kernel.NOUT, n), np.nan)
+    fl = np.full(n, -1, np.int64)
+    assert kernel._lanes_turb(*args, out, fl, 0, n, kernel.LANES, -1e3) > 0
+    assert kernel._lanes_turb(*args, out, fl, 0, n, kernel.LANES, kernel._SLACK) == 0
+    _assert_bit_identical((out, fl), ref)
+    # a gust grid too fine for the window (one step spans > 6 cells of 0.5 m): every chunk
+    # falls back, with the same results as run_one
+    cfg = _config("angle_of_attack")
+    cfg["turbulence"] = dict(cfg["turbulence"], spacing=0.5)
+    fine = list(_kernel_inputs(_build(_samples(n, 31, ("weak", "strong")), cfg)))
+    out = np.full((kernel.NOUT, n), np.nan)
+    assert kernel._lanes_turb(*fine, out, fl, 0, n, kernel.LANES, kernel._SLACK) > 0
+    _assert_bit_identical(_batch(fine, 2), _reference(fine))
+
+
 def test_tabulated_rows_fall_back_to_run_one():
     args = _arrays(("none", "weak"), "pitch_attitude", seed=23, n=400, model="tabulated")
     assert np.all(args[1][0] == 2)

@@ -333,13 +333,20 @@ def test_frozen_gusts_are_the_engine_gusts() -> None:
     params = gust_parameters(h, level, dx)
     for r in range(2):
         # a kernel stream with spawn key (r,) fills its ring buffer with the same grid values
-        buf, nbuf, gstate, pool, rng, *_ = kernel.workspace()
+        bufs, nbuf, gst, pool, rngs, *_ = kernel.workspace()
         kernel._start_gusts_key(
-            np.array([r], dtype=np.uint32), params, seed_words(seed), pool, rng, gstate, buf, nbuf
+            np.array([r], dtype=np.uint32),
+            params,
+            seed_words(seed),
+            pool,
+            rngs[0],
+            gst[0],
+            bufs[0],
+            nbuf,
         )
-        kernel._gust_fill(buf, nbuf, 0, ds.sizes["x"] - 1, params, rng, gstate)
-        np.testing.assert_array_equal(buf[: ds.sizes["x"], 0], ds.u_g.values[r])
-        np.testing.assert_array_equal(buf[: ds.sizes["x"], 1], ds.w_g.values[r])
+        kernel._gust_fill(bufs, nbuf, 0, ds.sizes["x"] - 1, params[None, :], 0, rngs, gst)
+        np.testing.assert_array_equal(bufs[0, : ds.sizes["x"], 0], ds.u_g.values[r])
+        np.testing.assert_array_equal(bufs[0, : ds.sizes["x"], 1], ds.w_g.values[r])
 
 
 def test_dataset_structure() -> None:

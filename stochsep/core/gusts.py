@@ -187,39 +187,72 @@ def gust_next_uw(params, rng, gstate):
 
 
 @njit(cache=True, inline="always")
-def gust_fill_uw(params, rng, gstate, buf, k0, k1, mask):
-    """:func:`gust_next_uw` for grid points k0 + 1 .. k1 in a row, written to ``buf[k & mask]``.
+def gust_fill_uw(table, row, rngs, gstates, bufs, l, k0, k1, mask):
+    """:func:`gust_next_uw` for grid points k0 + 1 .. k1 in a row, of generator l, written to
+    ``bufs[l, k & mask]``.
 
-    The same draws and arithmetic as k1 - k0 calls of :func:`gust_next_uw` (bit for bit), with
-    the random and filter states in locals between the points: about half the time per point.
+    Generator l's parameters are ``table[row]``, its xoshiro state ``rngs[l]`` and its gust
+    state ``gstates[l]``; all are indexed in place (no array views: each view costs two
+    atomic reference-count updates, more than a grid point). The same draws and arithmetic as
+    k1 - k0 calls of :func:`gust_next_uw` (bit for bit), with the random and filter states in
+    locals between the points: about half the time per point.
+
+    Parameters
+    ----------
+    table : numpy.ndarray
+        ``float64[n_rows, N_PARAMS]``, rows from :func:`stochsep.turbulence.gust_parameters`.
+    row : int
+        Parameter row of generator l.
+    rngs : numpy.ndarray
+        ``uint64[n, 4]`` xoshiro256** states; row l is advanced.
+    gstates : numpy.ndarray
+        ``float64[n, >= 5]`` gust states (see :func:`gust_start_uw`); row l is advanced.
+    bufs : numpy.ndarray
+        ``float64[n, m, 2]`` ring buffers, ``m - 1 = mask``; ``bufs[l, k & mask]`` receives
+        ``(u_g, w_g)`` (m/s) of grid point k.
+    l, k0, k1, mask : int
+        Generator, last grid point generated so far, last grid point to generate, ring mask.
     """
-    if params[P_ZERO] != 0.0:
+    if table[row, P_ZERO] != 0.0:
         for k in range(k0 + 1, k1 + 1):
-            buf[k & mask, 0] = 0.0
-            buf[k & mask, 1] = 0.0
+            bufs[l, k & mask, 0] = 0.0
+            bufs[l, k & mask, 1] = 0.0
         return
-    phi = params[P_PHI_U]
-    bu = params[P_BU]
-    u = gstate[0]
-    w1 = gstate[1]
-    w2 = gstate[2]
-    s0 = rng[0]
-    s1 = rng[1]
-    s2 = rng[2]
-    s3 = rng[3]
+    phi = table[row, P_PHI_U]
+    bu = table[row, P_BU]
+    p0 = table[row, P_W + B_PHI]
+    p1 = table[row, P_W + B_PHI + 1]
+    p2 = table[row, P_W + B_PHI + 2]
+    p3 = table[row, P_W + B_PHI + 3]
+    q0 = table[row, P_W + B_LQ]
+    q2 = table[row, P_W + B_LQ + 2]
+    q3 = table[row, P_W + B_LQ + 3]
+    c0 = table[row, P_W + B_C]
+    c1 = table[row, P_W + B_C + 1]
+    u = gstates[l, 0]
+    w1 = gstates[l, 1]
+    w2 = gstates[l, 2]
+    s0 = rngs[l, 0]
+    s1 = rngs[l, 1]
+    s2 = rngs[l, 2]
+    s3 = rngs[l, 3]
     for k in range(k0 + 1, k1 + 1):
         z_u, z_w1, z_w2, s0, s1, s2, s3 = _three_local(s0, s1, s2, s3)
         u = phi * u + bu * z_u
-        w1, w2, w = _so_step(params, P_W, w1, w2, z_w1, z_w2)
-        buf[k & mask, 0] = u
-        buf[k & mask, 1] = w
-    gstate[0] = u
-    gstate[1] = w1
-    gstate[2] = w2
-    rng[0] = s0
-    rng[1] = s1
-    rng[2] = s2
-    rng[3] = s3
+        # (the operations of _so_step, with the parameters in locals)
+        n1 = p0 * w1 + p1 * w2 + q0 * z_w1
+        n2 = p2 * w1 + p3 * w2 + q2 * z_w1 + q3 * z_w2
+        w1 = n1
+        w2 = n2
+        bufs[l, k & mask, 0] = u
+        bufs[l, k & mask, 1] = c0 * n1 + c1 * n2
+    gstates[l, 0] = u
+    gstates[l, 1] = w1
+    gstates[l, 2] = w2
+    rngs[l, 0] = s0
+    rngs[l, 1] = s1
+    rngs[l, 2] = s2
+    rngs[l, 3] = s3
 
 
 @njit(cache=True, inline="always")

@@ -148,10 +148,11 @@ _GUST_AHEAD = 7
 
 
 @njit(cache=True, error_model="numpy")
-def _gust_fill(buf, nbuf, j, kmax, gp, rng, gstate):
-    """Generate gust grid points up to index kmax into the ring buffer (out of line: rare)."""
+def _gust_fill(bufs, nbuf, j, kmax, gust_table, row, rngs, gst):
+    """Generate gust grid points of generator j up to index kmax into its ring buffer
+    ``bufs[j]`` (out of line: rare); see :func:`stochsep.core.gusts.gust_fill_uw`."""
     if nbuf[j] <= kmax:
-        gust_fill_uw(gp, rng, gstate, buf, nbuf[j] - 1, kmax, _GUST_MASK)
+        gust_fill_uw(gust_table, row, rngs, gst, bufs, j, nbuf[j] - 1, kmax, _GUST_MASK)
         nbuf[j] = kmax + 1
 
 
@@ -163,32 +164,6 @@ def _gust_pos(xe, dxg):
     s = xe / dxg
     k = int(s)
     return k, s - k
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _gust_at(xe, dxg, buf, nbuf, j, gp, rng, gstate):
-    """Gust (u_g, w_g) at earth x by linear interpolation, generating grid points lazily.
-
-    ``buf`` (shape (_GUST_BUF, 2)) is a ring buffer holding grid point k at row
-    ``k & _GUST_MASK``; ``nbuf[j]`` counts the points generated so far. The store's earth x
-    only grows, and one step spans far fewer than _GUST_BUF points (checked by the engine).
-    Grid values depend only on their index (the stream is consumed in grid order), not on when
-    they are generated.
-    """
-    if xe < 0.0:
-        xe = 0.0
-    s = xe / dxg
-    k = int(s)
-    if nbuf[j] <= k + 1:
-        # a few points ahead per call (values depend only on their index, not on when)
-        _gust_fill(buf, nbuf, j, k + 1 + _GUST_AHEAD, gp, rng, gstate)
-    f = s - k
-    i0 = k & _GUST_MASK
-    i1 = (k + 1) & _GUST_MASK
-    return (
-        buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0]),
-        buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1]),
-    )
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -393,11 +368,12 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         cth = math.cos(theta)
 
     turbulent = level >= 0
-    buf, nbuf, gstate, pool, rng, spawn, _p, _i, _o = ws
-    gp = gust_table[max(level, 0)]
-    dxg = gp[0]
+    bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o = ws
+    row = max(level, 0)
+    buf = bufs[0]
+    dxg = gust_table[row, 0]
     if turbulent:
-        _start_gusts(ip, gp, seed_words, spawn, pool, rng, gstate, buf, nbuf, 0)
+        _start_gusts(ip, gust_table[row], seed_words, spawn, pool, rngs[0], gst[0], buf, nbuf, 0)
 
     t = 0.0
     px = p[14]
@@ -409,7 +385,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     if turbulent:
         k, f = _gust_pos(px, dxg)
         if nbuf[0] <= k + 1:
-            _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+            _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
         i0 = k & _GUST_MASK
         i1 = (k + 1) & _GUST_MASK
         ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -438,7 +414,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + V * t, dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -451,7 +427,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + 0.5 * h * k1px + V * (t + 0.5 * h), dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -466,7 +442,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + 0.5 * h * k2px + V * (t + 0.5 * h), dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -481,7 +457,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + h * k3px + V * (t + h), dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -533,7 +509,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             if turbulent:
                 k, f = _gust_pos(px + V * t, dxg)
                 if nbuf[0] <= k + 1:
-                    _gust_fill(buf, nbuf, 0, k + 1 + _GUST_AHEAD, gp, rng, gstate)
+                    _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
                 i0 = k & _GUST_MASK
                 i1 = (k + 1) & _GUST_MASK
                 ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -562,11 +538,11 @@ def workspace():
     RNG state and spawn key; and one parameter, integer and output column for
     :func:`run_column`."""
     return (
-        np.empty((_GUST_BUF, 2)),
+        np.empty((1, _GUST_BUF, 2)),
         np.zeros(1, np.int64),
-        np.zeros(8),
+        np.zeros((1, 8)),
         np.zeros(4, np.uint64),
-        np.zeros(4, np.uint64),
+        np.zeros((1, 4), np.uint64),
         np.zeros(4, np.uint32),
         np.zeros(NP),
         np.zeros(NI, np.int64),
@@ -600,6 +576,15 @@ def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
 # (and that the core overlaps): one trajectory's RK4 is a chain of dependent sqrt and divides,
 # LANES independent trajectories fill the pipeline. Rare work (the bisection refinement, gust
 # grid generation, loading a new trajectory into a lane whose trajectory ended) is scalar.
+#
+# Three variants (run_chunk picks one per chunk): plain (mode 0, no turbulence: the whole RK4
+# step in one lane loop); turbulent (mode 0, with or without turbulence: before each step the
+# gust points up to a bound on the step's advance are generated and the 8 grid points from the
+# step's first cell on are copied into the lanes' window rows, so that the whole step is again
+# one lane loop; the stages pick their cells from the window by selects, since a loop with
+# indexed loads is not vectorised; a stage outside the window or the generated points makes
+# the variant give up and the chunk is run on the general path); general (modes 0 and 1, one
+# lane loop per RK stage with the gust points generated stage by stage).
 
 #: trajectories advanced in lockstep by the lane kernel
 LANES = 8
@@ -609,11 +594,21 @@ _V, _KK, _CL, _CD, _REACH, _AX, _AZ, _EX, _EZ, _CA, _SA, _XLIM, _STH, _CTH = ran
 _OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE, _H6 = range(26, 39)
 _A1X, _A1Z, _A2X, _A2Z, _A3X, _A3Z, _A4X, _A4Z = range(39, 47)
 _K1PX, _K2PX, _K3PX, _K4PX, _V2X, _V2Z, _V3X, _V3Z, _V4X, _V4Z = range(47, 57)
-_GK, _GF = range(57, 59)
-_NF = 59
+_GK, _GF, _KB, _NBF = range(57, 61)
+#: the turbulent path's gust window: grid points kb .. kb + _WIN - 1 of each lane, u then w
+_WIN = 8
+_WU = 61
+_WW = _WU + _WIN
+_NF = _WW + _WIN
 # int lane rows
-_ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG = range(6)
-_NIL = 6
+_ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
+_NIL = 7
+#: ``nbuf`` of a lane without turbulence on the turbulent path (its grid never runs out)
+_NO_END = 1 << 60
+#: grid points generated beyond a step's bound per refill on the turbulent path
+_STEP_AHEAD = 4
+#: the turbulent path's bound on a step's earth-x advance is h (1.25 |vx| + |vz| + slack)
+_SLACK = 10.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -761,14 +756,37 @@ def _lane_start_gusts(
     else:
         for q in range(4):
             pool[q] = pre[4 + q]
-    rng = rngs[l]
+    # (through the contiguous scratch rows rngs[LANES], gst[LANES]: no array views per load)
+    rng = rngs[LANES]
     finish_stream_into(seed_words, spawn, _KEY_PREFIX, pool, pre[3], rng)
     gp = gust_table[I[1, i]]
     F[_GDX * LANES + l] = gp[0]
-    u, w = gust_start_uw(gp, rng, gst[l])
+    u, w = gust_start_uw(gp, rng, gst[LANES])
+    for q in range(4):
+        rngs[l, q] = rng[q]
+    for q in range(5):
+        gst[l, q] = gst[LANES, q]
     gbuf[l, 0, 0] = u
     gbuf[l, 0, 1] = w
     nbuf[l] = 1
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_gusts_load(
+    F, L, l, i, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
+):
+    """The gust side of loading trajectory i into lane l: start its stream and grid, or, without
+    turbulence, point the lane at the zero buffer row with a grid that never runs out."""
+    if I[1, i] >= 0:
+        L[_GROW * LANES + l] = l
+        _lane_start_gusts(
+            F, L, l, i, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
+        )
+    else:
+        L[_GROW * LANES + l] = LANES
+        nbuf[l] = _NO_END
+        F[_GDX * LANES + l] = 1e300  # (grid cell 0 everywhere)
+    F[_NBF * LANES + l] = nbuf[l]
 
 
 @njit(cache=True, error_model="numpy")
@@ -780,14 +798,72 @@ def _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs):
             k = int(F[_GK * LANES + l])
             if nbuf[l] <= k + 1:
                 _gust_fill(
-                    gbuf[l],
-                    nbuf,
-                    l,
-                    k + 1 + _GUST_AHEAD,
-                    gust_table[L[_GLEV * LANES + l]],
-                    rngs[l],
-                    gst[l],
+                    gbuf, nbuf, l, k + 1 + _GUST_AHEAD, gust_table, L[_GLEV * LANES + l], rngs, gst
                 )
+
+
+@njit(cache=True, error_model="numpy")
+def _lanes_fill_to(F, L, gust_table, gbuf, nbuf, gst, rngs):
+    """Generate, for every turbulent lane whose grid ends at or before the bound F[_GK], the
+    points up to F[_GK] + _STEP_AHEAD (out of line: about one call per step of the lanes)."""
+    for l in range(LANES):
+        if L[_TURB * LANES + l] != 0:
+            kb = int(F[_GK * LANES + l])
+            if nbuf[l] <= kb:
+                gust_fill_uw(
+                    gust_table,
+                    L[_GLEV * LANES + l],
+                    rngs,
+                    gst,
+                    gbuf,
+                    l,
+                    nbuf[l] - 1,
+                    kb + _STEP_AHEAD,
+                    _GUST_MASK,
+                )
+                nbuf[l] = kb + _STEP_AHEAD + 1
+                F[_NBF * LANES + l] = nbuf[l]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _sel8(j, a0, a1, a2, a3, a4, a5, a6, a7):
+    """a_j for j (a float) in 0..7 (a0 otherwise) by a chain of selects: no indexed load and
+    no float-to-integer conversion, so that the lane loop around it vectorises (LLVM does not
+    vectorise a loop with gathers here, and AVX2 has no packed double-to-int64 conversion)."""
+    v = a0
+    v = a1 if j == 1.0 else v
+    v = a2 if j == 2.0 else v
+    v = a3 if j == 3.0 else v
+    v = a4 if j == 4.0 else v
+    v = a5 if j == 5.0 else v
+    v = a6 if j == 6.0 else v
+    v = a7 if j == 7.0 else v
+    return v
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _gust_pos_f(xe, dxg):
+    """:func:`_gust_pos` with the cell as a float: ``floor(s)`` is ``int(s)`` exactly for
+    0 <= s < 2**53, so ``s - floor(s)`` is run_one's fraction bit for bit."""
+    if xe < 0.0:
+        xe = 0.0
+    s = xe / dxg
+    kf = np.floor(s)
+    return kf, s - kf
+
+
+@njit(cache=True, error_model="numpy")
+def _win_gust(xe, dxg, kb, u0, u1, u2, u3, u4, u5, u6, u7, w0, w1, w2, w3, w4, w5, w6, w7):
+    """Window offset j (a float) of earth x's grid cell and the gust (u_g, w_g) there,
+    interpolated as run_one does from the window (grid points kb .. kb + 7, kb a float) of the
+    lane; valid when 0 <= j <= 6 (the caller checks)."""
+    kf, f = _gust_pos_f(xe, dxg)
+    j = kf - kb
+    ua = _sel8(j, u0, u1, u2, u3, u4, u5, u6, u7)
+    ub = _sel8(j + 1.0, u0, u1, u2, u3, u4, u5, u6, u7)
+    wa = _sel8(j, w0, w1, w2, w3, w4, w5, w6, w7)
+    wb = _sel8(j + 1.0, w0, w1, w2, w3, w4, w5, w6, w7)
+    return j, ua + f * (ub - ua), wa + f * (wb - wa)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -910,17 +986,22 @@ def _lane_close_step(
     F[_H6 * LANES + l] = hn / 6.0
 
 
-def _lanes_variant(GENERAL):
-    """The lane kernel for rows [lo, hi), compiled on its own for one value of ``GENERAL``.
+def _lanes_variant(TURB, GENERAL):
+    """The lane kernel for rows [lo, hi), compiled on its own for one pair of flags.
 
-    GENERAL (a constant of the closure): modes 0/1 and turbulence per lane; otherwise every row
-    is mode 0 without turbulence. Each variant is a separate numba function rather than an
-    ``inline="always"`` body in two wrappers: numba's IR inliner deep-copies the callee block by
-    block together with its whole variable scope, which is quadratic in the size of this
-    function and took most of the cold compilation time.
+    TURB, GENERAL (constants of the closure): neither, every row is mode 0 without turbulence;
+    TURB, every row is mode 0, with or without turbulence (gust points generated before each
+    step up to a bound on the step's advance, ``slack`` in m/s in it); GENERAL, modes 0/1 and
+    turbulence per lane (gust points generated stage by stage). The kernel returns 0, or the
+    step count at which the turbulent path found a stage outside the gust points generated for
+    the step (the rows must then be run again on the general path).
+
+    Each variant is a separate numba function rather than an ``inline="always"`` body in
+    wrappers: numba's IR inliner deep-copies the callee block by block together with its whole
+    variable scope, which is quadratic in the size of this function.
     """
 
-    def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl):
+    def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, slack):
         """Run rows [lo, hi) on LANES lanes (see :func:`_lanes_variant`)."""
         dt = G[0]
         t_max = G[1]
@@ -929,14 +1010,13 @@ def _lanes_variant(GENERAL):
         hcd0 = G[4]
         F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
         L = np.zeros(_NIL * LANES, np.int64)
-        if GENERAL:
-            gbuf = np.empty((LANES, _GUST_BUF, 2))
-            gst = np.zeros((LANES, 8))
-            rngs = np.zeros((LANES, 4), np.uint64)
+        # row LANES: gbuf zeros (for calm lanes), gst and rngs scratch (for starting a stream)
+        if GENERAL or TURB:
+            gbuf = np.zeros((LANES + 1, _GUST_BUF, 2))
         else:
-            gbuf = np.empty((LANES, 1, 2))
-            gst = np.zeros((LANES, 8))
-            rngs = np.zeros((LANES, 4), np.uint64)
+            gbuf = np.empty((LANES + 1, 1, 2))
+        gst = np.zeros((LANES + 1, 8))
+        rngs = np.zeros((LANES + 1, 4), np.uint64)
         nbuf = np.zeros(LANES, np.int64)
         pool = np.zeros(4, np.uint64)
         spawn = np.zeros(4, np.uint32)
@@ -953,8 +1033,8 @@ def _lanes_variant(GENERAL):
         for l in range(LANES):
             if nxt < hi:
                 _lane_load(F, L, l, nxt, P, I, G)
-                if GENERAL and I[1, nxt] >= 0:
-                    _lane_start_gusts(
+                if GENERAL or TURB:
+                    _lane_gusts_load(
                         F,
                         L,
                         l,
@@ -974,8 +1054,193 @@ def _lanes_variant(GENERAL):
             else:
                 L[_ACTIVE * LANES + l] = 0
             nact += L[_ACTIVE * LANES + l]
+        steps = 0
         while nact > 0:
-            if not GENERAL:
+            steps += 1
+            if TURB:
+                # gust points for the whole step, up to a bound on its earth-x advance
+                need = 0.0
+                for l in range(nl):
+                    xe = F[_PX * LANES + l] + F[_V * LANES + l] * F[_T * LANES + l]
+                    dxg = F[_GDX * LANES + l]
+                    kf, _f = _gust_pos_f(xe, dxg)
+                    F[_KB * LANES + l] = kf
+                    xb = xe + F[_H * LANES + l] * (
+                        1.25 * abs(F[_VX * LANES + l]) + abs(F[_VZ * LANES + l]) + slack
+                    )
+                    kb = np.floor(max(xb, 0.0) / dxg) + 1.0
+                    F[_GK * LANES + l] = kb
+                    need += 1.0 if F[_NBF * LANES + l] <= kb else 0.0
+                if need > 0.0:
+                    _lanes_fill_to(F, L, gust_table, gbuf, nbuf, gst, rngs)
+                for l in range(LANES):
+                    r = L[_GROW * LANES + l]
+                    k = int(F[_KB * LANES + l])
+                    for j in range(_WIN):
+                        q = (k + j) & _GUST_MASK
+                        F[(_WU + j) * LANES + l] = gbuf[r, q, 0]
+                        F[(_WW + j) * LANES + l] = gbuf[r, q, 1]
+                miss = 0
+                for l in range(nl):
+                    px = F[_PX * LANES + l]
+                    pz = F[_PZ * LANES + l]
+                    vx = F[_VX * LANES + l]
+                    vz = F[_VZ * LANES + l]
+                    t = F[_T * LANES + l]
+                    V = F[_V * LANES + l]
+                    kk = F[_KK * LANES + l]
+                    cl = F[_CL * LANES + l]
+                    cd = F[_CD * LANES + l]
+                    h = F[_H * LANES + l]
+                    dxg = F[_GDX * LANES + l]
+                    kb = F[_KB * LANES + l]
+                    u0 = F[_WU * LANES + l]
+                    u1 = F[(_WU + 1) * LANES + l]
+                    u2 = F[(_WU + 2) * LANES + l]
+                    u3 = F[(_WU + 3) * LANES + l]
+                    u4 = F[(_WU + 4) * LANES + l]
+                    u5 = F[(_WU + 5) * LANES + l]
+                    u6 = F[(_WU + 6) * LANES + l]
+                    u7 = F[(_WU + 7) * LANES + l]
+                    w0 = F[_WW * LANES + l]
+                    w1 = F[(_WW + 1) * LANES + l]
+                    w2 = F[(_WW + 2) * LANES + l]
+                    w3 = F[(_WW + 3) * LANES + l]
+                    w4 = F[(_WW + 4) * LANES + l]
+                    w5 = F[(_WW + 5) * LANES + l]
+                    w6 = F[(_WW + 6) * LANES + l]
+                    w7 = F[(_WW + 7) * LANES + l]
+                    # stage 1 is in window cell 0 by the window's construction
+                    _k, f = _gust_pos_f(px + V * t, dxg)
+                    ug = u0 + f * (u1 - u0)
+                    wg = w0 + f * (w1 - w0)
+                    jmin = 0.0
+                    jmax = 0.0
+                    a1x, a1z = _accel01(vx, vz, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                    k1px = vx - V
+                    k1pz = vz
+                    v2x = vx + 0.5 * h * a1x
+                    v2z = vz + 0.5 * h * a1z
+                    j, ug, wg = _win_gust(
+                        px + 0.5 * h * k1px + V * (t + 0.5 * h),
+                        dxg,
+                        kb,
+                        u0,
+                        u1,
+                        u2,
+                        u3,
+                        u4,
+                        u5,
+                        u6,
+                        u7,
+                        w0,
+                        w1,
+                        w2,
+                        w3,
+                        w4,
+                        w5,
+                        w6,
+                        w7,
+                    )
+                    jmin = min(jmin, j)
+                    jmax = max(jmax, j)
+                    a2x, a2z = _accel01(v2x, v2z, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                    k2px = v2x - V
+                    k2pz = v2z
+                    v3x = vx + 0.5 * h * a2x
+                    v3z = vz + 0.5 * h * a2z
+                    j, ug, wg = _win_gust(
+                        px + 0.5 * h * k2px + V * (t + 0.5 * h),
+                        dxg,
+                        kb,
+                        u0,
+                        u1,
+                        u2,
+                        u3,
+                        u4,
+                        u5,
+                        u6,
+                        u7,
+                        w0,
+                        w1,
+                        w2,
+                        w3,
+                        w4,
+                        w5,
+                        w6,
+                        w7,
+                    )
+                    jmin = min(jmin, j)
+                    jmax = max(jmax, j)
+                    a3x, a3z = _accel01(v3x, v3z, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                    k3px = v3x - V
+                    k3pz = v3z
+                    v4x = vx + h * a3x
+                    v4z = vz + h * a3z
+                    j, ug, wg = _win_gust(
+                        px + h * k3px + V * (t + h),
+                        dxg,
+                        kb,
+                        u0,
+                        u1,
+                        u2,
+                        u3,
+                        u4,
+                        u5,
+                        u6,
+                        u7,
+                        w0,
+                        w1,
+                        w2,
+                        w3,
+                        w4,
+                        w5,
+                        w6,
+                        w7,
+                    )
+                    jmin = min(jmin, j)
+                    jmax = max(jmax, j)
+                    a4x, a4z = _accel01(v4x, v4z, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
+                    k4px = v4x - V
+                    k4pz = v4z
+                    miss += (
+                        (jmin < 0.0)
+                        | (jmax > _WIN - 2.0)
+                        | (kb + jmax + 1.0 >= F[_NBF * LANES + l])
+                    )
+                    _lane_close_step(
+                        F,
+                        l,
+                        px,
+                        pz,
+                        vx,
+                        vz,
+                        t,
+                        h,
+                        F[_H6 * LANES + l],
+                        V,
+                        k1px,
+                        k2px,
+                        k3px,
+                        k4px,
+                        k1pz,
+                        k2pz,
+                        k3pz,
+                        k4pz,
+                        a1x,
+                        a2x,
+                        a3x,
+                        a4x,
+                        a1z,
+                        a2z,
+                        a3z,
+                        a4z,
+                        t_max,
+                        dt,
+                    )
+                if miss > 0:
+                    return steps
+            elif not GENERAL:
                 for l in range(nl):
                     px = F[_PX * LANES + l]
                     pz = F[_PZ * LANES + l]
@@ -1200,8 +1465,8 @@ def _lanes_variant(GENERAL):
                     _lane_finish(F, L, l, out, flags)
                     if nxt < hi:
                         _lane_load(F, L, l, nxt, P, I, G)
-                        if GENERAL and I[1, nxt] >= 0:
-                            _lane_start_gusts(
+                        if GENERAL or TURB:
+                            _lane_gusts_load(
                                 F,
                                 L,
                                 l,
@@ -1221,32 +1486,44 @@ def _lanes_variant(GENERAL):
                     else:
                         L[_ACTIVE * LANES + l] = 0
                     nact += L[_ACTIVE * LANES + l] - 1
+        return 0
 
     return njit(cache=True, error_model="numpy")(_lanes)
 
 
 #: rows [lo, hi) when every row is mode 0 without turbulence
-_lanes_plain = _lanes_variant(False)
+_lanes_plain = _lanes_variant(False, False)
+#: rows [lo, hi) when every row is mode 0, turbulent or not
+_lanes_turb = _lanes_variant(True, False)
 #: rows [lo, hi) with modes 0/1 and turbulence per lane
-_lanes_general = _lanes_variant(True)
+_lanes_general = _lanes_variant(False, True)
 
 
 @njit(cache=True, error_model="numpy")
 def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) on the lane kernel (serially), picking the plain or general variant."""
+    """Rows [lo, hi) on the lane kernel (serially), picking the plain, turbulent or general
+    variant (the turbulent one hands the rows to the general one when it gives up)."""
     # The lane count reaches the lane loops as a value LLVM cannot fold to the constant LANES:
     # with a constant trip count of 8 it unrolls them fully and leaves scalar code; with a
     # run-time one its loop vectoriser emits packed (AVX) arithmetic across the lanes.
     nl = LANES if hi > lo else 0
     general = False
+    turbulent = False
     for i in range(lo, hi):
-        if I[0, i] != 0 or I[1, i] >= 0:
-            general = True
-            break
+        general |= I[0, i] != 0
+        turbulent |= I[1, i] >= 0
+    if not general and turbulent:
+        # (the rare bound overrun sends the rows to the general path: same results)
+        general = (
+            _lanes_turb(
+                P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, _SLACK
+            )
+            != 0
+        )
     if general:
-        _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl)
-    else:
-        _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl)
+        _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, 0.0)
+    elif not turbulent:
+        _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, 0.0)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
