@@ -191,7 +191,9 @@ def _level_codes(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
     if "turbulence" not in ds:
         return np.full(n, LEVELS.index(cfg["turbulence"]["level"]), dtype=np.int64)
     # one vectorised comparison per level (a sort-based np.unique of 10⁶ strings took 0.3 s)
-    names = np.asarray(ds["turbulence"].values).astype(str).ravel()
+    names = np.asarray(ds["turbulence"].values).ravel()
+    if names.dtype.kind != "U":
+        names = names.astype(str)
     codes = np.full(names.shape, -1, dtype=np.int64)
     for code, lv in enumerate(LEVELS):
         codes[names == lv] = code
