@@ -733,55 +733,77 @@ _KEY_PREFIX = 2
 
 
 @njit(cache=True, error_model="numpy")
-def _lane_start_gusts(
-    F, L, l, i, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
-):
-    """Key lane l's random stream from trajectory i and write its gust grid point 0.
+def _chunk_streams(I, gust_table, seed_words, lo, hi, ks, kg):
+    """Key the random stream and draw gust grid point 0 of every turbulent row in [lo, hi).
 
-    The stream state equals :func:`init_stream_into`'s (and so run_one's), but the hashing of
-    the seed and the first ``_KEY_PREFIX`` spawn words (study and store) is done once and kept
-    in ``pre`` (uint64[8]: valid flag, the two prefix words, hash constant, pool[4]) while
-    consecutive trajectories share them.
+    One call per chunk instead of one per lane load (a call that passes a dozen arrays costs
+    more than the keying itself). The stream state equals :func:`init_stream_into`'s (and so
+    run_one's), but the hashing of the seed and the first ``_KEY_PREFIX`` spawn words (study
+    and store) is done once while consecutive rows share them.
+
+    Parameters
+    ----------
+    ks : numpy.ndarray
+        ``uint64[4, hi - lo]``; column ``i - lo`` receives row i's xoshiro256** state after the
+        start draws of :func:`stochsep.core.gusts.gust_start_uw`.
+    kg : numpy.ndarray
+        ``float64[4, hi - lo]``; column ``i - lo`` receives u_g (m/s), the two w filter states
+        and w_g (m/s) at grid point 0.
     """
-    for q in range(4):
-        spawn[q] = np.uint32(I[2 + q, i])
-    if pre[0] == 0 or pre[1] != spawn[0] or pre[2] != spawn[1]:
-        hc = mix_prefix_into(seed_words, spawn, _KEY_PREFIX, pool)
-        pre[0] = 1
-        pre[1] = spawn[0]
-        pre[2] = spawn[1]
-        pre[3] = hc
+    spawn = np.zeros(4, np.uint32)
+    pool = np.zeros(4, np.uint64)
+    ppool = np.zeros(4, np.uint64)
+    rng = np.zeros(4, np.uint64)
+    gs = np.zeros(8)
+    have = False
+    p0 = np.uint32(0)
+    p1 = np.uint32(0)
+    hc = np.uint64(0)
+    for i in range(lo, hi):
+        if I[1, i] < 0:
+            continue
         for q in range(4):
-            pre[4 + q] = pool[q]
-    else:
+            spawn[q] = np.uint32(I[2 + q, i])
+        if not have or p0 != spawn[0] or p1 != spawn[1]:
+            hc = mix_prefix_into(seed_words, spawn, _KEY_PREFIX, pool)
+            for q in range(4):
+                ppool[q] = pool[q]
+            have = True
+            p0 = spawn[0]
+            p1 = spawn[1]
+        else:
+            for q in range(4):
+                pool[q] = ppool[q]
+        finish_stream_into(seed_words, spawn, _KEY_PREFIX, pool, hc, rng)
+        _u, w = gust_start_uw(gust_table[I[1, i]], rng, gs)
+        j = i - lo
         for q in range(4):
-            pool[q] = pre[4 + q]
-    # (through the contiguous scratch rows rngs[LANES], gst[LANES]: no array views per load)
-    rng = rngs[LANES]
-    finish_stream_into(seed_words, spawn, _KEY_PREFIX, pool, pre[3], rng)
-    gp = gust_table[I[1, i]]
-    F[_GDX * LANES + l] = gp[0]
-    u, w = gust_start_uw(gp, rng, gst[LANES])
-    for q in range(4):
-        rngs[l, q] = rng[q]
-    for q in range(5):
-        gst[l, q] = gst[LANES, q]
-    gbuf[l, 0, 0] = u
-    gbuf[l, 0, 1] = w
-    nbuf[l] = 1
+            ks[q, j] = rng[q]
+        kg[0, j] = gs[0]
+        kg[1, j] = gs[1]
+        kg[2, j] = gs[2]
+        kg[3, j] = w
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_gusts_load(
-    F, L, l, i, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
-):
-    """The gust side of loading trajectory i into lane l: start its stream and grid, or, without
-    turbulence, point the lane at the zero buffer row with a grid that never runs out."""
+def _lane_gusts_load(F, L, l, i, lo, I, gust_table, ks, kg, rngs, gst, gbuf, nbuf):
+    """The gust side of loading trajectory i into lane l: take its stream and grid point 0
+    from :func:`_chunk_streams`'s columns, or, without turbulence, point the lane at the zero
+    buffer row with a grid that never runs out."""
     if I[1, i] >= 0:
         L[_GROW * LANES + l] = l
-        _lane_start_gusts(
-            F, L, l, i, I, gust_table, seed_words, spawn, pool, rngs, gst, gbuf, nbuf, pre
-        )
+        j = i - lo
+        F[_GDX * LANES + l] = gust_table[I[1, i], 0]
+        for q in range(4):
+            rngs[l, q] = ks[q, j]
+        gst[l, 0] = kg[0, j]
+        gst[l, 1] = kg[1, j]
+        gst[l, 2] = kg[2, j]
+        gst[l, 3] = 0.0
+        gst[l, 4] = 0.0
+        gbuf[l, 0, 0] = kg[0, j]
+        gbuf[l, 0, 1] = kg[3, j]
+        nbuf[l] = 1
     else:
         L[_GROW * LANES + l] = LANES
         nbuf[l] = _NO_END
@@ -1010,7 +1032,7 @@ def _lanes_variant(TURB, GENERAL):
         hcd0 = G[4]
         F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
         L = np.zeros(_NIL * LANES, np.int64)
-        # row LANES: gbuf zeros (for calm lanes), gst and rngs scratch (for starting a stream)
+        # row LANES: gbuf zeros (for calm lanes); gst and rngs rows for the lanes (and a spare)
         if GENERAL or TURB:
             gbuf = np.zeros((LANES + 1, _GUST_BUF, 2))
         else:
@@ -1018,9 +1040,13 @@ def _lanes_variant(TURB, GENERAL):
         gst = np.zeros((LANES + 1, 8))
         rngs = np.zeros((LANES + 1, 4), np.uint64)
         nbuf = np.zeros(LANES, np.int64)
-        pool = np.zeros(4, np.uint64)
-        spawn = np.zeros(4, np.uint32)
-        pre = np.zeros(8, np.uint64)
+        if GENERAL or TURB:
+            ks = np.zeros((4, hi - lo), np.uint64)
+            kg = np.zeros((4, hi - lo))
+            _chunk_streams(I, gust_table, seed_words, lo, hi, ks, kg)
+        else:
+            ks = np.zeros((4, 0), np.uint64)
+            kg = np.zeros((4, 0))
         ws = workspace()
         rec = np.zeros((0, 8))
         for i in range(lo, hi):
@@ -1034,22 +1060,7 @@ def _lanes_variant(TURB, GENERAL):
             if nxt < hi:
                 _lane_load(F, L, l, nxt, P, I, G)
                 if GENERAL or TURB:
-                    _lane_gusts_load(
-                        F,
-                        L,
-                        l,
-                        nxt,
-                        I,
-                        gust_table,
-                        seed_words,
-                        spawn,
-                        pool,
-                        rngs,
-                        gst,
-                        gbuf,
-                        nbuf,
-                        pre,
-                    )
+                    _lane_gusts_load(F, L, l, nxt, lo, I, gust_table, ks, kg, rngs, gst, gbuf, nbuf)
                 nxt = _lane_next(I, nxt + 1, hi, t_max)
             else:
                 L[_ACTIVE * LANES + l] = 0
@@ -1467,20 +1478,7 @@ def _lanes_variant(TURB, GENERAL):
                         _lane_load(F, L, l, nxt, P, I, G)
                         if GENERAL or TURB:
                             _lane_gusts_load(
-                                F,
-                                L,
-                                l,
-                                nxt,
-                                I,
-                                gust_table,
-                                seed_words,
-                                spawn,
-                                pool,
-                                rngs,
-                                gst,
-                                gbuf,
-                                nbuf,
-                                pre,
+                                F, L, l, nxt, lo, I, gust_table, ks, kg, rngs, gst, gbuf, nbuf
                             )
                         nxt = _lane_next(I, nxt + 1, hi, t_max)
                     else:
