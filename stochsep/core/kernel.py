@@ -733,8 +733,9 @@ _KEY_PREFIX = 2
 
 
 @njit(cache=True, error_model="numpy")
-def _chunk_streams(I, gust_table, seed_words, lo, hi, ks, kg):
-    """Key the random stream and draw gust grid point 0 of every turbulent row in [lo, hi).
+def _chunk_streams(I, gust_table, seed_words, lo, hi, t_max, ks, kg):
+    """Key the random stream and draw gust grid point 0 of every turbulent row in [lo, hi)
+    that runs on the lanes (the others key their own in run_one).
 
     One call per chunk instead of one per lane load (a call that passes a dozen arrays costs
     more than the keying itself). The stream state equals :func:`init_stream_into`'s (and so
@@ -760,7 +761,7 @@ def _chunk_streams(I, gust_table, seed_words, lo, hi, ks, kg):
     p1 = np.uint32(0)
     hc = np.uint64(0)
     for i in range(lo, hi):
-        if I[1, i] < 0:
+        if I[1, i] < 0 or not _lane_eligible(I, i, t_max):
             continue
         for q in range(4):
             spawn[q] = np.uint32(I[2 + q, i])
@@ -799,8 +800,6 @@ def _lane_gusts_load(F, L, l, i, lo, I, gust_table, ks, kg, rngs, gst, gbuf, nbu
         gst[l, 0] = kg[0, j]
         gst[l, 1] = kg[1, j]
         gst[l, 2] = kg[2, j]
-        gst[l, 3] = 0.0
-        gst[l, 4] = 0.0
         gbuf[l, 0, 0] = kg[0, j]
         gbuf[l, 0, 1] = kg[3, j]
         nbuf[l] = 1
@@ -1032,18 +1031,18 @@ def _lanes_variant(TURB, GENERAL):
         hcd0 = G[4]
         F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
         L = np.zeros(_NIL * LANES, np.int64)
-        # row LANES: gbuf zeros (for calm lanes); gst and rngs rows for the lanes (and a spare)
+        # gbuf row LANES: zeros (the turbulent path's calm lanes read their window there)
         if GENERAL or TURB:
             gbuf = np.zeros((LANES + 1, _GUST_BUF, 2))
         else:
             gbuf = np.empty((LANES + 1, 1, 2))
-        gst = np.zeros((LANES + 1, 8))
-        rngs = np.zeros((LANES + 1, 4), np.uint64)
+        gst = np.zeros((LANES, 8))
+        rngs = np.zeros((LANES, 4), np.uint64)
         nbuf = np.zeros(LANES, np.int64)
         if GENERAL or TURB:
             ks = np.zeros((4, hi - lo), np.uint64)
             kg = np.zeros((4, hi - lo))
-            _chunk_streams(I, gust_table, seed_words, lo, hi, ks, kg)
+            _chunk_streams(I, gust_table, seed_words, lo, hi, t_max, ks, kg)
         else:
             ks = np.zeros((4, 0), np.uint64)
             kg = np.zeros((4, 0))
