@@ -129,6 +129,16 @@ def test_run_chunk_arbitrary_ranges_and_lane_counts():
     _assert_bit_identical((out, fl), ref)
 
 
+def _turb_blocks(args, out, fl, slack):
+    """The turbulent lane variant over all rows, block by block; the largest step count at
+    which a block gave up (0: none did)."""
+    n = args[0].shape[1]
+    return max(
+        kernel._lanes_turb(*args, out, fl, b, min(n, b + kernel.COLS), kernel.LANES, slack)
+        for b in range(0, n, kernel.COLS)
+    )
+
+
 def test_turbulent_path_overrun_falls_back_to_the_general_path():
     """The turbulent lane path generates each step's gust points up to a bound on the step's
     advance and reads them from an 8-point window; a stage outside either makes it give up
@@ -138,8 +148,8 @@ def test_turbulent_path_overrun_falls_back_to_the_general_path():
     n = 300
     out = np.full((kernel.NOUT, n), np.nan)
     fl = np.full(n, -1, np.int64)
-    assert kernel._lanes_turb(*args, out, fl, 0, n, kernel.LANES, -1e3) > 0
-    assert kernel._lanes_turb(*args, out, fl, 0, n, kernel.LANES, kernel._SLACK) == 0
+    assert _turb_blocks(args, out, fl, -1e3) > 0
+    assert _turb_blocks(args, out, fl, kernel._SLACK) == 0
     _assert_bit_identical((out, fl), ref)
     # a gust grid too fine for the window (one step spans > 6 cells of 0.5 m): every chunk
     # falls back, with the same results as run_one
@@ -147,7 +157,7 @@ def test_turbulent_path_overrun_falls_back_to_the_general_path():
     cfg["turbulence"] = dict(cfg["turbulence"], spacing=0.5)
     fine = list(_kernel_inputs(_build(_samples(n, 31, ("weak", "strong")), cfg)))
     out = np.full((kernel.NOUT, n), np.nan)
-    assert kernel._lanes_turb(*fine, out, fl, 0, n, kernel.LANES, kernel._SLACK) > 0
+    assert _turb_blocks(fine, out, fl, kernel._SLACK) > 0
     _assert_bit_identical(_batch(fine, 2), _reference(fine))
 
 

@@ -285,3 +285,24 @@ def test_prefix_then_finish_equals_init_stream(entropy, spawn):
     s = np.array(spawn, dtype=np.uint32)
     for n_prefix in range(len(spawn) + 1):
         np.testing.assert_array_equal(_prefix_then_finish(w, s, n_prefix), init_stream(w, s))
+
+
+def test_streams_into_cols_equals_init_stream_per_column():
+    """The column-block keying (SIMD across columns, the entropy hashed once) gives every
+    column the stream that init_stream gives its spawn key, for any block range."""
+    from stochsep.core.rng import COLS, streams_into_cols
+
+    rng = np.random.default_rng(5)
+    keys = rng.integers(0, 2**32, (4, 300)).astype(np.int64)
+    keys[:, 0] = 0
+    keys[:, 1] = 2**32 - 1
+    keys[:, 2] = [7, 0, 2**31, 11]
+    U = np.zeros(8 * COLS, np.uint64)
+    for seed in (0, 20021, 2**32 + 17, 2**200 + 5):
+        w = seed_words(seed)
+        for lo, hi in ((0, 128), (128, 129), (129, 257), (250, 300), (7, 7)):
+            U[:] = 0
+            streams_into_cols(w, keys, lo, hi, U)
+            for i in range(lo, hi):
+                got = U[np.arange(4) * COLS + i - lo]
+                np.testing.assert_array_equal(got, init_stream(w, keys[:, i].astype(np.uint32)))

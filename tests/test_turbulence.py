@@ -484,3 +484,52 @@ def test_w_autocorrelation(long_field) -> None:
         xi = k * DX_STAT
         r_hat = np.mean(w[:, : w.shape[1] - k] * w[:, k:])
         assert abs(r_hat - s2 * (1 - xi / (2 * lp)) * math.exp(-xi / lp)) < 4 * se, frac
+
+
+def test_column_block_generator_equals_the_per_stream_generator() -> None:
+    """gust_cols_fill (SIMD across up to COLS streams) and gust_col_extend (one column) give
+    each column bit for bit the points, stream state and gust state of gust_start_uw +
+    gust_fill_uw on that column's stream; columns without turbulence get exact zeros."""
+    from stochsep.core.gusts import (
+        GC_NF,
+        GC_NU,
+        GC_U,
+        gust_col_extend,
+        gust_cols_fill,
+        gust_cols_params,
+        gust_fill_uw,
+    )
+    from stochsep.core.rng import COLS, streams_into_cols
+
+    table = np.array([gust_parameters(150.0, lv, 5.0) for lv in ("weak", "strong", "none")])
+    rng = np.random.default_rng(3)
+    n, K, k_mid = 300, 40, 17
+    keys = rng.integers(0, 2**32, (4, n)).astype(np.int64)
+    rows = rng.integers(-1, 3, n).astype(np.int64)  # -1: no turbulence; row 2: level none
+    words = seed_words(20021)
+    for lo in (0, 128, 256):
+        hi = min(n, lo + COLS)
+        U = np.zeros(GC_NU * COLS, np.uint64)
+        Fv = np.zeros(GC_NF * COLS)
+        cg = np.full(2 * K * COLS, np.nan)
+        streams_into_cols(words, keys, lo, hi, U)
+        gust_cols_params(table, rows, lo, hi, Fv)
+        gust_cols_fill(Fv, U, cg, hi - lo, 0, 1)
+        gust_cols_fill(Fv, U, cg, hi - lo, 1, k_mid)
+        for j in range(0, hi - lo, 3):
+            gust_col_extend(Fv, U, cg, j, k_mid, K)
+        for j in range(hi - lo):
+            i = lo + j
+            kk = K if j % 3 == 0 else k_mid
+            got = cg.reshape(K, COLS, 2)[:kk, j]
+            if rows[i] < 0 or rows[i] == 2:
+                assert np.all(got == 0.0)
+                continue
+            state = init_stream(words, keys[:, i].astype(np.uint32)).reshape(1, 4).copy()
+            gst = np.zeros((1, 8))
+            buf = np.zeros((1, 1024, 2))
+            buf[0, 0] = gust_start_uw(table[rows[i]], state[0], gst[0])
+            gust_fill_uw(table, rows[i], state, gst, buf, 0, 0, kk - 1, 1023)
+            np.testing.assert_array_equal(got.view(np.uint64), buf[0, :kk].view(np.uint64))
+            np.testing.assert_array_equal(U[np.arange(4) * COLS + j], state[0])
+            np.testing.assert_array_equal(Fv[(GC_U + np.arange(3)) * COLS + j], gst[0, :3])

@@ -62,9 +62,21 @@ of the calling kernels (``__pycache__``).
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
-from stochsep.core.rng import next_normal, normal_step
+from stochsep.core.rng import (
+    _U1,
+    _U8,
+    _U8BITS,
+    _U12,
+    _ZIG_K,
+    _ZIG_W,
+    COLS,
+    next_normal,
+    normal_step,
+    xoshiro_step,
+)
 
 __all__ = [
     "N_GSTATE",
@@ -76,6 +88,9 @@ __all__ = [
     "P_V",
     "P_W",
     "P_ZERO",
+    "gust_col_extend",
+    "gust_cols_fill",
+    "gust_cols_params",
     "gust_fill_uw",
     "gust_next_uw",
     "gust_next_v",
@@ -278,3 +293,251 @@ def gust_next_v(params, rng, gstate):
     z_v1 = next_normal(rng)
     z_v2 = next_normal(rng)
     return _second_order_step(params, P_V, gstate, 3, z_v1, z_v2)
+
+
+# ---------------------------------------------------------------------------------------------
+# Column blocks: the u/w generator of up to COLS streams at once, SIMD across the streams.
+#
+# Flat blocks with rows COLS apart (see stochsep.core.rng.COLS), column j = one stream:
+#   U  (uint64, >= 11 rows): 0-3 the xoshiro state (from stochsep.core.rng.streams_into_cols),
+#       4-7 scratch (the state after a grid point's draws), 8-10 scratch (its three outputs);
+#   Fv (float64, >= 22 rows): the parameter rows below, the gust state, 19-21 scratch;
+#   cg (float64): grid point k of column j has u_g at 2 (k COLS + j), w_g right after it.
+# The draws and arithmetic per column are gust_start_uw's and gust_fill_uw's, bit for bit.
+
+#: Fv rows: phi_u, b_u, Phi_w (4), Lq_w[0], Lq_w[2], Lq_w[3], C_w (2), sigma_u, Ls_w[0],
+#: Ls_w[2], Ls_w[3], live (1.0: the column draws; 0.0: level none or no turbulence, gusts 0)
+GC_PHI, GC_BU, GC_P, GC_Q0, GC_Q2, GC_Q3, GC_C, GC_SU, GC_S0, GC_S2, GC_S3, GC_LIVE = (
+    0,
+    1,
+    2,
+    6,
+    7,
+    8,
+    9,
+    11,
+    12,
+    13,
+    14,
+    15,
+)
+#: Fv rows of the gust state after the last grid point: u_g, and the w filter state (2)
+GC_U, GC_W1, GC_W2 = 16, 17, 18
+_GC_Z = 19
+#: rows of U and Fv that a column block needs
+GC_NU = 11
+GC_NF = 23
+
+
+@njit(cache=True, error_model="numpy")
+def gust_cols_params(table, rows, lo, hi, Fv):
+    """Parameter rows of a column block: column ``i - lo`` gets ``table[rows[i]]``
+    (``rows[i] < 0``: no turbulence, the column's gusts are 0 and it draws nothing).
+
+    Parameters
+    ----------
+    table : numpy.ndarray
+        ``float64[n_rows, N_PARAMS]`` from :func:`stochsep.turbulence.gust_parameters`.
+    rows : numpy.ndarray
+        ``int64[:]``, parameter row per column (-1: none).
+    lo, hi : int
+        Columns ``lo .. hi - 1`` of ``rows``; ``hi - lo <= COLS``.
+    Fv : numpy.ndarray
+        ``float64[>= GC_NF * COLS]``; rows ``GC_PHI`` .. ``GC_LIVE`` are written.
+    """
+    for i in range(lo, hi):
+        j = i - lo
+        r = max(rows[i], 0)
+        Fv[GC_PHI * COLS + j] = table[r, P_PHI_U]
+        Fv[GC_BU * COLS + j] = table[r, P_BU]
+        for q in range(4):
+            Fv[(GC_P + q) * COLS + j] = table[r, P_W + B_PHI + q]
+        Fv[GC_Q0 * COLS + j] = table[r, P_W + B_LQ]
+        Fv[GC_Q2 * COLS + j] = table[r, P_W + B_LQ + 2]
+        Fv[GC_Q3 * COLS + j] = table[r, P_W + B_LQ + 3]
+        Fv[GC_C * COLS + j] = table[r, P_W + B_C]
+        Fv[(GC_C + 1) * COLS + j] = table[r, P_W + B_C + 1]
+        Fv[GC_SU * COLS + j] = table[r, P_SIGMA_U]
+        Fv[GC_S0 * COLS + j] = table[r, P_W + B_LS]
+        Fv[GC_S2 * COLS + j] = table[r, P_W + B_LS + 2]
+        Fv[GC_S3 * COLS + j] = table[r, P_W + B_LS + 3]
+        live = rows[i] >= 0 and table[r, P_ZERO] == 0.0
+        Fv[GC_LIVE * COLS + j] = 1.0 if live else 0.0
+
+
+@njit(cache=True, inline="always")
+def _zig_fast(o):
+    """:func:`stochsep.core.rng.normal_step`'s fast path on output o: (deviate, accepted)."""
+    i = np.intp(o & _U8BITS)
+    m = o >> _U12
+    sign = np.int64(1) - np.int64(2) * np.int64((o >> _U8) & _U1)
+    return float(np.int64(m) * sign) * _ZIG_W[i], m < _ZIG_K[i]
+
+
+@njit(cache=True)
+def _three_full(s0, s1, s2, s3):
+    """:func:`_three_local` out of line, scalar arguments only (a cheap call)."""
+    return _three_local(s0, s1, s2, s3)
+
+
+@njit(cache=True, inline="always")
+def _col_commit(Fv, U, gk, j, u, n1, n2):
+    """Store grid point (u, C_w . (n1, n2)) of column j and its new state (0 when not live)."""
+    live = Fv[GC_LIVE * COLS + j] != 0.0
+    # a blend, not a select: a select between two loads becomes a load from a selected
+    # address, which the loop vectoriser rejects
+    keep = np.uint64(0) - np.uint64(live)
+    a0 = U[j]
+    a1 = U[COLS + j]
+    a2 = U[2 * COLS + j]
+    a3 = U[3 * COLS + j]
+    U[j] = a0 ^ ((a0 ^ U[4 * COLS + j]) & keep)
+    U[COLS + j] = a1 ^ ((a1 ^ U[5 * COLS + j]) & keep)
+    U[2 * COLS + j] = a2 ^ ((a2 ^ U[6 * COLS + j]) & keep)
+    U[3 * COLS + j] = a3 ^ ((a3 ^ U[7 * COLS + j]) & keep)
+    u = u if live else 0.0
+    n1 = n1 if live else 0.0
+    n2 = n2 if live else 0.0
+    Fv[GC_U * COLS + j] = u
+    Fv[GC_W1 * COLS + j] = n1
+    Fv[GC_W2 * COLS + j] = n2
+    w = Fv[GC_C * COLS + j] * n1 + Fv[(GC_C + 1) * COLS + j] * n2  # (unconditional loads:
+    gk[2 * j] = u  # a load under a condition is control flow the loop vectoriser cannot select)
+    gk[2 * j + 1] = w if live else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _cols_point(Fv, U, gk, n, first):
+    """Grid point of columns 0..n-1 into gk (cg's two rows of the point): the start
+    (gust_start_uw) when ``first``, else one step (gust_fill_uw). Three passes: the xoshiro
+    outputs (SIMD), the ziggurat's table look-ups (scalar; a column with a rejected fast draw
+    redoes its three deviates from its old state with the full ziggurat), the filter (SIMD)."""
+    for j in range(n):
+        s0 = U[j]
+        s1 = U[COLS + j]
+        s2 = U[2 * COLS + j]
+        s3 = U[3 * COLS + j]
+        o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+        U[8 * COLS + j] = o
+        o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+        U[9 * COLS + j] = o
+        o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+        U[10 * COLS + j] = o
+        U[4 * COLS + j] = s0
+        U[5 * COLS + j] = s1
+        U[6 * COLS + j] = s2
+        U[7 * COLS + j] = s3
+    for j in range(n):
+        zu, ok1 = _zig_fast(U[8 * COLS + j])
+        z1, ok2 = _zig_fast(U[9 * COLS + j])
+        z2, ok3 = _zig_fast(U[10 * COLS + j])
+        Fv[_GC_Z * COLS + j] = zu
+        Fv[(_GC_Z + 1) * COLS + j] = z1
+        Fv[(_GC_Z + 2) * COLS + j] = z2
+        Fv[(_GC_Z + 3) * COLS + j] = 0.0 if ok1 & ok2 & ok3 else 1.0
+    for j in range(n):
+        if Fv[(_GC_Z + 3) * COLS + j] != 0.0:
+            zu, z1, z2, U[4 * COLS + j], U[5 * COLS + j], U[6 * COLS + j], U[7 * COLS + j] = (
+                _three_full(U[j], U[COLS + j], U[2 * COLS + j], U[3 * COLS + j])
+            )
+            Fv[_GC_Z * COLS + j] = zu
+            Fv[(_GC_Z + 1) * COLS + j] = z1
+            Fv[(_GC_Z + 2) * COLS + j] = z2
+    if first:
+        for j in range(n):
+            z1 = Fv[(_GC_Z + 1) * COLS + j]
+            u = Fv[GC_SU * COLS + j] * Fv[_GC_Z * COLS + j]
+            n1 = Fv[GC_S0 * COLS + j] * z1
+            n2 = Fv[GC_S2 * COLS + j] * z1 + Fv[GC_S3 * COLS + j] * Fv[(_GC_Z + 2) * COLS + j]
+            _col_commit(Fv, U, gk, j, u, n1, n2)
+    else:
+        for j in range(n):
+            z1 = Fv[(_GC_Z + 1) * COLS + j]
+            w1 = Fv[GC_W1 * COLS + j]
+            w2 = Fv[GC_W2 * COLS + j]
+            u = (
+                Fv[GC_PHI * COLS + j] * Fv[GC_U * COLS + j]
+                + Fv[GC_BU * COLS + j] * Fv[_GC_Z * COLS + j]
+            )
+            n1 = (
+                Fv[GC_P * COLS + j] * w1
+                + Fv[(GC_P + 1) * COLS + j] * w2
+                + Fv[GC_Q0 * COLS + j] * z1
+            )
+            n2 = (
+                Fv[(GC_P + 2) * COLS + j] * w1
+                + Fv[(GC_P + 3) * COLS + j] * w2
+                + Fv[GC_Q2 * COLS + j] * z1
+                + Fv[GC_Q3 * COLS + j] * Fv[(_GC_Z + 2) * COLS + j]
+            )
+            _col_commit(Fv, U, gk, j, u, n1, n2)
+
+
+@njit(cache=True, error_model="numpy")
+def gust_cols_fill(Fv, U, cg, n, k0, k1):
+    """Grid points ``k0 .. k1 - 1`` of columns ``0 .. n - 1`` of a column block, SIMD across
+    the columns (about 6 ns a point, against 9-17 ns stream by stream).
+
+    Point 0 is the stream's start (:func:`gust_start_uw`), every later one a step
+    (:func:`gust_fill_uw`); each column continues from its state in U and Fv, so that calls
+    for consecutive ranges give the points of one call. Bit-identical to those functions on
+    the column's stream (U rows 0-3, e.g. from :func:`stochsep.core.rng.streams_into_cols`)
+    with the column's parameters (:func:`gust_cols_params`).
+
+    Parameters
+    ----------
+    Fv, U : numpy.ndarray
+        The block's float and uint64 rows (see the section comment above).
+    cg : numpy.ndarray
+        ``float64[>= 2 * k1 * COLS]``; receives the points (u_g at ``2 (k COLS + j)``, w_g at
+        the next index, m/s).
+    n, k0, k1 : int
+        Columns (``<= COLS``) and the range of grid points.
+    """
+    for k in range(k0, k1):
+        _cols_point(Fv, U, cg[2 * k * COLS : (2 * k + 2) * COLS], n, k == 0)
+
+
+@njit(cache=True, error_model="numpy")
+def gust_col_extend(Fv, U, cg, j, k0, k1):
+    """Grid points ``k0 .. k1 - 1`` (``k0 >= 1``) of column j alone, scalar: the same draws and
+    arithmetic as :func:`gust_cols_fill` (and :func:`gust_fill_uw`), continuing its state."""
+    if Fv[GC_LIVE * COLS + j] == 0.0:
+        for k in range(k0, k1):
+            cg[2 * (k * COLS + j)] = 0.0
+            cg[2 * (k * COLS + j) + 1] = 0.0
+        return
+    phi = Fv[GC_PHI * COLS + j]
+    bu = Fv[GC_BU * COLS + j]
+    p0 = Fv[GC_P * COLS + j]
+    p1 = Fv[(GC_P + 1) * COLS + j]
+    p2 = Fv[(GC_P + 2) * COLS + j]
+    p3 = Fv[(GC_P + 3) * COLS + j]
+    q0 = Fv[GC_Q0 * COLS + j]
+    q2 = Fv[GC_Q2 * COLS + j]
+    q3 = Fv[GC_Q3 * COLS + j]
+    c0 = Fv[GC_C * COLS + j]
+    c1 = Fv[(GC_C + 1) * COLS + j]
+    u = Fv[GC_U * COLS + j]
+    w1 = Fv[GC_W1 * COLS + j]
+    w2 = Fv[GC_W2 * COLS + j]
+    s0 = U[j]
+    s1 = U[COLS + j]
+    s2 = U[2 * COLS + j]
+    s3 = U[3 * COLS + j]
+    for k in range(k0, k1):
+        z_u, z_w1, z_w2, s0, s1, s2, s3 = _three_local(s0, s1, s2, s3)
+        u = phi * u + bu * z_u
+        n1 = p0 * w1 + p1 * w2 + q0 * z_w1
+        n2 = p2 * w1 + p3 * w2 + q2 * z_w1 + q3 * z_w2
+        w1 = n1
+        w2 = n2
+        cg[2 * (k * COLS + j)] = u
+        cg[2 * (k * COLS + j) + 1] = c0 * n1 + c1 * n2
+    Fv[GC_U * COLS + j] = u
+    Fv[GC_W1 * COLS + j] = w1
+    Fv[GC_W2 * COLS + j] = w2
+    U[j] = s0
+    U[COLS + j] = s1
+    U[2 * COLS + j] = s2
+    U[3 * COLS + j] = s3

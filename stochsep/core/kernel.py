@@ -56,8 +56,17 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from stochsep.core.gusts import gust_fill_uw, gust_start_uw
-from stochsep.core.rng import finish_stream_into, init_stream_into, mix_prefix_into
+from stochsep.core.gusts import (
+    GC_NF,
+    GC_NU,
+    GC_U,
+    gust_col_extend,
+    gust_cols_fill,
+    gust_cols_params,
+    gust_fill_uw,
+    gust_start_uw,
+)
+from stochsep.core.rng import COLS, init_stream_into, streams_into_cols
 
 NP = 18
 NI = 6
@@ -728,86 +737,79 @@ def _lane_load(F, L, l, i, P, I, G):
     _lane_h(F, l, G)
 
 
-#: spawn words of a stream key shared by the streams of one study and store: hashed once
-_KEY_PREFIX = 2
+#: gust grid points generated for every row of a chunk before its lanes start (turbulent path)
+_K_START = 32
 
 
 @njit(cache=True, error_model="numpy")
-def _chunk_streams(I, gust_table, seed_words, lo, hi, t_max, ks, kg):
-    """Key the random stream and draw gust grid point 0 of every turbulent row in [lo, hi)
-    that runs on the lanes (the others key their own in run_one).
+def _chunk_block(I, gust_table, seed_words, lo, hi, U, Fv, cg, kn):
+    """Key the random streams of rows [lo, hi) and generate their gust grid points
+    0 .. kn - 1 into a column block (column i - lo), SIMD across the rows.
 
-    One call per chunk instead of one per lane load (a call that passes a dozen arrays costs
-    more than the keying itself). The stream state equals :func:`init_stream_into`'s (and so
-    run_one's), but the hashing of the seed and the first ``_KEY_PREFIX`` spawn words (study
-    and store) is done once while consecutive rows share them.
+    One call per chunk: :func:`stochsep.core.rng.streams_into_cols` gives each row's stream
+    (bit-identical to run_one's :func:`init_stream_into`), :func:`gust_cols_fill` its first
+    points (bit-identical to run_one's generator). Rows without turbulence get zero gusts and
+    draw nothing; the rows that run_one evaluates are keyed too, unused.
 
     Parameters
     ----------
-    ks : numpy.ndarray
-        ``uint64[4, hi - lo]``; column ``i - lo`` receives row i's xoshiro256** state after the
-        start draws of :func:`stochsep.core.gusts.gust_start_uw`.
-    kg : numpy.ndarray
-        ``float64[4, hi - lo]``; column ``i - lo`` receives u_g (m/s), the two w filter states
-        and w_g (m/s) at grid point 0.
+    U, Fv : numpy.ndarray
+        ``uint64[GC_NU * COLS]``, ``float64[GC_NF * COLS]``: the block's stream and gust state
+        (see :mod:`stochsep.core.gusts`).
+    cg : numpy.ndarray
+        ``float64[>= 2 * kn * COLS]``: grid point k of row i, u_g at ``2 (k COLS + i - lo)``
+        and w_g at the next index (m/s).
     """
-    spawn = np.zeros(4, np.uint32)
-    pool = np.zeros(4, np.uint64)
-    ppool = np.zeros(4, np.uint64)
-    rng = np.zeros(4, np.uint64)
-    gs = np.zeros(8)
-    have = False
-    p0 = np.uint32(0)
-    p1 = np.uint32(0)
-    hc = np.uint64(0)
-    for i in range(lo, hi):
-        if I[1, i] < 0 or not _lane_eligible(I, i, t_max):
-            continue
-        for q in range(4):
-            spawn[q] = np.uint32(I[2 + q, i])
-        if not have or p0 != spawn[0] or p1 != spawn[1]:
-            hc = mix_prefix_into(seed_words, spawn, _KEY_PREFIX, pool)
-            for q in range(4):
-                ppool[q] = pool[q]
-            have = True
-            p0 = spawn[0]
-            p1 = spawn[1]
-        else:
-            for q in range(4):
-                pool[q] = ppool[q]
-        finish_stream_into(seed_words, spawn, _KEY_PREFIX, pool, hc, rng)
-        _u, w = gust_start_uw(gust_table[I[1, i]], rng, gs)
-        j = i - lo
-        for q in range(4):
-            ks[q, j] = rng[q]
-        kg[0, j] = gs[0]
-        kg[1, j] = gs[1]
-        kg[2, j] = gs[2]
-        kg[3, j] = w
+    streams_into_cols(seed_words, I[2:6], lo, hi, U)
+    gust_cols_params(gust_table, I[1], lo, hi, Fv)
+    gust_cols_fill(Fv, U, cg, hi - lo, 0, kn)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_gusts_load(F, L, l, i, lo, I, gust_table, ks, kg, rngs, gst, gbuf, nbuf):
-    """The gust side of loading trajectory i into lane l: take its stream and grid point 0
-    from :func:`_chunk_streams`'s columns, or, without turbulence, point the lane at the zero
-    buffer row with a grid that never runs out."""
+def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf):
+    """The gust side of loading trajectory i into lane l on the general path: take its stream
+    state and grid point 0 from :func:`_chunk_block`'s column (generated with kn = 1), or,
+    without turbulence, point the lane at the zero buffer row with a grid that never runs out."""
     if I[1, i] >= 0:
         L[_GROW * LANES + l] = l
         j = i - lo
         F[_GDX * LANES + l] = gust_table[I[1, i], 0]
         for q in range(4):
-            rngs[l, q] = ks[q, j]
-        gst[l, 0] = kg[0, j]
-        gst[l, 1] = kg[1, j]
-        gst[l, 2] = kg[2, j]
-        gbuf[l, 0, 0] = kg[0, j]
-        gbuf[l, 0, 1] = kg[3, j]
+            rngs[l, q] = U[q * COLS + j]
+        for q in range(3):
+            gst[l, q] = Fv[(GC_U + q) * COLS + j]
+        gbuf[l, 0, 0] = cg[2 * j]
+        gbuf[l, 0, 1] = cg[2 * j + 1]
         nbuf[l] = 1
     else:
         L[_GROW * LANES + l] = LANES
         nbuf[l] = _NO_END
         F[_GDX * LANES + l] = 1e300  # (grid cell 0 everywhere)
     F[_NBF * LANES + l] = nbuf[l]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_cols_load(F, L, l, i, lo, I, gust_table, ncol):
+    """The gust side of loading trajectory i into lane l on the turbulent path: the lane reads
+    its row's column of the chunk's block; without turbulence, cell 0 of it (zeros) always."""
+    j = i - lo
+    L[_GROW * LANES + l] = j
+    if I[1, i] >= 0:
+        F[_GDX * LANES + l] = gust_table[I[1, i], 0]
+        F[_NBF * LANES + l] = ncol[j]
+    else:
+        F[_GDX * LANES + l] = 1e300
+        F[_NBF * LANES + l] = _NO_END
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_idle(F, L, l):
+    """Mark lane l idle (no trajectory): it still steps with the others, so its gust grid is
+    made one that never runs out (no point is generated for it, no bound check fails)."""
+    L[_ACTIVE * LANES + l] = 0
+    L[_TURB * LANES + l] = 0
+    F[_GDX * LANES + l] = 1e300
+    F[_NBF * LANES + l] = _NO_END
 
 
 @njit(cache=True, error_model="numpy")
@@ -824,26 +826,19 @@ def _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs):
 
 
 @njit(cache=True, error_model="numpy")
-def _lanes_fill_to(F, L, gust_table, gbuf, nbuf, gst, rngs):
-    """Generate, for every turbulent lane whose grid ends at or before the bound F[_GK], the
-    points up to F[_GK] + _STEP_AHEAD (out of line: about one call per step of the lanes)."""
+def _lanes_extend(F, L, Fv, U, cg, ncol):
+    """Generate, for every turbulent lane whose row's points end at or before the bound F[_GK],
+    the points of its column up to F[_GK] + _STEP_AHEAD (out of line: rare, most trajectories
+    end within the points that :func:`_chunk_block` generated)."""
     for l in range(LANES):
         if L[_TURB * LANES + l] != 0:
             kb = int(F[_GK * LANES + l])
-            if nbuf[l] <= kb:
-                gust_fill_uw(
-                    gust_table,
-                    L[_GLEV * LANES + l],
-                    rngs,
-                    gst,
-                    gbuf,
-                    l,
-                    nbuf[l] - 1,
-                    kb + _STEP_AHEAD,
-                    _GUST_MASK,
-                )
-                nbuf[l] = kb + _STEP_AHEAD + 1
-                F[_NBF * LANES + l] = nbuf[l]
+            if F[_NBF * LANES + l] <= kb:
+                j = L[_GROW * LANES + l]
+                k1 = kb + _STEP_AHEAD + 1
+                gust_col_extend(Fv, U, cg, j, ncol[j], k1)
+                ncol[j] = k1
+                F[_NBF * LANES + l] = k1
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -1007,6 +1002,26 @@ def _lane_close_step(
     F[_H6 * LANES + l] = hn / 6.0
 
 
+@njit(cache=True, error_model="numpy")
+def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
+    """Grid points per row of the turbulent path's column block: the points that the step
+    bounds can ask for in t_max at the chunk's largest release speed (with room for a store
+    that speeds up, 1.5 V + 30 m/s) and the finest spacing, or _K_START + _WIN if more. A row
+    that needs more makes the path give up (the general path has no such limit)."""
+    vmax = 0.0
+    x0 = 0.0
+    dx = 1e300
+    for i in range(lo, hi):
+        if I[1, i] >= 0:
+            vmax = max(vmax, abs(P[16, i]) + abs(P[17, i]))
+            x0 = max(x0, abs(P[14, i]))
+            dx = min(dx, gust_table[I[1, i], 0])
+    if dx == 1e300:
+        return _K_START + _WIN
+    span = x0 + max(t_max, 0.0) * (1.25 * (1.5 * vmax + 30.0) + slack)
+    return max(int(span / dx) + _STEP_AHEAD + 2 * _WIN, _K_START + _WIN)
+
+
 def _lanes_variant(TURB, GENERAL):
     """The lane kernel for rows [lo, hi), compiled on its own for one pair of flags.
 
@@ -1023,7 +1038,9 @@ def _lanes_variant(TURB, GENERAL):
     """
 
     def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, slack):
-        """Run rows [lo, hi) on LANES lanes (see :func:`_lanes_variant`)."""
+        """Run rows [lo, hi), hi - lo <= COLS, on LANES lanes (see :func:`_lanes_variant`)."""
+        if hi - lo > COLS:
+            raise ValueError("lane kernel: more rows than a column block holds (COLS)")
         dt = G[0]
         t_max = G[1]
         g = G[2]
@@ -1031,21 +1048,29 @@ def _lanes_variant(TURB, GENERAL):
         hcd0 = G[4]
         F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
         L = np.zeros(_NIL * LANES, np.int64)
-        # gbuf row LANES: zeros (the turbulent path's calm lanes read their window there)
-        if GENERAL or TURB:
+        # the general path's gust ring buffers (row LANES: zeros, for its calm lanes)
+        if GENERAL:
             gbuf = np.zeros((LANES + 1, _GUST_BUF, 2))
         else:
             gbuf = np.empty((LANES + 1, 1, 2))
         gst = np.zeros((LANES, 8))
         rngs = np.zeros((LANES, 4), np.uint64)
         nbuf = np.zeros(LANES, np.int64)
+        # the chunk's column block: every row's stream and first gust points (the turbulent
+        # path generates _K_START points, its lanes read them in place, and cap bounds the
+        # points a row may need before the path gives up; the general path needs point 0)
+        U = np.empty(GC_NU * COLS, np.uint64)
+        Fv = np.empty(GC_NF * COLS)
+        ncol = np.full(COLS, _K_START if TURB else 1, np.int64)
+        cap = 1
+        if TURB:
+            cap = _gust_cap(P, I, gust_table, lo, hi, t_max, slack)
         if GENERAL or TURB:
-            ks = np.zeros((4, hi - lo), np.uint64)
-            kg = np.zeros((4, hi - lo))
-            _chunk_streams(I, gust_table, seed_words, lo, hi, t_max, ks, kg)
+            cg = np.empty(2 * cap * COLS)
+            _chunk_block(I, gust_table, seed_words, lo, hi, U, Fv, cg, ncol[0])
         else:
-            ks = np.zeros((4, 0), np.uint64)
-            kg = np.zeros((4, 0))
+            cg = np.empty(0)
+        capf = float(cap)
         ws = workspace()
         rec = np.zeros((0, 8))
         for i in range(lo, hi):
@@ -1058,11 +1083,15 @@ def _lanes_variant(TURB, GENERAL):
         for l in range(LANES):
             if nxt < hi:
                 _lane_load(F, L, l, nxt, P, I, G)
-                if GENERAL or TURB:
-                    _lane_gusts_load(F, L, l, nxt, lo, I, gust_table, ks, kg, rngs, gst, gbuf, nbuf)
+                if GENERAL:
+                    _lane_gusts_load(
+                        F, L, l, nxt, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf
+                    )
+                if TURB:
+                    _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol)
                 nxt = _lane_next(I, nxt + 1, hi, t_max)
             else:
-                L[_ACTIVE * LANES + l] = 0
+                _lane_idle(F, L, l)
             nact += L[_ACTIVE * LANES + l]
         steps = 0
         while nact > 0:
@@ -1070,6 +1099,7 @@ def _lanes_variant(TURB, GENERAL):
             if TURB:
                 # gust points for the whole step, up to a bound on its earth-x advance
                 need = 0.0
+                over = 0.0
                 for l in range(nl):
                     xe = F[_PX * LANES + l] + F[_V * LANES + l] * F[_T * LANES + l]
                     dxg = F[_GDX * LANES + l]
@@ -1081,15 +1111,18 @@ def _lanes_variant(TURB, GENERAL):
                     kb = np.floor(max(xb, 0.0) / dxg) + 1.0
                     F[_GK * LANES + l] = kb
                     need += 1.0 if F[_NBF * LANES + l] <= kb else 0.0
+                    over += 1.0 if kb + (_STEP_AHEAD + _WIN) >= capf else 0.0
+                if over > 0.0:
+                    return steps  # (a row would need points beyond the block)
                 if need > 0.0:
-                    _lanes_fill_to(F, L, gust_table, gbuf, nbuf, gst, rngs)
+                    _lanes_extend(F, L, Fv, U, cg, ncol)
                 for l in range(LANES):
                     r = L[_GROW * LANES + l]
                     k = int(F[_KB * LANES + l])
                     for j in range(_WIN):
-                        q = (k + j) & _GUST_MASK
-                        F[(_WU + j) * LANES + l] = gbuf[r, q, 0]
-                        F[(_WW + j) * LANES + l] = gbuf[r, q, 1]
+                        q = 2 * ((k + j) * COLS + r)
+                        F[(_WU + j) * LANES + l] = cg[q]
+                        F[(_WW + j) * LANES + l] = cg[q + 1]
                 miss = 0
                 for l in range(nl):
                     px = F[_PX * LANES + l]
@@ -1475,13 +1508,15 @@ def _lanes_variant(TURB, GENERAL):
                     _lane_finish(F, L, l, out, flags)
                     if nxt < hi:
                         _lane_load(F, L, l, nxt, P, I, G)
-                        if GENERAL or TURB:
+                        if GENERAL:
                             _lane_gusts_load(
-                                F, L, l, nxt, lo, I, gust_table, ks, kg, rngs, gst, gbuf, nbuf
+                                F, L, l, nxt, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf
                             )
+                        if TURB:
+                            _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol)
                         nxt = _lane_next(I, nxt + 1, hi, t_max)
                     else:
-                        L[_ACTIVE * LANES + l] = 0
+                        _lane_idle(F, L, l)
                     nact += L[_ACTIVE * LANES + l] - 1
         return 0
 
@@ -1498,8 +1533,16 @@ _lanes_general = _lanes_variant(False, True)
 
 @njit(cache=True, error_model="numpy")
 def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) on the lane kernel (serially), picking the plain, turbulent or general
-    variant (the turbulent one hands the rows to the general one when it gives up)."""
+    """Rows [lo, hi) on the lane kernel (serially), in blocks of at most COLS rows (the
+    column blocks of the random streams and gust points hold COLS rows)."""
+    for b in range(lo, hi, COLS):
+        _run_block(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, min(hi, b + COLS))
+
+
+@njit(cache=True, error_model="numpy")
+def _run_block(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    """Rows [lo, hi) (hi - lo <= COLS) on the lane kernel, picking the plain, turbulent or
+    general variant (the turbulent one hands the rows to the general one when it gives up)."""
     # The lane count reaches the lane loops as a value LLVM cannot fold to the constant LANES:
     # with a constant trip count of 8 it unrolls them fully and leaves scalar code; with a
     # run-time one its loop vectoriser emits packed (AVX) arithmetic across the lanes.
@@ -1580,8 +1623,9 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         P[17, i] = consts[9]
 
 
-#: trajectories per parallel work item (many small items: costs vary with airspeed and alpha)
-_CHUNK = 128
+#: trajectories per parallel work item (many small items: costs vary with airspeed and alpha;
+#: one column block of the lane kernel)
+_CHUNK = COLS
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

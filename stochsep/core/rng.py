@@ -32,7 +32,9 @@ from numba import njit
 from stochsep.errors import InputError
 
 __all__ = [
+    "COLS",
     "POOL_SIZE",
+    "streams_into_cols",
     "finish_stream_into",
     "init_stream",
     "init_stream_into",
@@ -517,3 +519,116 @@ def init_stream_into(entropy_words, spawn_words, pool, state):
     """
     _mix_entropy_into(entropy_words, spawn_words, pool)
     _state_from_pool_into(pool, state)
+
+
+#: Column stride of the column-block generators (:func:`streams_into_cols` here,
+#: :func:`stochsep.core.gusts.gust_cols_fill`): row q of a flat block holds column j at
+#: ``q * COLS + j``. A compile-time stride is what lets their loops over the columns vectorise
+#: (the accesses of different rows are then provably apart); a block holds at most COLS columns.
+COLS = 128
+
+
+@njit(cache=True, inline="always")
+def _hashmix_at(value, xc, mc):
+    """numpy's ``hashmix`` with its two hash constants given (they depend on the call's
+    position only, not on the data: xc before and mc after the constant's update)."""
+    value = (value ^ xc) & _M32
+    value = (value * mc) & _M32
+    return value ^ (value >> _XSHIFT)
+
+
+@njit(cache=True, inline="always")
+def _mix_at(x, y):
+    """:func:`_mix`, inlined (for the vectorised loop of :func:`_streams_cols_finish`)."""
+    result = ((_MIX_MULT_L * x) - (_MIX_MULT_R * y)) & _M32
+    return result ^ (result >> _XSHIFT)
+
+
+@njit(cache=True, inline="always")
+def _mix_word4(a0, a1, a2, a3, w, hc):
+    """mix_entropy's step for one assembled word w into the pool (a0..a3), hash constant hc."""
+    m = (hc * _MULT_A) & _M32
+    a0 = _mix_at(a0, _hashmix_at(w, hc, m))
+    hc = m
+    m = (hc * _MULT_A) & _M32
+    a1 = _mix_at(a1, _hashmix_at(w, hc, m))
+    hc = m
+    m = (hc * _MULT_A) & _M32
+    a2 = _mix_at(a2, _hashmix_at(w, hc, m))
+    hc = m
+    m = (hc * _MULT_A) & _M32
+    a3 = _mix_at(a3, _hashmix_at(w, hc, m))
+    return a0, a1, a2, a3, m
+
+
+@njit(cache=True, inline="always")
+def _state_word(a, b, hb):
+    """Two generate_state words from pool words a, b (hash constant hb) as one uint64."""
+    m = (hb * _MULT_B) & _M32
+    lo = _hashmix_at(a, hb, m)
+    hb = m
+    m = (hb * _MULT_B) & _M32
+    hi = _hashmix_at(b, hb, m)
+    return lo | (hi << _SHIFT32), m
+
+
+@njit(cache=True, error_model="numpy")
+def _streams_cols_finish(U, n, p0, p1, p2, p3, hc0):
+    """The per-column part of :func:`streams_into_cols`: columns 0..n-1, one lane per column.
+
+    The loop body depends on the column only through its spawn words (rows 4-7 of U): the pool
+    (p0..p3) and hash constant hc0 after the run entropy are common to all columns, and the
+    hash constants are the same sequence for every column (LLVM hoists them out of the loop).
+    """
+    for j in range(n):
+        a0 = p0
+        a1 = p1
+        a2 = p2
+        a3 = p3
+        hc = hc0
+        a0, a1, a2, a3, hc = _mix_word4(a0, a1, a2, a3, U[4 * COLS + j], hc)
+        a0, a1, a2, a3, hc = _mix_word4(a0, a1, a2, a3, U[5 * COLS + j], hc)
+        a0, a1, a2, a3, hc = _mix_word4(a0, a1, a2, a3, U[6 * COLS + j], hc)
+        a0, a1, a2, a3, hc = _mix_word4(a0, a1, a2, a3, U[7 * COLS + j], hc)
+        # generate_state(8, uint32): pool words 0, 1, 2, 3, 0, 1, 2, 3 (cycling)
+        s0, hb = _state_word(a0, a1, _INIT_B)
+        s1, hb = _state_word(a2, a3, hb)
+        s2, hb = _state_word(a0, a1, hb)
+        s3, hb = _state_word(a2, a3, hb)
+        zero = (s0 | s1 | s2 | s3) == np.uint64(0)
+        U[j] = _NONZERO_STATE[0] if zero else s0
+        U[COLS + j] = _NONZERO_STATE[1] if zero else s1
+        U[2 * COLS + j] = _NONZERO_STATE[2] if zero else s2
+        U[3 * COLS + j] = _NONZERO_STATE[3] if zero else s3
+
+
+@njit(cache=True, error_model="numpy")
+def streams_into_cols(entropy_words, keys, lo, hi, U):
+    """The xoshiro256** states of the streams keyed by the 4-word spawn keys ``keys[:, i]``,
+    ``i`` in ``[lo, hi)``, for one block of at most :data:`COLS` columns, SIMD across them.
+
+    Bit-identical to :func:`init_stream_into` of ``(entropy_words, keys[:, i])`` for every
+    column. The run entropy is hashed once; the four spawn words and generate_state are done in
+    one vectorised loop over the columns (about 10 ns a stream, against about 140 ns for
+    :func:`init_stream_into` called stream by stream).
+
+    Parameters
+    ----------
+    entropy_words : numpy.ndarray
+        ``uint32[:]`` run entropy (see :func:`seed_words`).
+    keys : numpy.ndarray
+        ``int64[4, :]``, the spawn key words (each in ``[0, 2**32)``) by column.
+    lo, hi : int
+        Columns ``lo .. hi - 1`` of ``keys``; ``hi - lo <= COLS``.
+    U : numpy.ndarray
+        ``uint64[>= 8 * COLS]`` flat block: rows 0-3 receive the state words of column
+        ``i - lo`` (row q at ``q * COLS + i - lo``); rows 4-7 are overwritten (the keys).
+    """
+    n = hi - lo
+    for i in range(lo, hi):
+        for q in range(4):
+            U[(4 + q) * COLS + i - lo] = np.uint64(np.uint32(keys[q, i]))
+    spawn = np.zeros(4, np.uint32)  # (only its length matters: the entropy is padded to 4)
+    pool = np.zeros(POOL_SIZE, np.uint64)
+    hc = mix_prefix_into(entropy_words, spawn, 0, pool)
+    _streams_cols_finish(U, n, pool[0], pool[1], pool[2], pool[3], hc)
