@@ -194,6 +194,9 @@ def _level_codes(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
     names = np.asarray(ds["turbulence"].values).ravel()
     if names.dtype.kind != "U":
         names = names.astype(str)
+    if names.size and str(names[0]) in LEVELS and bool(np.all(names == names[0])):
+        # one level for every sample (a study runs level by level): one comparison
+        return np.full(names.shape, LEVELS.index(str(names[0])), dtype=np.int64)
     codes = np.full(names.shape, -1, dtype=np.int64)
     for code, lv in enumerate(LEVELS):
         codes[names == lv] = code

@@ -43,6 +43,7 @@ sub-step ``Δx/2^n <= Λ/2`` and doubled back, which keeps it accurate for Δx >
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -345,6 +346,14 @@ def gust_parameters(
         Invalid altitude, level or spacing.
     """
     dx = _check_spacing(spacing)
+    dryden_parameters(altitude, level, paper_literal=paper_literal)  # (validates: raises here)
+    return _gust_parameters(float(altitude), str(level), dx, bool(paper_literal)).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _gust_parameters(altitude: float, level: str, dx: float, paper_literal: bool) -> np.ndarray:
+    """:func:`gust_parameters` for validated arguments, cached (every evaluate call needs the
+    vectors of its levels: four matrix exponentials and Cholesky factors each)."""
     p = dryden_parameters(altitude, level, paper_literal=paper_literal)
     out = np.zeros(N_PARAMS, dtype=np.float64)
     out[P_SPACING] = dx
@@ -359,6 +368,7 @@ def gust_parameters(
         out[off + B_C : off + B_C + 2] = blk["C"]
     if p["sigma_u"] == 0.0 and p["sigma_v"] == 0.0 and p["sigma_w"] == 0.0:
         out[P_ZERO] = 1.0
+    out.flags.writeable = False
     return out
 
 

@@ -301,8 +301,9 @@ def test_streams_into_cols_equals_init_stream_per_column():
     for seed in (0, 20021, 2**32 + 17, 2**200 + 5):
         w = seed_words(seed)
         for lo, hi in ((0, 128), (128, 129), (129, 257), (250, 300), (7, 7)):
+            cols = rng.permutation(np.arange(lo, hi))
             U[:] = 0
-            streams_into_cols(w, keys, lo, hi, U)
-            for i in range(lo, hi):
-                got = U[np.arange(4) * COLS + i - lo]
+            streams_into_cols(w, keys, cols, hi - lo, U)
+            for c, i in enumerate(cols):
+                got = U[np.arange(4) * COLS + c]
                 np.testing.assert_array_equal(got, init_stream(w, keys[:, i].astype(np.uint32)))

@@ -487,9 +487,10 @@ def test_w_autocorrelation(long_field) -> None:
 
 
 def test_column_block_generator_equals_the_per_stream_generator() -> None:
-    """gust_cols_fill (SIMD across up to COLS streams) and gust_col_extend (one column) give
-    each column bit for bit the points, stream state and gust state of gust_start_uw +
-    gust_fill_uw on that column's stream; columns without turbulence get exact zeros."""
+    """gust_cols_fill (SIMD across up to COLS streams, each column to its own number of
+    points) and gust_col_extend (one column) give each column bit for bit the points, stream
+    state and gust state of gust_start_uw + gust_fill_uw on that column's stream, and leave
+    the points beyond a column's count alone; columns without turbulence get exact zeros."""
     from stochsep.core.gusts import (
         GC_NF,
         GC_NU,
@@ -512,15 +513,20 @@ def test_column_block_generator_equals_the_per_stream_generator() -> None:
         U = np.zeros(GC_NU * COLS, np.uint64)
         Fv = np.zeros(GC_NF * COLS)
         cg = np.full(2 * K * COLS, np.nan)
-        streams_into_cols(words, keys, lo, hi, U)
-        gust_cols_params(table, rows, lo, hi, Fv)
-        gust_cols_fill(Fv, U, cg, hi - lo, 0, 1)
-        gust_cols_fill(Fv, U, cg, hi - lo, 1, k_mid)
-        for j in range(0, hi - lo, 3):
+        m = hi - lo
+        cols = np.arange(lo, hi)
+        kcol = np.sort(rng.integers(1, k_mid + 1, m))[::-1].copy()  # non-increasing
+        kcol[: m // 2] = k_mid
+        streams_into_cols(words, keys, cols, m, U)
+        gust_cols_params(table, rows, cols, m, Fv)
+        gust_cols_fill(Fv, U, cg, kcol, m, 0, 1)
+        gust_cols_fill(Fv, U, cg, kcol, m, 1, K)
+        for j in range(0, m // 2, 3):
             gust_col_extend(Fv, U, cg, j, k_mid, K)
-        for j in range(hi - lo):
+        for j in range(m):
             i = lo + j
-            kk = K if j % 3 == 0 else k_mid
+            kk = K if (j < m // 2 and j % 3 == 0) else kcol[j]
+            assert np.all(np.isnan(cg.reshape(K, COLS, 2)[kk:, j]))
             got = cg.reshape(K, COLS, 2)[:kk, j]
             if rows[i] < 0 or rows[i] == 2:
                 assert np.all(got == 0.0)

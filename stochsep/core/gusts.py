@@ -330,23 +330,23 @@ GC_NF = 23
 
 
 @njit(cache=True, error_model="numpy")
-def gust_cols_params(table, rows, lo, hi, Fv):
-    """Parameter rows of a column block: column ``i - lo`` gets ``table[rows[i]]``
-    (``rows[i] < 0``: no turbulence, the column's gusts are 0 and it draws nothing).
+def gust_cols_params(table, rows, cols, n, Fv):
+    """Parameter rows of a column block: column ``c`` gets ``table[rows[cols[c]]]``
+    (``rows[...] < 0``: no turbulence, the column's gusts are 0 and it draws nothing).
 
     Parameters
     ----------
     table : numpy.ndarray
         ``float64[n_rows, N_PARAMS]`` from :func:`stochsep.turbulence.gust_parameters`.
     rows : numpy.ndarray
-        ``int64[:]``, parameter row per column (-1: none).
-    lo, hi : int
-        Columns ``lo .. hi - 1`` of ``rows``; ``hi - lo <= COLS``.
+        ``int64[:]``, parameter rows (-1: none).
+    cols, n : numpy.ndarray, int
+        Column c (< n <= COLS) takes parameter row ``rows[cols[c]]``.
     Fv : numpy.ndarray
         ``float64[>= GC_NF * COLS]``; rows ``GC_PHI`` .. ``GC_LIVE`` are written.
     """
-    for i in range(lo, hi):
-        j = i - lo
+    for j in range(n):
+        i = cols[j]
         r = max(rows[i], 0)
         Fv[GC_PHI * COLS + j] = table[r, P_PHI_U]
         Fv[GC_BU * COLS + j] = table[r, P_BU]
@@ -474,9 +474,9 @@ def _cols_point(Fv, U, gk, n, first):
 
 
 @njit(cache=True, error_model="numpy")
-def gust_cols_fill(Fv, U, cg, n, k0, k1):
-    """Grid points ``k0 .. k1 - 1`` of columns ``0 .. n - 1`` of a column block, SIMD across
-    the columns (about 6 ns a point, against 9-17 ns stream by stream).
+def gust_cols_fill(Fv, U, cg, kcol, n, k0, k1):
+    """Grid points ``k0 .. min(k1, kcol[c]) - 1`` of each column ``c < n`` of a column block,
+    SIMD across the columns (about 6 ns a point, against 9-17 ns stream by stream).
 
     Point 0 is the stream's start (:func:`gust_start_uw`), every later one a step
     (:func:`gust_fill_uw`); each column continues from its state in U and Fv, so that calls
@@ -491,11 +491,19 @@ def gust_cols_fill(Fv, U, cg, n, k0, k1):
     cg : numpy.ndarray
         ``float64[>= 2 * k1 * COLS]``; receives the points (u_g at ``2 (k COLS + j)``, w_g at
         the next index, m/s).
+    kcol : numpy.ndarray
+        ``int64[>= n]``, non-increasing: the points column c is to have (the columns that
+        need more come first, so that each point is one loop over the columns that need it).
     n, k0, k1 : int
         Columns (``<= COLS``) and the range of grid points.
     """
+    m = n
     for k in range(k0, k1):
-        _cols_point(Fv, U, cg[2 * k * COLS : (2 * k + 2) * COLS], n, k == 0)
+        while m > 0 and kcol[m - 1] <= k:
+            m -= 1
+        if m == 0:
+            break
+        _cols_point(Fv, U, cg[2 * k * COLS : (2 * k + 2) * COLS], m, k == 0)
 
 
 @njit(cache=True, error_model="numpy")

@@ -608,7 +608,10 @@ _GK, _GF, _KB, _NBF = range(57, 61)
 _WIN = 8
 _WU = 61
 _WW = _WU + _WIN
-_NF = _WW + _WIN
+#: the turbulent path's 1 / spacing (1/m), for its bound on a step's cells (a bound needs no
+#: exact division; the stages' cells and fractions are run_one's, by division)
+_IDX = _WW + _WIN
+_NF = _IDX + 1
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 _NIL = 7
@@ -737,14 +740,74 @@ def _lane_load(F, L, l, i, P, I, G):
     _lane_h(F, l, G)
 
 
-#: gust grid points generated for every row of a chunk before its lanes start (turbulent path)
-_K_START = 32
+#: gust grid points generated for a row beyond :func:`_points_hint`'s estimate before the lanes
+#: start (turbulent path); a row that needs more has its column extended in flight
+_K_MARGIN = 5
 
 
 @njit(cache=True, error_model="numpy")
-def _chunk_block(I, gust_table, seed_words, lo, hi, U, Fv, cg, kn):
-    """Key the random streams of rows [lo, hi) and generate their gust grid points
-    0 .. kn - 1 into a column block (column i - lo), SIMD across the rows.
+def _points_hint(P, i, dx, t_max):
+    """A cheap estimate of the gust grid points that row i (constant coefficients) reads:
+    the earth x at which a drag-only store has drifted from its release point back to the
+    termination limit, over the spacing dx (m), plus 2.
+
+    Drag only, from the airspeed: v = V / (1 + b V t), b = k_k C_D (1/m), so the door-relative
+    drift is ``V t - ln(1 + b V t) / b``; it reaches D = x0 - x_lim when s = b V t solves
+    ``s - ln(1 + s) = b D``, at earth x ``s / b - D``. Only the work depends on it (more points
+    are generated when a row needs them), never a result: on the paper stores it is within
+    -3.2 .. +2.4 points of the points read for 90 % of the rows.
+    """
+    b = P[1, i] * P[3, i]
+    d = max(P[14, i] - P[13, i], 1.0)
+    xmax = abs(P[14, i]) + (abs(P[16, i]) + abs(P[17, i])) * max(t_max, 0.0)
+    if not b > 0.0:
+        return int(xmax / dx) + 2
+    c = b * d
+    if c <= 0.5:  # (series inversion of s^2/2 - s^3/3 + ... = c; |error| < 1e-3 here)
+        s = math.sqrt(2.0 * c) + 2.0 * c / 3.0 + math.sqrt(2.0) / 18.0 * c * math.sqrt(c)
+    else:  # (fixed point s = c + ln(1 + s))
+        s = c + math.log1p(c)
+        for _ in range(6):
+            s = c + math.log1p(s)
+    return int(min(s / b - d, xmax) / dx) + 2
+
+
+@njit(cache=True, error_model="numpy")
+def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof):
+    """The turbulent path's column block layout: each row's initial grid points (its
+    :func:`_points_hint` + _K_MARGIN, at least _WIN; _WIN zero points for a row without
+    turbulence, which reads cells 0 .. _WIN - 1) and the column order, rows with more points
+    first (a counting sort), so that :func:`gust_cols_fill` loops over fewer columns at each
+    later point. Writes kcol[c] (points of column c), cols[c] (its row) and colof[i - lo]."""
+    n = hi - lo
+    kmax = cap - _STEP_AHEAD - _WIN - 1
+    need = np.empty(n, np.int64)
+    cnt = np.zeros(kmax + 2, np.int64)
+    for i in range(lo, hi):
+        k = _WIN
+        if I[1, i] >= 0:
+            k = _points_hint(P, i, gust_table[I[1, i], 0], t_max) + _K_MARGIN
+            k = min(max(k, _WIN), kmax)
+        need[i - lo] = k
+        cnt[k] += 1
+    # start of each count's run, larger counts first
+    pos = 0
+    for k in range(kmax + 1, -1, -1):
+        c = cnt[k]
+        cnt[k] = pos
+        pos += c
+    for j in range(n):
+        c = cnt[need[j]]
+        cnt[need[j]] = c + 1
+        kcol[c] = need[j]
+        cols[c] = lo + j
+        colof[j] = c
+
+
+@njit(cache=True, error_model="numpy")
+def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
+    """Key the random streams of rows cols[0 .. n - 1] and generate their gust grid points
+    0 .. kcol[c] - 1 into a column block (row cols[c] in column c), SIMD across the rows.
 
     One call per chunk: :func:`stochsep.core.rng.streams_into_cols` gives each row's stream
     (bit-identical to run_one's :func:`init_stream_into`), :func:`gust_cols_fill` its first
@@ -757,12 +820,12 @@ def _chunk_block(I, gust_table, seed_words, lo, hi, U, Fv, cg, kn):
         ``uint64[GC_NU * COLS]``, ``float64[GC_NF * COLS]``: the block's stream and gust state
         (see :mod:`stochsep.core.gusts`).
     cg : numpy.ndarray
-        ``float64[>= 2 * kn * COLS]``: grid point k of row i, u_g at ``2 (k COLS + i - lo)``
+        ``float64[>= 2 * kcol[0] * COLS]``: grid point k of column c, u_g at ``2 (k COLS + c)``
         and w_g at the next index (m/s).
     """
-    streams_into_cols(seed_words, I[2:6], lo, hi, U)
-    gust_cols_params(gust_table, I[1], lo, hi, Fv)
-    gust_cols_fill(Fv, U, cg, hi - lo, 0, kn)
+    streams_into_cols(seed_words, I[2:6], cols, n, U)
+    gust_cols_params(gust_table, I[1], cols, n, Fv)
+    gust_cols_fill(Fv, U, cg, kcol, n, 0, kcol[0] if n > 0 else 0)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -789,10 +852,10 @@ def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, 
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_cols_load(F, L, l, i, lo, I, gust_table, ncol):
+def _lane_cols_load(F, L, l, i, lo, I, gust_table, ncol, colof):
     """The gust side of loading trajectory i into lane l on the turbulent path: the lane reads
     its row's column of the chunk's block; without turbulence, cell 0 of it (zeros) always."""
-    j = i - lo
+    j = colof[i - lo]
     L[_GROW * LANES + l] = j
     if I[1, i] >= 0:
         F[_GDX * LANES + l] = gust_table[I[1, i], 0]
@@ -800,6 +863,7 @@ def _lane_cols_load(F, L, l, i, lo, I, gust_table, ncol):
     else:
         F[_GDX * LANES + l] = 1e300
         F[_NBF * LANES + l] = _NO_END
+    F[_IDX * LANES + l] = 1.0 / F[_GDX * LANES + l]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -809,6 +873,7 @@ def _lane_idle(F, L, l):
     L[_ACTIVE * LANES + l] = 0
     L[_TURB * LANES + l] = 0
     F[_GDX * LANES + l] = 1e300
+    F[_IDX * LANES + l] = 1e-300
     F[_NBF * LANES + l] = _NO_END
 
 
@@ -1006,7 +1071,7 @@ def _lane_close_step(
 def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
     """Grid points per row of the turbulent path's column block: the points that the step
     bounds can ask for in t_max at the chunk's largest release speed (with room for a store
-    that speeds up, 1.5 V + 30 m/s) and the finest spacing, or _K_START + _WIN if more. A row
+    that speeds up, 1.5 V + 30 m/s) and the finest spacing, with room for the window. A row
     that needs more makes the path give up (the general path has no such limit)."""
     vmax = 0.0
     x0 = 0.0
@@ -1017,9 +1082,9 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
             x0 = max(x0, abs(P[14, i]))
             dx = min(dx, gust_table[I[1, i], 0])
     if dx == 1e300:
-        return _K_START + _WIN
-    span = x0 + max(t_max, 0.0) * (1.25 * (1.5 * vmax + 30.0) + slack)
-    return max(int(span / dx) + _STEP_AHEAD + 2 * _WIN, _K_START + _WIN)
+        return _STEP_AHEAD + 3 * _WIN
+    span = max(x0 + max(t_max, 0.0) * (1.25 * (1.5 * vmax + 30.0) + slack), 0.0)
+    return int(span / dx) + _STEP_AHEAD + 3 * _WIN
 
 
 def _lanes_variant(TURB, GENERAL):
@@ -1057,17 +1122,21 @@ def _lanes_variant(TURB, GENERAL):
         rngs = np.zeros((LANES, 4), np.uint64)
         nbuf = np.zeros(LANES, np.int64)
         # the chunk's column block: every row's stream and first gust points (the turbulent
-        # path generates _K_START points, its lanes read them in place, and cap bounds the
+        # path generates each row's estimated points (_gust_plan), its lanes read them in
+        # place, and cap bounds the
         # points a row may need before the path gives up; the general path needs point 0)
         U = np.empty(GC_NU * COLS, np.uint64)
         Fv = np.empty(GC_NF * COLS)
-        ncol = np.full(COLS, _K_START if TURB else 1, np.int64)
+        ncol = np.ones(COLS, np.int64)  # points generated, by column
+        cols = np.arange(lo, lo + COLS)  # the row of each column
+        colof = np.arange(COLS)  # the column of each row
         cap = 1
         if TURB:
             cap = _gust_cap(P, I, gust_table, lo, hi, t_max, slack)
+            _gust_plan(P, I, gust_table, lo, hi, t_max, cap, ncol, cols, colof)
         if GENERAL or TURB:
             cg = np.empty(2 * cap * COLS)
-            _chunk_block(I, gust_table, seed_words, lo, hi, U, Fv, cg, ncol[0])
+            _chunk_block(I, gust_table, seed_words, cols, hi - lo, U, Fv, cg, ncol)
         else:
             cg = np.empty(0)
         capf = float(cap)
@@ -1088,7 +1157,7 @@ def _lanes_variant(TURB, GENERAL):
                         F, L, l, nxt, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf
                     )
                 if TURB:
-                    _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol)
+                    _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
                 nxt = _lane_next(I, nxt + 1, hi, t_max)
             else:
                 _lane_idle(F, L, l)
@@ -1103,12 +1172,13 @@ def _lanes_variant(TURB, GENERAL):
                 for l in range(nl):
                     xe = F[_PX * LANES + l] + F[_V * LANES + l] * F[_T * LANES + l]
                     dxg = F[_GDX * LANES + l]
-                    kf, _f = _gust_pos_f(xe, dxg)
+                    kf, f = _gust_pos_f(xe, dxg)  # (stage 1's cell and fraction)
                     F[_KB * LANES + l] = kf
+                    F[_GF * LANES + l] = f
                     xb = xe + F[_H * LANES + l] * (
                         1.25 * abs(F[_VX * LANES + l]) + abs(F[_VZ * LANES + l]) + slack
                     )
-                    kb = np.floor(max(xb, 0.0) / dxg) + 1.0
+                    kb = np.floor(max(xb, 0.0) * F[_IDX * LANES + l]) + 1.0
                     F[_GK * LANES + l] = kb
                     need += 1.0 if F[_NBF * LANES + l] <= kb else 0.0
                     over += 1.0 if kb + (_STEP_AHEAD + _WIN) >= capf else 0.0
@@ -1154,7 +1224,7 @@ def _lanes_variant(TURB, GENERAL):
                     w6 = F[(_WW + 6) * LANES + l]
                     w7 = F[(_WW + 7) * LANES + l]
                     # stage 1 is in window cell 0 by the window's construction
-                    _k, f = _gust_pos_f(px + V * t, dxg)
+                    f = F[_GF * LANES + l]
                     ug = u0 + f * (u1 - u0)
                     wg = w0 + f * (w1 - w0)
                     jmin = 0.0
@@ -1513,7 +1583,7 @@ def _lanes_variant(TURB, GENERAL):
                                 F, L, l, nxt, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf
                             )
                         if TURB:
-                            _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol)
+                            _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
                         nxt = _lane_next(I, nxt + 1, hi, t_max)
                     else:
                         _lane_idle(F, L, l)

@@ -603,12 +603,13 @@ def _streams_cols_finish(U, n, p0, p1, p2, p3, hc0):
 
 
 @njit(cache=True, error_model="numpy")
-def streams_into_cols(entropy_words, keys, lo, hi, U):
-    """The xoshiro256** states of the streams keyed by the 4-word spawn keys ``keys[:, i]``,
-    ``i`` in ``[lo, hi)``, for one block of at most :data:`COLS` columns, SIMD across them.
+def streams_into_cols(entropy_words, keys, cols, n, U):
+    """The xoshiro256** states of the streams keyed by the 4-word spawn keys
+    ``keys[:, cols[c]]``, ``c`` in ``[0, n)``, in column c of a block of at most :data:`COLS`
+    columns, SIMD across them.
 
-    Bit-identical to :func:`init_stream_into` of ``(entropy_words, keys[:, i])`` for every
-    column. The run entropy is hashed once; the four spawn words and generate_state are done in
+    Bit-identical to :func:`init_stream_into` of ``(entropy_words, keys[:, cols[c]])`` for
+    every column. The run entropy is hashed once; the four spawn words and generate_state are done in
     one vectorised loop over the columns (about 10 ns a stream, against about 140 ns for
     :func:`init_stream_into` called stream by stream).
 
@@ -617,17 +618,18 @@ def streams_into_cols(entropy_words, keys, lo, hi, U):
     entropy_words : numpy.ndarray
         ``uint32[:]`` run entropy (see :func:`seed_words`).
     keys : numpy.ndarray
-        ``int64[4, :]``, the spawn key words (each in ``[0, 2**32)``) by column.
-    lo, hi : int
-        Columns ``lo .. hi - 1`` of ``keys``; ``hi - lo <= COLS``.
+        ``int64[4, :]``, the spawn key words (each in ``[0, 2**32)``).
+    cols : numpy.ndarray
+        ``int64[>= n]``: the block's column c holds the stream of key ``keys[:, cols[c]]``.
+    n : int
+        Columns, ``<= COLS``.
     U : numpy.ndarray
-        ``uint64[>= 8 * COLS]`` flat block: rows 0-3 receive the state words of column
-        ``i - lo`` (row q at ``q * COLS + i - lo``); rows 4-7 are overwritten (the keys).
+        ``uint64[>= 8 * COLS]`` flat block: rows 0-3 receive the state words of column c (row
+        q at ``q * COLS + c``); rows 4-7 are overwritten (the keys).
     """
-    n = hi - lo
-    for i in range(lo, hi):
+    for c in range(n):
         for q in range(4):
-            U[(4 + q) * COLS + i - lo] = np.uint64(np.uint32(keys[q, i]))
+            U[(4 + q) * COLS + c] = np.uint64(np.uint32(keys[q, cols[c]]))
     spawn = np.zeros(4, np.uint32)  # (only its length matters: the entropy is padded to 4)
     pool = np.zeros(POOL_SIZE, np.uint64)
     hc = mix_prefix_into(entropy_words, spawn, 0, pool)
