@@ -300,7 +300,7 @@ def gust_next_v(params, rng, gstate):
 #
 # Flat blocks with rows COLS apart (see stochsep.core.rng.COLS), column j = one stream:
 #   U  (uint64, >= 11 rows): 0-3 the xoshiro state (from stochsep.core.rng.streams_into_cols),
-#       4-7 scratch (the state after a grid point's draws), 8-10 scratch (its three outputs);
+#       4-7 scratch (the state before a grid point's draws), 8-10 scratch (its three outputs);
 #   Fv (float64, >= 22 rows): the parameter rows below, the gust state, 19-21 scratch;
 #   cg (float64): grid point k of column j has u_g at 2 (k COLS + j), w_g right after it.
 # The draws and arithmetic per column are gust_start_uw's and gust_fill_uw's, bit for bit.
@@ -381,20 +381,9 @@ def _three_full(s0, s1, s2, s3):
 
 
 @njit(cache=True, inline="always")
-def _col_commit(Fv, U, gk, j, u, n1, n2):
-    """Store grid point (u, C_w . (n1, n2)) of column j and its new state (0 when not live)."""
+def _col_commit(Fv, gk, j, u, n1, n2):
+    """Store grid point (u, C_w . (n1, n2)) of column j and its gust state (0 when not live)."""
     live = Fv[GC_LIVE * COLS + j] != 0.0
-    # a blend, not a select: a select between two loads becomes a load from a selected
-    # address, which the loop vectoriser rejects
-    keep = np.uint64(0) - np.uint64(live)
-    a0 = U[j]
-    a1 = U[COLS + j]
-    a2 = U[2 * COLS + j]
-    a3 = U[3 * COLS + j]
-    U[j] = a0 ^ ((a0 ^ U[4 * COLS + j]) & keep)
-    U[COLS + j] = a1 ^ ((a1 ^ U[5 * COLS + j]) & keep)
-    U[2 * COLS + j] = a2 ^ ((a2 ^ U[6 * COLS + j]) & keep)
-    U[3 * COLS + j] = a3 ^ ((a3 ^ U[7 * COLS + j]) & keep)
     u = u if live else 0.0
     n1 = n1 if live else 0.0
     n2 = n2 if live else 0.0
@@ -409,24 +398,30 @@ def _col_commit(Fv, U, gk, j, u, n1, n2):
 @njit(cache=True, error_model="numpy")
 def _cols_point(Fv, U, gk, n, first):
     """Grid point of columns 0..n-1 into gk (cg's two rows of the point): the start
-    (gust_start_uw) when ``first``, else one step (gust_fill_uw). Three passes: the xoshiro
-    outputs (SIMD), the ziggurat's table look-ups (scalar; a column with a rejected fast draw
-    redoes its three deviates from its old state with the full ziggurat), the filter (SIMD)."""
+    (gust_start_uw) when ``first``, else one step (gust_fill_uw). Four passes: the xoshiro
+    outputs (SIMD; the old state kept in rows 4-7), the ziggurat's fast path (SIMD, its table
+    look-ups as gathers), a redo of the rare columns with a rejected fast draw (scalar: their
+    three deviates from the old state with the full ziggurat), the filter (SIMD). A column
+    that is not live advances its stream too (harmless: it never draws a deviate that counts)."""
     for j in range(n):
         s0 = U[j]
         s1 = U[COLS + j]
         s2 = U[2 * COLS + j]
         s3 = U[3 * COLS + j]
+        U[4 * COLS + j] = s0
+        U[5 * COLS + j] = s1
+        U[6 * COLS + j] = s2
+        U[7 * COLS + j] = s3
         o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
         U[8 * COLS + j] = o
         o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
         U[9 * COLS + j] = o
         o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
         U[10 * COLS + j] = o
-        U[4 * COLS + j] = s0
-        U[5 * COLS + j] = s1
-        U[6 * COLS + j] = s2
-        U[7 * COLS + j] = s3
+        U[j] = s0
+        U[COLS + j] = s1
+        U[2 * COLS + j] = s2
+        U[3 * COLS + j] = s3
     for j in range(n):
         zu, ok1 = _zig_fast(U[8 * COLS + j])
         z1, ok2 = _zig_fast(U[9 * COLS + j])
@@ -437,8 +432,8 @@ def _cols_point(Fv, U, gk, n, first):
         Fv[(_GC_Z + 3) * COLS + j] = 0.0 if ok1 & ok2 & ok3 else 1.0
     for j in range(n):
         if Fv[(_GC_Z + 3) * COLS + j] != 0.0:
-            zu, z1, z2, U[4 * COLS + j], U[5 * COLS + j], U[6 * COLS + j], U[7 * COLS + j] = (
-                _three_full(U[j], U[COLS + j], U[2 * COLS + j], U[3 * COLS + j])
+            zu, z1, z2, U[j], U[COLS + j], U[2 * COLS + j], U[3 * COLS + j] = _three_full(
+                U[4 * COLS + j], U[5 * COLS + j], U[6 * COLS + j], U[7 * COLS + j]
             )
             Fv[_GC_Z * COLS + j] = zu
             Fv[(_GC_Z + 1) * COLS + j] = z1
@@ -449,7 +444,7 @@ def _cols_point(Fv, U, gk, n, first):
             u = Fv[GC_SU * COLS + j] * Fv[_GC_Z * COLS + j]
             n1 = Fv[GC_S0 * COLS + j] * z1
             n2 = Fv[GC_S2 * COLS + j] * z1 + Fv[GC_S3 * COLS + j] * Fv[(_GC_Z + 2) * COLS + j]
-            _col_commit(Fv, U, gk, j, u, n1, n2)
+            _col_commit(Fv, gk, j, u, n1, n2)
     else:
         for j in range(n):
             z1 = Fv[(_GC_Z + 1) * COLS + j]
@@ -470,7 +465,7 @@ def _cols_point(Fv, U, gk, n, first):
                 + Fv[GC_Q2 * COLS + j] * z1
                 + Fv[GC_Q3 * COLS + j] * Fv[(_GC_Z + 2) * COLS + j]
             )
-            _col_commit(Fv, U, gk, j, u, n1, n2)
+            _col_commit(Fv, gk, j, u, n1, n2)
 
 
 @njit(cache=True, error_model="numpy")
