@@ -10,7 +10,7 @@ strong turbulence at the config's altitude (150 m by default), with the split be
 building (``engine._build``) and the kernel (``engine._run``); a plain scipy ``solve_ivp`` loop
 (RK45, rtol = atol = 1e-8, terminal event when the store leaves the tail region) on 500 cases;
 their ratio; and the peak memory (RSS high-water mark) of an N = 10^6 evaluation measured in a
-fresh subprocess.
+fresh subprocess (its VmHWM).
 
 Timings are wall-clock, best of a few repetitions after a warm-up call. The machine may be shared:
 compare figures taken at similar load (printed before and after).
@@ -100,12 +100,12 @@ def _child_memory(n: int, threads: int | None, turbulence: str | None) -> None:
 
     stochsep.evaluate(samples(64, turbulence=turbulence))  # compile / load the cache first
     ds = samples(n, turbulence=turbulence)
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    before = _peak_now(resource)
     rss_now = _rss_now()
     t0 = time.perf_counter()
     res = stochsep.evaluate(ds, threads=threads)
     dt = time.perf_counter() - t0
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    peak = _peak_now(resource)
     print(
         json.dumps(
             {
@@ -117,6 +117,23 @@ def _child_memory(n: int, threads: int | None, turbulence: str | None) -> None:
             }
         )
     )
+
+
+def _peak_now(resource) -> int:
+    """This process's peak RSS (KiB): VmHWM, the high-water mark of its own address space.
+
+    Not ``ru_maxrss``: Linux carries the RSS high-water mark of the address space a process
+    leaves at exec into it, and a child that Python's subprocess starts by vfork + exec leaves
+    its parent's, so ``ru_maxrss`` reports at least the parent's peak (the benchmark's own
+    process, about 1 GB after its N = 10^6 runs).
+    """
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 
 
 def _rss_now() -> int:
@@ -285,7 +302,7 @@ def main() -> None:
         f"{rates[(None, n_top)] / ivp:,.0f}x"
     )
 
-    print(f"== peak memory of an N = {n_mem:,d} evaluation (fresh subprocess, ru_maxrss)")
+    print(f"== peak memory of an N = {n_mem:,d} evaluation (fresh subprocess, VmHWM)")
     for turb in ("none", "strong"):
         m = _run_child(["--child", "memory", str(n_mem), str(threads), turb])
         print(
