@@ -270,7 +270,7 @@ def main() -> None:
     ):
         for n in ns:
             ds = samples(n, turbulence=turb)
-            reps = 3 if n <= 100_000 else 2
+            reps = 4 if n <= 100_000 else 3
             best = math.inf
             for _ in range(reps):
                 t0 = time.perf_counter()
