@@ -127,19 +127,19 @@ def _peak_now(resource) -> int:
     its parent's, so ``ru_maxrss`` reports at least the parent's peak (the benchmark's own
     process, about 1 GB after its N = 10^6 runs).
     """
-    try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1])
-    except OSError:
-        pass
-    return int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+    hwm = _status_kib("VmHWM")
+    return hwm if hwm >= 0 else int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 
 
 def _rss_now() -> int:
+    return _status_kib("VmRSS")
+
+
+def _status_kib(field: str) -> int:
+    """A KiB field of /proc/self/status (-1 where there is none)."""
     try:
         for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
+            if line.startswith(field + ":"):
                 return int(line.split()[1])
     except OSError:
         pass

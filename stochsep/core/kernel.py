@@ -587,13 +587,16 @@ def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
 # grid generation, loading a new trajectory into a lane whose trajectory ended) is scalar.
 #
 # Three variants (run_chunk picks one per chunk): plain (mode 0, no turbulence: the whole RK4
-# step in one lane loop); turbulent (mode 0, with or without turbulence: before each step the
-# gust points up to a bound on the step's advance are generated and the 8 grid points from the
-# step's first cell on are copied into the lanes' window rows, so that the whole step is again
-# one lane loop; the stages pick their cells from the window by selects, since a loop with
-# indexed loads is not vectorised; a stage outside the window or the generated points makes
-# the variant give up and the chunk is run on the general path); general (modes 0 and 1, one
-# lane loop per RK stage with the gust points generated stage by stage).
+# step in one lane loop); turbulent (mode 0, with or without turbulence: the chunk's streams
+# are keyed and each row's estimated gust points generated up front in a column block, SIMD
+# across the rows; before each step a row whose points end before a bound on the step's
+# advance has its column extended, and the 8 grid points from the step's first cell on are
+# copied into the lanes' window rows, so that the whole step is again one lane loop; the
+# stages pick their cells from the window by selects, since a loop with indexed loads is not
+# vectorised; a stage outside the window or the generated points makes the variant give up
+# and the chunk is run on the general path); general (modes 0 and 1, one lane loop per RK
+# stage with the gust points generated stage by stage into per-lane ring buffers, from the
+# streams keyed in a column block).
 
 #: trajectories advanced in lockstep by the lane kernel
 LANES = 8
@@ -1091,8 +1094,9 @@ def _lanes_variant(TURB, GENERAL):
     """The lane kernel for rows [lo, hi), compiled on its own for one pair of flags.
 
     TURB, GENERAL (constants of the closure): neither, every row is mode 0 without turbulence;
-    TURB, every row is mode 0, with or without turbulence (gust points generated before each
-    step up to a bound on the step's advance, ``slack`` in m/s in it); GENERAL, modes 0/1 and
+    TURB, every row is mode 0, with or without turbulence (each row's estimated gust points
+    generated in a column block before the lanes start, and more before a step whose bound on
+    the advance, ``slack`` in m/s in it, passes them); GENERAL, modes 0/1 and
     turbulence per lane (gust points generated stage by stage). The kernel returns 0, or the
     step count at which the turbulent path found a stage outside the gust points generated for
     the step (the rows must then be run again on the general path).
