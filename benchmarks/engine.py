@@ -12,7 +12,8 @@ building (``engine._build``) and the kernel (``engine._run``); a plain scipy ``s
 their ratio; and the peak memory (RSS high-water mark) of an N = 10^6 evaluation measured in a
 fresh subprocess (its VmHWM).
 
-Timings are wall-clock, best of a few repetitions after a warm-up call. The machine may be shared:
+Timings are wall-clock, best of a few repetitions after a warm-up call (each figure, the
+build and kernel split too). The machine may be shared:
 compare figures taken at similar load (printed before and after).
 """
 
@@ -54,6 +55,16 @@ def samples(n: int, seed: int = 1, turbulence: str | None = None):
     if turbulence is not None:
         ds["turbulence"] = ("sample", np.full(n, turbulence))
     return ds
+
+
+def _best(reps: int, f, *args) -> float:
+    """The shortest of ``reps`` wall-clock timings of ``f(*args)`` (s)."""
+    best = math.inf
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        f(*args)
+        best = min(best, time.perf_counter() - t0)
+    return best
 
 
 def load() -> str:
@@ -277,15 +288,9 @@ def main() -> None:
                 stochsep.evaluate(ds, cfg, threads=threads)
                 best = min(best, time.perf_counter() - t0)
             arrays = engine._build(ds, cfg)
-            t0 = time.perf_counter()
-            engine._build(ds, cfg)
-            t_build = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            engine._run(arrays, threads, False, 1 << 16)
-            t_kern = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            engine._run(arrays, 1, False, 1 << 16)
-            t_kern1 = time.perf_counter() - t0
+            t_build = _best(reps, engine._build, ds, cfg)
+            t_kern = _best(reps, engine._run, arrays, threads, False, 1 << 16)
+            t_kern1 = _best(reps, engine._run, arrays, 1, False, 1 << 16)
             rates[(turb, n)] = n / best
             print(
                 f"{label:>26s}  N = {n:>9,d}: evaluate {n / best:12,.0f} /s  ({best:.3f} s; "

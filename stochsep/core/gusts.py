@@ -476,7 +476,7 @@ def _cols_point(Fv, U, gk, n, first):
 @njit(cache=True, error_model="numpy")
 def gust_cols_fill(Fv, U, cg, kcol, n, k0, k1):
     """Grid points ``k0 .. min(k1, kcol[c]) - 1`` of each column ``c < n`` of a column block,
-    SIMD across the columns (about 6 ns a point, against 9-17 ns stream by stream).
+    SIMD across the columns (about 6 ns a point, against 8.6-17 ns stream by stream).
 
     Point 0 is the stream's start (:func:`gust_start_uw`), every later one a step
     (:func:`gust_fill_uw`); each column continues from its state in U and Fv, so that calls
