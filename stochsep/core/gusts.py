@@ -62,21 +62,9 @@ of the calling kernels (``__pycache__``).
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
-from stochsep.core.rng import (
-    _U1,
-    _U8,
-    _U8BITS,
-    _U12,
-    _ZIG_K,
-    _ZIG_W,
-    COLS,
-    next_normal,
-    normal_step,
-    xoshiro_step,
-)
+from stochsep.core.rng import COLS, next_normal, normal_step, xoshiro_step, zig_fast
 
 __all__ = [
     "N_GSTATE",
@@ -370,15 +358,6 @@ def gust_cols_params(table, rows, cols, n, Fv):
         Fv[GC_LIVE * COLS + j] = 1.0 if live else 0.0
 
 
-@njit(cache=True, inline="always")
-def _zig_fast(o):
-    """:func:`stochsep.core.rng.normal_step`'s fast path on output o: (deviate, accepted)."""
-    i = np.intp(o & _U8BITS)
-    m = o >> _U12
-    sign = np.int64(1) - np.int64(2) * np.int64((o >> _U8) & _U1)
-    return float(np.int64(m) * sign) * _ZIG_W[i], m < _ZIG_K[i]
-
-
 @njit(cache=True)
 def _three_full(s0, s1, s2, s3):
     """:func:`_three_local` out of line, scalar arguments only (a cheap call)."""
@@ -428,9 +407,9 @@ def _cols_point(Fv, U, gk, n, first):
         U[2 * COLS + j] = s2
         U[3 * COLS + j] = s3
     for j in range(n):
-        zu, ok1 = _zig_fast(U[8 * COLS + j])
-        z1, ok2 = _zig_fast(U[9 * COLS + j])
-        z2, ok3 = _zig_fast(U[10 * COLS + j])
+        zu, ok1 = zig_fast(U[8 * COLS + j])
+        z1, ok2 = zig_fast(U[9 * COLS + j])
+        z2, ok3 = zig_fast(U[10 * COLS + j])
         Fv[_GC_Z * COLS + j] = zu
         Fv[(_GC_Z + 1) * COLS + j] = z1
         Fv[(_GC_Z + 2) * COLS + j] = z2

@@ -832,13 +832,14 @@ def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf):
+def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, colof, rngs, gst, gbuf, nbuf):
     """The gust side of loading trajectory i into lane l on the general path: take its stream
-    state and grid point 0 from :func:`_chunk_block`'s column (generated with kn = 1), or,
-    without turbulence, point the lane at the zero buffer row with a grid that never runs out."""
+    state and grid point 0 from its column of :func:`_chunk_block`'s block (one point a
+    column), or, without turbulence, point the lane at the zero buffer row with a grid that
+    never runs out."""
     if I[1, i] >= 0:
         L[_GROW * LANES + l] = l
-        j = i - lo
+        j = colof[i - lo]
         F[_GDX * LANES + l] = gust_table[I[1, i], 0]
         for q in range(4):
             rngs[l, q] = U[q * COLS + j]
@@ -1125,10 +1126,10 @@ def _lanes_variant(TURB, GENERAL):
         gst = np.zeros((LANES, 8))
         rngs = np.zeros((LANES, 4), np.uint64)
         nbuf = np.zeros(LANES, np.int64)
-        # the chunk's column block: every row's stream and first gust points (the turbulent
+        # the chunk's column block: every row's stream and first gust points. The turbulent
         # path generates each row's estimated points (_gust_plan), its lanes read them in
-        # place, and cap bounds the
-        # points a row may need before the path gives up; the general path needs point 0)
+        # place, and cap bounds the points a row may have before the path gives up; the
+        # general path takes point 0 and the stream state into its lanes' ring buffers.
         U = np.empty(GC_NU * COLS, np.uint64)
         Fv = np.empty(GC_NF * COLS)
         ncol = np.ones(COLS, np.int64)  # points generated, by column
@@ -1158,7 +1159,7 @@ def _lanes_variant(TURB, GENERAL):
                 _lane_load(F, L, l, nxt, P, I, G)
                 if GENERAL:
                     _lane_gusts_load(
-                        F, L, l, nxt, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf
+                        F, L, l, nxt, lo, I, gust_table, U, Fv, cg, colof, rngs, gst, gbuf, nbuf
                     )
                 if TURB:
                     _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
@@ -1584,7 +1585,21 @@ def _lanes_variant(TURB, GENERAL):
                         _lane_load(F, L, l, nxt, P, I, G)
                         if GENERAL:
                             _lane_gusts_load(
-                                F, L, l, nxt, lo, I, gust_table, U, Fv, cg, rngs, gst, gbuf, nbuf
+                                F,
+                                L,
+                                l,
+                                nxt,
+                                lo,
+                                I,
+                                gust_table,
+                                U,
+                                Fv,
+                                cg,
+                                colof,
+                                rngs,
+                                gst,
+                                gbuf,
+                                nbuf,
                             )
                         if TURB:
                             _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)

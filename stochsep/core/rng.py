@@ -50,6 +50,7 @@ __all__ = [
     "seedsequence_state",
     "xoshiro_state_from_words",
     "xoshiro_step",
+    "zig_fast",
 ]
 
 #: Number of uint32 words in numpy's SeedSequence entropy pool (its default ``pool_size``).
@@ -131,17 +132,36 @@ def seed_words(seed: int) -> np.ndarray:
     return np.array(words, dtype=np.uint32)
 
 
+@njit(cache=True, inline="always")
+def _hashmix_at(value, xc, mc):
+    """numpy's ``hashmix`` with its two hash constants given: xc before and mc after the
+    constant's update. They depend on the call's position only, not on the data, which is
+    what lets :func:`streams_into_cols` hoist them out of its loop over the streams."""
+    value = (value ^ xc) & _M32
+    value = (value * mc) & _M32
+    return value ^ (value >> _XSHIFT)
+
+
 @njit(cache=True)
 def _hashmix(value, hash_const):
     """numpy's ``hashmix``: returns (mixed value, updated hash constant), both < 2**32."""
-    value = (value ^ hash_const) & _M32
-    hash_const = (hash_const * _MULT_A) & _M32
-    value = (value * hash_const) & _M32
-    value ^= value >> _XSHIFT
-    return value, hash_const
+    mc = (hash_const * _MULT_A) & _M32
+    return _hashmix_at(value, hash_const, mc), mc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _state_word(a, b, hb):
+    """Two generate_state words from pool words a, b (hash constant hb) as one uint64, low
+    word first; returns it and the updated hash constant."""
+    m = (hb * _MULT_B) & _M32
+    lo = _hashmix_at(a, hb, m)
+    hb = m
+    m = (hb * _MULT_B) & _M32
+    hi = _hashmix_at(b, hb, m)
+    return lo | (hi << _SHIFT32), m
+
+
+@njit(cache=True, inline="always")
 def _mix(x, y):
     """numpy's ``mix``: ``(MIX_MULT_L*x - MIX_MULT_R*y) mod 2**32`` then xorshift."""
     result = ((_MIX_MULT_L * x) - (_MIX_MULT_R * y)) & _M32  # uint64 wraps mod 2**64
@@ -348,15 +368,24 @@ def normal_step(s0, s1, s2, s3):
     resolution; no transcendental function on the fast path.
     """
     o, s0, s1, s2, s3 = xoshiro_step(s0, s1, s2, s3)
+    x, accepted = zig_fast(o)
+    if not accepted:
+        x, s0, s1, s2, s3 = _normal_slow(x, np.intp(o & _U8BITS), (o & _U256) != 0, s0, s1, s2, s3)
+    return x, s0, s1, s2, s3
+
+
+@njit(cache=True, inline="always")
+def zig_fast(o):
+    """The ziggurat's fast path on one xoshiro output o: ``(x, accepted)``, ``x = ±m w[i]``
+    (layer ``i = o & 0xFF``, sign bit 8, magnitude ``m = o >> 12``), accepted when
+    ``m < k[i]``; otherwise :func:`_normal_slow` decides from x. Branch-free, so that a loop
+    over many streams' outputs vectorises (:func:`stochsep.core.gusts.gust_cols_fill`)."""
     i = np.intp(o & _U8BITS)
     m = o >> _U12
     # the sign as an integer factor, not a branch (a random branch mispredicts half the time:
     # it cost 4 ns a deviate); (-m) w equals -(m w) exactly, so the deviates are the same
     sign = np.int64(1) - np.int64(2) * np.int64((o >> _U8) & _U1)
-    x = float(np.int64(m) * sign) * _ZIG_W[i]
-    if m >= _ZIG_K[i]:
-        x, s0, s1, s2, s3 = _normal_slow(x, i, (o & _U256) != 0, s0, s1, s2, s3)
-    return x, s0, s1, s2, s3
+    return float(np.int64(m) * sign) * _ZIG_W[i], m < _ZIG_K[i]
 
 
 @njit(cache=True)
@@ -471,14 +500,7 @@ def _state_from_pool_into(pool, state):
     hash_b = _INIT_B
     any_nonzero = False
     for j in range(4):
-        word = np.uint64(0)
-        for half in range(2):
-            data_val = pool[(2 * j + half) % POOL_SIZE]
-            data_val = (data_val ^ hash_b) & _M32
-            hash_b = (hash_b * _MULT_B) & _M32
-            data_val = (data_val * hash_b) & _M32
-            data_val ^= data_val >> _XSHIFT
-            word |= (data_val & _M32) << np.uint64(32 * half)
+        word, hash_b = _state_word(pool[(2 * j) % POOL_SIZE], pool[(2 * j + 1) % POOL_SIZE], hash_b)
         state[j] = word
         if word != np.uint64(0):
             any_nonzero = True
@@ -529,47 +551,20 @@ COLS = 128
 
 
 @njit(cache=True, inline="always")
-def _hashmix_at(value, xc, mc):
-    """numpy's ``hashmix`` with its two hash constants given (they depend on the call's
-    position only, not on the data: xc before and mc after the constant's update)."""
-    value = (value ^ xc) & _M32
-    value = (value * mc) & _M32
-    return value ^ (value >> _XSHIFT)
-
-
-@njit(cache=True, inline="always")
-def _mix_at(x, y):
-    """:func:`_mix`, inlined (for the vectorised loop of :func:`_streams_cols_finish`)."""
-    result = ((_MIX_MULT_L * x) - (_MIX_MULT_R * y)) & _M32
-    return result ^ (result >> _XSHIFT)
-
-
-@njit(cache=True, inline="always")
 def _mix_word4(a0, a1, a2, a3, w, hc):
     """mix_entropy's step for one assembled word w into the pool (a0..a3), hash constant hc."""
     m = (hc * _MULT_A) & _M32
-    a0 = _mix_at(a0, _hashmix_at(w, hc, m))
+    a0 = _mix(a0, _hashmix_at(w, hc, m))
     hc = m
     m = (hc * _MULT_A) & _M32
-    a1 = _mix_at(a1, _hashmix_at(w, hc, m))
+    a1 = _mix(a1, _hashmix_at(w, hc, m))
     hc = m
     m = (hc * _MULT_A) & _M32
-    a2 = _mix_at(a2, _hashmix_at(w, hc, m))
+    a2 = _mix(a2, _hashmix_at(w, hc, m))
     hc = m
     m = (hc * _MULT_A) & _M32
-    a3 = _mix_at(a3, _hashmix_at(w, hc, m))
+    a3 = _mix(a3, _hashmix_at(w, hc, m))
     return a0, a1, a2, a3, m
-
-
-@njit(cache=True, inline="always")
-def _state_word(a, b, hb):
-    """Two generate_state words from pool words a, b (hash constant hb) as one uint64."""
-    m = (hb * _MULT_B) & _M32
-    lo = _hashmix_at(a, hb, m)
-    hb = m
-    m = (hb * _MULT_B) & _M32
-    hi = _hashmix_at(b, hb, m)
-    return lo | (hi << _SHIFT32), m
 
 
 @njit(cache=True, error_model="numpy")
