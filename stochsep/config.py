@@ -122,6 +122,15 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
             f"config key 'aircraft.tail.trailing_edge': x = {tail['trailing_edge'][0]!r} m must lie "
             f"aft of (be less than) the leading edge x = {tail['leading_edge'][0]!r} m"
         )
+    h = cfg["statistics"]["histogram"]
+    nbins = (h["upper"] - h["lower"]) / h["width"]
+    if h["upper"] <= h["lower"] or abs(nbins - round(nbins)) > 1e-6 or round(nbins) > 10000:
+        raise ConfigError(
+            "config key 'statistics.histogram': upper - lower must be a positive whole number "
+            f"(at most 10000) of widths; got lower {h['lower']!r}, upper {h['upper']!r}, "
+            f"width {h['width']!r} m"
+        )
+    _check_variants(cfg)
     aero = cfg["aero"]
     if aero["model"] == "tabulated":
         if not aero.get("table"):
@@ -138,6 +147,46 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
                 f"config key 'aero.table': file {str(aero['table'])!r} does not exist"
             )
         aero["table"] = str(path.resolve())
+
+
+#: Config sections that a variant may override (everything a trajectory depends on).
+VARIANT_SECTIONS = ("aircraft", "atmosphere", "aero", "release", "integration", "turbulence")
+
+
+def _check_variants(cfg: dict[str, Any]) -> None:
+    """Fill the default variant (the Figure 5 run) and check each variant's selection."""
+    if cfg.get("variants") is None:
+        cp = cfg["cfd_paper"]
+        cfg["variants"] = {
+            "cfd-paper": {
+                "aero": {"model": "cfd-paper"},
+                "stores": [cp["store"]],
+                "levels": [cp["level"]],
+            }
+        }
+    for name, var in cfg["variants"].items():
+        key = f"variants.{name}"
+        if name == "envelope":
+            raise ConfigError(f"config key '{key}': 'envelope' is the name of the main run")
+        for s in var.get("stores", []):
+            if s not in cfg["stores"]:
+                raise ConfigError(
+                    f"config key '{key}.stores': {s!r} is not one of {list(cfg['stores'])}"
+                )
+        for section in VARIANT_SECTIONS:
+            _check_override(var.get(section, {}), cfg[section], f"{key}.{section}")
+
+
+def _check_override(override: Mapping[str, Any], base: Mapping[str, Any], key: str) -> None:
+    for k, v in override.items():
+        if k not in base:
+            raise ConfigError(
+                f"config key '{key}': unknown key {k!r}; allowed: {', '.join(sorted(base))}"
+            )
+        if isinstance(v, Mapping):
+            if not isinstance(base[k], Mapping):
+                raise ConfigError(f"config key '{key}.{k}': expected a value, not a mapping")
+            _check_override(v, base[k], f"{key}.{k}")
 
 
 def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[str, Any]:

@@ -334,7 +334,9 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     gust_table = np.array(gust_rows) if gust_rows else np.zeros((1, 33))
     It[1] = row_of_code[codes]
     It[2] = _study_key(cfg["study"])
-    if stores is not None:
+    if stores is not None and stores.size and bool(np.all(stores == stores[0])):
+        It[3] = _study_key(str(stores[0]))  # one store (a study's blocks): no sort of n strings
+    elif stores is not None:
         uniq, inv = np.unique(stores, return_inverse=True)
         It[3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
     It[4] = codes

@@ -19,7 +19,18 @@ from stochsep.config import config_sha256, load_config
 from stochsep.errors import InputError
 from stochsep.turbulence import LEVELS
 
-__all__ = ["binomial_interval", "bin_edges", "impact_field", "impact_table", "provenance", "gather"]
+__all__ = [
+    "binomial_interval",
+    "bin_edges",
+    "impact_field",
+    "impact_field_from_statistics",
+    "impact_table",
+    "impact_table_from_statistics",
+    "turbulence_effect",
+    "turbulence_effect_from_statistics",
+    "provenance",
+    "gather",
+]
 
 
 def binomial_interval(
@@ -166,13 +177,34 @@ def impact_field(evaluations: xr.Dataset, config: Mapping[str, Any] | None = Non
         and CF bounds ``airspeed_bnds``, ``alpha_bnds``; ``impact_probability`` (1),
         ``n_trials``, ``n_impacts``, ``ci_lower``, ``ci_upper``.
     """
+    ev = evaluations
+    ones = np.ones(ev.sizes["sample"], dtype=np.int64)
+    return _binned_field(ev, ones, ev["impact"].values.astype(np.int64), config)
+
+
+def impact_field_from_statistics(
+    statistics: xr.Dataset, config: Mapping[str, Any] | None = None
+) -> xr.Dataset:
+    """The impact field of :func:`impact_field`, binned from per-design-point statistics.
+
+    ``statistics`` has dim ``point`` with ``store``, ``turbulence``, ``airspeed``, ``alpha``,
+    ``n_trials`` and ``n_impacts`` (the gathered output of the evaluate jobs); the counts, and
+    so every variable of the field, equal those binned from the per-trajectory records.
+    """
+    st = statistics
+    return _binned_field(st, st["n_trials"].values, st["n_impacts"].values, config)
+
+
+def _binned_field(
+    ev: xr.Dataset, trials: np.ndarray, impacts: np.ndarray, config: Mapping[str, Any] | None
+) -> xr.Dataset:
+    """Sum ``trials`` and ``impacts`` (one entry per row of ``ev``) into the field's bins."""
     cfg = load_config(config)
     f = cfg["fields"]
     env = cfg["envelope"]
     (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
     ve = bin_edges(v0, v1, f["airspeed_bin"])
     ae = bin_edges(a0, a1, f["alpha_bin"])
-    ev = evaluations
     stores = list(dict.fromkeys(np.asarray(ev["store"].values).astype(str)))
     present = set(np.asarray(ev["turbulence"].values).astype(str))
     levels = [lv for lv in LEVELS if lv in present]
@@ -182,12 +214,12 @@ def impact_field(evaluations: xr.Dataset, config: Mapping[str, Any] | None = Non
     ai = _digitize(ev["alpha"].values, ae)
     shape = (len(stores), len(levels), ve.size - 1, ae.size - 1)
     flat = np.ravel_multi_index((si, li, vi, ai), shape)
-    n = np.bincount(flat, minlength=int(np.prod(shape))).reshape(shape)
-    k = (
-        np.bincount(flat, weights=ev["impact"].values.astype(float), minlength=int(np.prod(shape)))
-        .reshape(shape)
-        .astype(np.int64)
-    )
+    size = int(np.prod(shape))
+    n = np.zeros(size, dtype=np.int64)
+    k = np.zeros(size, dtype=np.int64)
+    np.add.at(n, flat, np.asarray(trials, dtype=np.int64))
+    np.add.at(k, flat, np.asarray(impacts, dtype=np.int64))
+    n, k = n.reshape(shape), k.reshape(shape)
     lo, hi = binomial_interval(k, n, confidence=f["confidence"], method=f["interval"])
     with np.errstate(invalid="ignore", divide="ignore"):
         p = np.where(n > 0, k / np.maximum(n, 1), np.nan)
@@ -280,14 +312,31 @@ def impact_table(
         Columns ``store``, ``turbulence``, ``n_trials``, ``n_impacts``, ``impact_percent``,
         ``ci_lower_percent``, ``ci_upper_percent``, ``paper_percent``, ``difference_points``.
     """
+    ev = evaluations
+    ones = np.ones(ev.sizes["sample"], dtype=np.int64)
+    return _table(ev, ones, ev["impact"].values.astype(np.int64), confidence, method)
+
+
+def impact_table_from_statistics(
+    statistics: xr.Dataset, *, confidence: float = 0.95, method: str = "wilson"
+) -> pd.DataFrame:
+    """:func:`impact_table` from per-design-point statistics (the same counts)."""
+    st = statistics
+    return _table(st, st["n_trials"].values, st["n_impacts"].values, confidence, method)
+
+
+def _table(
+    ev: xr.Dataset, trials: np.ndarray, impacts: np.ndarray, confidence: float, method: str
+) -> pd.DataFrame:
     df = pd.DataFrame(
         {
-            "store": np.asarray(evaluations["store"].values).astype(str),
-            "turbulence": np.asarray(evaluations["turbulence"].values).astype(str),
-            "impact": evaluations["impact"].values.astype(int),
+            "store": np.asarray(ev["store"].values).astype(str),
+            "turbulence": np.asarray(ev["turbulence"].values).astype(str),
+            "n": np.asarray(trials, dtype=np.int64),
+            "k": np.asarray(impacts, dtype=np.int64),
         }
     )
-    g = df.groupby(["store", "turbulence"], sort=False)["impact"].agg(["size", "sum"]).reset_index()
+    g = df.groupby(["store", "turbulence"], sort=False)[["n", "k"]].sum().reset_index()
     g.columns = ["store", "turbulence", "n_trials", "n_impacts"]
     order = {lv: i for i, lv in enumerate(LEVELS)}
     g = g.sort_values(
@@ -360,3 +409,60 @@ def turbulence_effect(evaluations: xr.Dataset) -> pd.DataFrame:
         key=lambda c: c.map(order) if c.name == "turbulence" else c,
         ignore_index=True,
     )
+
+
+def turbulence_effect_from_statistics(statistics: xr.Dataset) -> pd.DataFrame:
+    """:func:`turbulence_effect` from per-design-point statistics.
+
+    Each turbulent point is paired with the calm point of the same store and envelope point;
+    the clearance changes follow from the points' clearance sums and sums of squares (fixed
+    point, so equal to the per-trajectory figures within about 1e-6 m).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of :func:`turbulence_effect`.
+    """
+    from stochsep.study import clearance_moments
+
+    st = statistics
+    store = np.asarray(st["store"].values).astype(str)
+    level = np.asarray(st["turbulence"].values).astype(str)
+    env = np.asarray(st["envelope_point"].values, dtype=np.int64)
+    n = st["n_trials"].values.astype(float)
+    k = st["n_impacts"].values.astype(float)
+    s1, s2 = clearance_moments(st)
+    rows = []
+    for sname in dict.fromkeys(store):
+        calm = (store == sname) & (level == "none")
+        if not calm.any():
+            continue
+        c_of = np.full(int(env.max()) + 1, np.nan)
+        hit_of = np.zeros(int(env.max()) + 1, dtype=bool)
+        c_of[env[calm]] = st["clearance_min"].values[calm]
+        hit_of[env[calm]] = st["n_impacts"].values[calm] > 0
+        for lv in LEVELS[1:]:
+            m = (store == sname) & (level == lv)
+            if not m.any():
+                continue
+            c = c_of[env[m]]
+            hit = hit_of[env[m]]
+            N = float(n[m].sum())
+            d1 = float(np.sum(s1[m] - n[m] * c))
+            d2 = float(np.sum(s2[m] - 2.0 * c * s1[m] + n[m] * c * c))
+            mean = d1 / N
+            var = max(d2 - N * mean * mean, 0.0) / (N - 1.0) if N > 1 else float("nan")
+            to_impact = 100.0 * float(k[m][~hit].sum()) / N
+            to_clear = 100.0 * float((n[m] - k[m])[hit].sum()) / N
+            rows.append(
+                {
+                    "store": sname,
+                    "turbulence": lv,
+                    "mean_change_m": mean,
+                    "std_change_m": float(np.sqrt(var)),
+                    "to_impact_percent": to_impact,
+                    "to_clear_percent": to_clear,
+                    "net_points": to_impact - to_clear,
+                }
+            )
+    return pd.DataFrame(rows)

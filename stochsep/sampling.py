@@ -6,7 +6,7 @@ numpy's global state, which chaospy's own Latin hypercube would use).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import chaospy
@@ -16,8 +16,18 @@ import xarray as xr
 import stochsep
 from stochsep.config import config_sha256, load_config
 from stochsep.engine import SAMPLE_ATTRS
+from stochsep.errors import ConfigError, InputError
 
-__all__ = ["unit_design", "envelope_design", "DESIGNS"]
+__all__ = [
+    "unit_design",
+    "envelope_points",
+    "design_points",
+    "samples_of",
+    "n_trajectories",
+    "point_of",
+    "envelope_design",
+    "DESIGNS",
+]
 
 DESIGNS = ("grid", "lhs", "sobol", "halton", "random")
 
@@ -54,7 +64,33 @@ def unit_design(design: str, n: int, dim: int, rng: np.random.Generator) -> np.n
     raise ValueError(f"unknown design {design!r}")
 
 
-def _points(env: Mapping[str, Any], rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+DESIGN_ATTRS: dict[str, dict[str, str]] = {
+    "realizations": {
+        "units": "1",
+        "long_name": "trajectories (turbulence realisations) of the point",
+    },
+    "first_sample": {"units": "1", "long_name": "global index of the point's first trajectory"},
+    "envelope_point": {"units": "1", "long_name": "index of the (airspeed, alpha) envelope point"},
+}
+
+
+def envelope_points(
+    env: Mapping[str, Any], rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """The envelope's (airspeed, alpha) points: a closed grid or a seeded random design.
+
+    Parameters
+    ----------
+    env : Mapping
+        The ``envelope`` section (ranges, design, grid, n_points).
+    rng : numpy.random.Generator
+        Source of every random draw of the random designs.
+
+    Returns
+    -------
+    airspeed, alpha : ndarray, shape (n_points,)
+        m/s and degree, airspeed-major for the grid.
+    """
     (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
     if env["design"] == "grid":
         V, A = np.meshgrid(
@@ -67,6 +103,126 @@ def _points(env: Mapping[str, Any], rng: np.random.Generator) -> tuple[np.ndarra
     u = unit_design(env["design"], env["n_points"], 2, rng)
     x = np.asarray(joint.inv(u))
     return x[0], x[1]
+
+
+def design_points(
+    config: Mapping[str, Any] | str | None = None,
+    *,
+    stores: Sequence[str] | None = None,
+    levels: Sequence[str] | None = None,
+) -> xr.Dataset:
+    """The design points of an envelope run: store × level × envelope point.
+
+    Points are ordered store-major, then level, then envelope point; a point at level
+    ``none`` has one realisation, a turbulent one ``envelope.realizations``. The trajectories
+    of the run are numbered in the same order, realisation-minor, as the rows of
+    :func:`stochsep.sampling.envelope_design`.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dim ``point``: ``store``, ``turbulence``, ``mass`` (kg), ``length``, ``diameter`` (m),
+        ``airspeed`` (m s-1), ``alpha`` (degree), ``envelope_point``, ``realizations`` and
+        ``first_sample`` (int64). Attributes ``study``, ``design``, ``seed``,
+        ``config_sha256``, ``stochsep_version`` and ``n_trajectories``.
+    """
+    cfg = load_config(config)
+    env = cfg["envelope"]
+    rng = np.random.default_rng(np.random.SeedSequence(cfg["seed"], spawn_key=(0x5A4D,)))
+    V, A = envelope_points(env, rng)
+    stores = list(cfg["stores"]) if stores is None else list(stores)
+    levels = list(env["levels"]) if levels is None else list(levels)
+    for s in stores:
+        if s not in cfg["stores"]:
+            raise ConfigError(
+                f"config key 'stores': no store {s!r} (stores: {list(cfg['stores'])})"
+            )
+    npt = V.size
+    cols: dict[str, list[np.ndarray]] = {
+        k: [] for k in ("store", "turbulence", "mass", "length", "diameter", "airspeed", "alpha")
+    }
+    cols.update({"envelope_point": [], "realizations": []})
+    for s in stores:
+        st = cfg["stores"][s]
+        for lv in levels:
+            cols["store"].append(np.full(npt, s, dtype=object))
+            cols["turbulence"].append(np.full(npt, lv, dtype=object))
+            for q in ("mass", "length", "diameter"):
+                cols[q].append(np.full(npt, float(st[q])))
+            cols["airspeed"].append(V)
+            cols["alpha"].append(A)
+            cols["envelope_point"].append(np.arange(npt, dtype=np.int64))
+            k = 1 if lv == "none" else int(env["realizations"])
+            cols["realizations"].append(np.full(npt, k, dtype=np.int64))
+    data = {k: np.concatenate(v) if v else np.zeros(0) for k, v in cols.items()}
+    reps = data["realizations"].astype(np.int64)
+    first = np.concatenate([[0], np.cumsum(reps)[:-1]]).astype(np.int64) if reps.size else reps
+    ds = xr.Dataset(
+        coords={
+            "point": (
+                "point",
+                np.arange(reps.size, dtype=np.int64),
+                {"long_name": "design point index"},
+            )
+        }
+    )
+    for k, v in data.items():
+        if k in ("store", "turbulence"):
+            v = np.asarray(v, dtype=str)
+        elif k in ("envelope_point", "realizations"):
+            v = np.asarray(v, dtype=np.int64)
+        ds[k] = ("point", v, dict(SAMPLE_ATTRS.get(k, DESIGN_ATTRS.get(k, {}))))
+    ds["first_sample"] = ("point", first, dict(DESIGN_ATTRS["first_sample"]))
+    ds.attrs.update(
+        {
+            "study": cfg["study"],
+            "design": env["design"],
+            "seed": int(cfg["seed"]),
+            "config_sha256": config_sha256(cfg),
+            "stochsep_version": stochsep.__version__,
+            "n_trajectories": int(reps.sum()),
+        }
+    )
+    return ds
+
+
+def n_trajectories(design: xr.Dataset) -> int:
+    """Trajectories of a design: the sum of its points' realisations."""
+    return int(np.asarray(design["realizations"].values, dtype=np.int64).sum())
+
+
+def point_of(design: xr.Dataset, index: np.ndarray) -> np.ndarray:
+    """The design point (position along ``point``) of each global trajectory index."""
+    first = np.asarray(design["first_sample"].values, dtype=np.int64)
+    return np.searchsorted(first, index, side="right") - 1
+
+
+def samples_of(design: xr.Dataset, lo: int, hi: int) -> xr.Dataset:
+    """The samples of trajectories ``lo .. hi-1`` of a design, as the engine reads them.
+
+    Equal, row for row, to ``envelope_design(cfg).isel(sample=slice(lo, hi))``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dim ``sample`` (global indices lo..hi-1): ``mass``, ``length``, ``diameter``,
+        ``airspeed``, ``alpha``, ``turbulence``, ``store``, ``realization``.
+    """
+    n = n_trajectories(design)
+    if not 0 <= lo <= hi <= n:
+        raise InputError(f"trajectory range [{lo}, {hi}) is outside the design's [0, {n})")
+    t = np.arange(lo, hi, dtype=np.int64)
+    p = point_of(design, t)
+    ds = xr.Dataset(coords={"sample": ("sample", t, {"long_name": "global sample index"})})
+    for k in ("mass", "length", "diameter", "airspeed", "alpha", "turbulence", "store"):
+        ds[k] = ("sample", np.asarray(design[k].values)[p], dict(SAMPLE_ATTRS[k]))
+    first = np.asarray(design["first_sample"].values, dtype=np.int64)
+    ds["realization"] = (
+        "sample",
+        t - first[p],
+        {"long_name": "turbulence realisation at this point", "units": "1"},
+    )
+    return ds
 
 
 def envelope_design(
@@ -89,56 +245,7 @@ def envelope_design(
         ``realization``; attributes ``study``, ``design``, ``seed``, ``config_sha256``,
         ``stochsep_version``.
     """
-    cfg = load_config(config)
-    env = cfg["envelope"]
-    rng = np.random.default_rng(np.random.SeedSequence(cfg["seed"], spawn_key=(0x5A4D,)))
-    V, A = _points(env, rng)
-    stores = list(cfg["stores"]) if stores is None else stores
-    levels = list(env["levels"]) if levels is None else levels
-    blocks: dict[str, list[np.ndarray]] = {
-        k: []
-        for k in (
-            "mass",
-            "length",
-            "diameter",
-            "airspeed",
-            "alpha",
-            "turbulence",
-            "store",
-            "realization",
-        )
-    }
-    for s in stores:
-        st = cfg["stores"][s]
-        for lv in levels:
-            k = 1 if lv == "none" else env["realizations"]
-            n = V.size * k
-            blocks["airspeed"].append(np.repeat(V, k))
-            blocks["alpha"].append(np.repeat(A, k))
-            blocks["realization"].append(np.tile(np.arange(k), V.size))
-            for q in ("mass", "length", "diameter"):
-                blocks[q].append(np.full(n, float(st[q])))
-            blocks["turbulence"].append(np.full(n, lv, dtype=object))
-            blocks["store"].append(np.full(n, s, dtype=object))
-    data = {k: np.concatenate(v) for k, v in blocks.items()}
-    n = data["mass"].size
-    ds = xr.Dataset(
-        coords={"sample": ("sample", np.arange(n), {"long_name": "global sample index"})}
-    )
-    for k, v in data.items():
-        if k in ("turbulence", "store"):
-            v = v.astype(str)
-        ds[k] = ("sample", v)
-        ds[k].attrs.update(
-            SAMPLE_ATTRS.get(k, {"long_name": "turbulence realisation at this point", "units": "1"})
-        )
-    ds.attrs.update(
-        {
-            "study": cfg["study"],
-            "design": env["design"],
-            "seed": int(cfg["seed"]),
-            "config_sha256": config_sha256(cfg),
-            "stochsep_version": stochsep.__version__,
-        }
-    )
+    design = design_points(config, stores=stores, levels=levels)
+    ds = samples_of(design, 0, n_trajectories(design))
+    ds.attrs.update({k: v for k, v in design.attrs.items() if k != "n_trajectories"})
     return ds

@@ -188,6 +188,50 @@ properties:
     properties:
       evaluate: {type: integer, minimum: 1, maximum: 100000, default: 4, description: "evaluation chunks per envelope run (override with --set-scatter evaluate=N)"}
       sensitivity: {type: integer, minimum: 1, maximum: 100000, default: 2, description: "evaluation chunks per sensitivity design (override with --set-scatter sensitivity=N)"}
+  records:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: Per-trajectory records (the evaluations file) kept beside the per-point statistics.
+    properties:
+      mode:
+        enum: [auto, all, every, none]
+        default: auto
+        description: "auto: every trajectory of a run up to max_trajectories, none beyond; every: realisations 0, k, 2k, ... of each point"
+      every: {type: integer, minimum: 1, maximum: 1000000000, default: 100, description: "k of mode every"}
+      max_trajectories: {type: integer, minimum: 0, maximum: 100000000, default: 2000000, description: "largest run whose every trajectory mode auto keeps"}
+  statistics:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: Per-design-point statistics reduced inside each evaluate job.
+    properties:
+      histogram:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "fixed bins of min_clearance (m): (-inf, lower), [lower, lower + width), ..., [upper, inf)"
+        properties:
+          lower: {type: number, minimum: -500, maximum: 500, default: -4.0}
+          upper: {type: number, minimum: -500, maximum: 500, default: 12.0}
+          width: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 0.25}
+  variants:
+    type: [object, "null"]
+    default: null
+    description: "extra evaluation runs of the study: name -> {aero, aircraft, ... overrides; stores; levels}; null = the Figure 5 run from cfd_paper"
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        stores: {type: array, items: {type: string}, minItems: 1}
+        levels: {type: array, items: {enum: [none, weak, moderate, strong]}, minItems: 1}
+        aircraft: {type: object}
+        atmosphere: {type: object}
+        aero: {type: object}
+        release: {type: object}
+        integration: {type: object}
+        turbulence: {type: object}
   cfd_paper:
     type: object
     default: {}
