@@ -69,7 +69,7 @@ scatter:                  # chunks per run; on a laptop few large chunks, on a c
   evaluate: 4             # envelope runs (override: --set-scatter evaluate=N)
   sensitivity: 2          # each sensitivity design (override: --set-scatter sensitivity=N)
 
-cfd_paper: {store: II, level: strong}
+cfd_paper: {store: II, level: strong}   # the Figure 5 run (the default `variants`)
 
 calibrate:
   key: aircraft.tail.height

@@ -38,3 +38,11 @@ KNOT = 1852.0 / 3600.0  # m/s per knot
 def paper_percent(store: str, level: str) -> float | None:
     """Table 2 value (%) for a store and level, or None where the paper gives none."""
     return TABLE2.get(store, {}).get(level)
+
+
+def reference_percent(store: str, level: str, aero_model: str = "hoerner") -> float | None:
+    """The paper's figure for a Table 2 cell: Figure 5's for the ``cfd-paper`` model (its one
+    case), Table 2's for every other model; None where the paper gives none."""
+    if aero_model == "cfd-paper":
+        return FIGURE5_PERCENT if (store, level) == (FIGURE5_STORE, FIGURE5_LEVEL) else None
+    return paper_percent(store, level)

@@ -6,7 +6,6 @@ leaves a partial file that a rerun would take for finished.
 
 from __future__ import annotations
 
-import copy
 import json
 import re
 import sys
@@ -23,16 +22,36 @@ from stochsep.calibration import calibrate
 from stochsep.config import load_config
 from stochsep.engine import evaluate, trajectory
 from stochsep.errors import InputError
-from stochsep.fields import gather, impact_field, impact_table, provenance, turbulence_effect
+from stochsep.fields import (
+    gather,
+    impact_field_from_statistics,
+    impact_table_from_statistics,
+    provenance,
+    turbulence_effect_from_statistics,
+)
 from stochsep.io import atomic_path, open_dataset, write_netcdf
-from stochsep.sampling import envelope_design
+from stochsep.sampling import design_points, n_trajectories
+from stochsep.study import (
+    MAIN_RUN,
+    combine_partials,
+    evaluate_range,
+    point_statistics,
+    records_plan,
+    run_config,
+    run_selection,
+)
 
 __all__ = [
-    "CFD_SUFFIX",
+    "RULE_SECTIONS",
+    "rule_keys",
+    "rule_params",
+    "config_from_params",
     "run_config",
+    "run_trajectories",
     "chunk_bounds",
     "step_sample",
     "step_evaluate",
+    "step_gather_statistics",
     "step_gather",
     "step_field",
     "step_tables",
@@ -43,7 +62,55 @@ __all__ = [
     "step_compile",
 ]
 
-CFD_SUFFIX = "-cfd-paper"
+#: What every trajectory depends on.
+PHYSICS = (
+    "study",
+    "seed",
+    "aircraft",
+    "atmosphere",
+    "aero",
+    "release",
+    "integration",
+    "turbulence",
+)
+
+#: The config (dotted prefixes) each rule reads: its params carry exactly these leaves, so an
+#: edit reruns only the rules that read the edited key. ``run.stores`` and ``run.levels`` are a
+#: run's selection (the study's, or a variant's).
+RULE_SECTIONS: dict[str, tuple[str, ...]] = {
+    "sample": ("study", "seed", "envelope", "stores", "run"),
+    "evaluate": (*PHYSICS, "statistics", "records"),
+    "impact_field": ("study", "seed", "envelope.airspeed", "envelope.alpha", "fields"),
+    "tables": ("study", "seed", "fields.confidence", "fields.interval"),
+    "example_trajectories": (*PHYSICS, "stores", "figures.examples"),
+    "calibrate": (
+        *PHYSICS,
+        "stores",
+        "envelope.airspeed",
+        "envelope.alpha",
+        "envelope.grid",
+        "calibrate",
+    ),
+    "sensitivity_sample": (
+        "study",
+        "seed",
+        "stores",
+        "sensitivity.designs",
+        "sensitivity.n_base",
+        "sensitivity.pce_order",
+        "sensitivity.pce_samples",
+    ),
+    "sensitivity_evaluate": (
+        *PHYSICS,
+        "envelope.airspeed",
+        "envelope.alpha",
+        "sensitivity.grid",
+        "sensitivity.level",
+    ),
+    "sobol": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.n_resamples"),
+    "pce": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.pce_order"),
+    "sensitivity_summary": ("study", "seed", "stores", "sensitivity.designs"),
+}
 
 
 def log(msg: str) -> None:
@@ -52,22 +119,70 @@ def log(msg: str) -> None:
     sys.stderr.flush()
 
 
-def run_config(config: Mapping[str, Any], run: str) -> dict[str, Any]:
-    """The configuration of one evaluation run: the study itself, or its Figure 5 variant.
+def _leaves(node: Any, prefix: str) -> list[tuple[str, Any]]:
+    if isinstance(node, Mapping) and node:
+        out: list[tuple[str, Any]] = []
+        for k in sorted(node):
+            out += _leaves(node[k], f"{prefix}.{k}")
+        return out
+    return [(prefix, node)]
 
-    ``<study>-cfd-paper`` evaluates the ``cfd_paper`` store and level with ``aero.model:
-    cfd-paper`` on the study's envelope design.
-    """
-    cfg = copy.deepcopy(load_config(config))
-    if run.endswith(CFD_SUFFIX):
-        cfg["aero"]["model"] = "cfd-paper"
+
+def _node(cfg: Mapping[str, Any], dotted: str) -> Any:
+    node: Any = cfg
+    for part in dotted.split("."):
+        node = node[part]
+    return node
+
+
+def _run_view(config: Mapping[str, Any], run: str) -> dict[str, Any]:
+    cfg = dict(run_config(config, run))
+    stores, levels = run_selection(config, run)
+    cfg["run"] = {"stores": stores, "levels": levels}
     return cfg
 
 
-def _run_selection(cfg: Mapping[str, Any], run: str) -> tuple[list[str] | None, list[str] | None]:
-    if run.endswith(CFD_SUFFIX):
-        return [cfg["cfd_paper"]["store"]], [cfg["cfd_paper"]["level"]]
-    return None, None
+def rule_keys(config: Mapping[str, Any], rule: str, run: str = MAIN_RUN) -> list[str]:
+    """The dotted config keys (leaves) that ``rule`` reads, for one run."""
+    view = _run_view(config, run)
+    return [k for prefix in RULE_SECTIONS[rule] for k, _ in _leaves(_node(view, prefix), prefix)]
+
+
+def rule_params(config: Mapping[str, Any], rule: str, run: str = MAIN_RUN) -> list[str]:
+    """A rule's params: one ``'dotted.key=<json>'`` string per config leaf it reads.
+
+    Snakemake compares params one by one, so its rerun reason names the edited keys.
+    """
+    view = _run_view(config, run)
+    return [
+        f"{k}={json.dumps(v, sort_keys=True)}"
+        for prefix in RULE_SECTIONS[rule]
+        for k, v in _leaves(_node(view, prefix), prefix)
+    ]
+
+
+def config_from_params(params: Sequence[str]) -> dict[str, Any]:
+    """The configuration a rule received (:func:`rule_params`), validated; keys it did not
+    receive take their defaults, and ``run`` (the run's selection) is kept beside them."""
+    raw: dict[str, Any] = {}
+    for item in params:
+        key, _, text = str(item).partition("=")
+        node = raw
+        parts = key.split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+        node[parts[-1]] = json.loads(text)
+    run = raw.pop("run", None)
+    cfg = load_config(raw)
+    if run is not None:
+        cfg["run"] = run
+    return cfg
+
+
+def run_trajectories(config: Mapping[str, Any], run: str) -> int:
+    """Trajectories of a run (its design's realisations summed)."""
+    stores, levels = run_selection(config, run)
+    return n_trajectories(design_points(config, stores=stores, levels=levels))
 
 
 def chunk_bounds(scatteritem: str, n_samples: int) -> tuple[int, int]:
@@ -81,54 +196,92 @@ def chunk_bounds(scatteritem: str, n_samples: int) -> tuple[int, int]:
     return (k - 1) * n_samples // n, k * n_samples // n
 
 
-def step_sample(config: Mapping[str, Any], run: str, output: str) -> None:
-    """Write the samples of one run (``results/samples/<run>.nc``)."""
-    cfg = run_config(config, run)
-    stores, levels = _run_selection(cfg, run)
-    ds = envelope_design(cfg, stores=stores, levels=levels)
-    ds.attrs["study"] = run
+def step_sample(params: Sequence[str], run: str, output: str) -> None:
+    """Write a run's design points (``results/<study>/design/<run>.nc``)."""
+    cfg = config_from_params(params)
+    sel = cfg.pop("run")
+    ds = design_points(cfg, stores=sel["stores"], levels=sel["levels"])
+    ds.attrs["run"] = run
     write_netcdf(ds, output)
-    log(f"{run}: {ds.sizes['sample']} samples ({cfg['envelope']['design']} design) -> {output}")
-
-
-def step_evaluate(
-    samples: str,
-    config: Mapping[str, Any],
-    run: str,
-    scatteritem: str,
-    output: str,
-    threads: int = 1,
-) -> None:
-    """Evaluate one chunk of a run's samples."""
-    cfg = run_config(config, run)
-    ds = open_dataset(samples, what="samples")
-    lo, hi = chunk_bounds(scatteritem, ds.sizes["sample"])
-    part = ds.isel(sample=slice(lo, hi))
-    t0 = time.perf_counter()
-    log(f"{run} chunk {scatteritem}: samples {lo}..{hi - 1} ({hi - lo}) on {threads} thread(s)")
-    out = evaluate(part, cfg, threads=threads, progress=True, block=1 << 15)
-    out.attrs.update(ds.attrs)
-    write_netcdf(out, output)
-    dt = time.perf_counter() - t0
     log(
-        f"{run} chunk {scatteritem}: done in {dt:.1f} s ({(hi - lo) / max(dt, 1e-9):.0f} trajectories/s)"
+        f"{run}: {ds.sizes['point']} design points, {ds.attrs['n_trajectories']} trajectories "
+        f"({cfg['envelope']['design']} design) -> {output}"
     )
 
 
-def step_gather(inputs: Sequence[str], samples: str, output: str) -> None:
-    """Concatenate a run's chunks by sample index, check completeness, write the evaluations."""
-    ref = open_dataset(samples, what="samples")
-    ds = gather([open_dataset(p, what="chunk") for p in inputs], expected=ref.sizes["sample"])
-    ds.attrs.update(ref.attrs)
+def step_evaluate(
+    design: str,
+    params: Sequence[str],
+    scatteritem: str,
+    partial: str,
+    records: str,
+    threads: int = 1,
+) -> None:
+    """Evaluate one chunk of a run's trajectories, reduced to per-point statistics.
+
+    Writes the chunk's partial statistics and its per-trajectory records (empty unless the
+    ``records`` section keeps some).
+    """
+    cfg = config_from_params(params)
+    d = open_dataset(design, what="design")
+    n = n_trajectories(d)
+    lo, hi = chunk_bounds(scatteritem, n)
+    plan = records_plan(cfg["records"], n)
+    if scatteritem.startswith("1-of-") and plan[0] != "all":
+        log(
+            f"records: {plan[0]}{f' (every {plan[1]}-th realisation)' if plan[0] == 'every' else ''}"
+            f" for a run of {n} trajectories (records.mode {cfg['records']['mode']}, "
+            f"max_trajectories {cfg['records']['max_trajectories']})"
+        )
+    t0 = time.perf_counter()
+    log(f"chunk {scatteritem}: trajectories {lo}..{hi - 1} ({hi - lo}) on {threads} thread(s)")
+
+    def progress(done: int, total: int) -> None:
+        dt = time.perf_counter() - t0
+        log(f"  {done}/{total} trajectories, {done / max(dt, 1e-9):.0f} /s")
+
+    stats, rec = evaluate_range(d, cfg, lo, hi, records=plan, threads=threads, progress=progress)
+    stats.attrs.update({k: d.attrs[k] for k in ("study", "run") if k in d.attrs})
+    stats.attrs["aero_model"] = cfg["aero"]["model"]
+    if rec is None:
+        rec = xr.Dataset(coords={"sample": ("sample", np.zeros(0, dtype=np.int64))})
+    rec.attrs.update(d.attrs)
+    rec.attrs["records"] = plan[0]
+    write_netcdf(rec, records)
+    write_netcdf(stats, partial)
+    dt = time.perf_counter() - t0
+    log(f"chunk {scatteritem}: done in {dt:.1f} s ({(hi - lo) / max(dt, 1e-9):.0f} trajectories/s)")
+
+
+def step_gather_statistics(partials: Sequence[str], design: str, output: str) -> None:
+    """Sum a run's partial statistics and write them beside its design points."""
+    d = open_dataset(design, what="design")
+    stats = combine_partials([open_dataset(p, what="partial statistics") for p in partials])
+    out = point_statistics(d, stats)
+    out.attrs["aero_model"] = stats.attrs.get("aero_model", "")
+    write_netcdf(out, output)
+    log(f"gathered {len(partials)} partials, {int(out['n_trials'].sum())} trajectories -> {output}")
+
+
+def step_gather(inputs: Sequence[str], design: str, output: str) -> None:
+    """Concatenate a run's per-trajectory records by sample index."""
+    d = open_dataset(design, what="design")
+    chunks = [open_dataset(p, what="records chunk") for p in inputs]
+    mode = chunks[0].attrs.get("records", "all") if chunks else "all"
+    ds = gather(chunks, expected=n_trajectories(d) if mode == "all" else None)
+    ds.attrs.update(d.attrs)
+    ds.attrs["records"] = mode
     write_netcdf(ds, output)
-    log(f"gathered {len(inputs)} chunks, {ds.sizes['sample']} trajectories -> {output}")
+    log(f"gathered {len(inputs)} chunks, {ds.sizes['sample']} trajectories ({mode}) -> {output}")
 
 
-def step_field(evaluations: str, config: Mapping[str, Any], run: str, output: str) -> None:
-    """Bin a run's evaluations into the impact field NetCDF."""
-    cfg = run_config(config, run)
-    field = impact_field(open_dataset(evaluations, what="evaluations"), cfg)
-    field.attrs["aero_model"] = cfg["aero"]["model"]
+def step_field(statistics: str, params: Sequence[str], output: str) -> None:
+    """Bin a run's per-point statistics into the impact field NetCDF."""
+    cfg = config_from_params(params)
+    st = open_dataset(statistics, what="statistics")
+    field = impact_field_from_statistics(st, cfg)
+    field.attrs["aero_model"] = st.attrs.get("aero_model", "")
+    field.attrs["run"] = st.attrs.get("run", "")
     write_netcdf(field, output)
     log(f"impact field {dict(field.sizes)} -> {output}")
 
@@ -148,31 +301,30 @@ def _markdown_table(df: Any, floatfmt: str = ".2f") -> str:
     return "\n".join(lines) + "\n"
 
 
-def step_tables(
-    evaluations: str, cfd_evaluations: str, config: Mapping[str, Any], csv: str, md: str
-) -> None:
-    """The Table 2 analogue (and the Figure 5 total) as CSV and Markdown."""
-    cfg = load_config(config)
-    f = cfg["fields"]
-    ev = open_dataset(evaluations, what="evaluations")
-    t = impact_table(ev, confidence=f["confidence"], method=f["interval"])
-    t.insert(2, "aero_model", cfg["aero"]["model"])
-    cfd = impact_table(
-        open_dataset(cfd_evaluations, what="evaluations"),
-        confidence=f["confidence"],
-        method=f["interval"],
-    )
-    cfd.insert(2, "aero_model", "cfd-paper")
-    cfd["paper_percent"] = [
-        paper.FIGURE5["impact_percent"]
-        if (s, lv) == (paper.FIGURE5["store"], paper.FIGURE5["level"])
-        else np.nan
-        for s, lv in zip(cfd["store"], cfd["turbulence"], strict=True)
-    ]
-    cfd["difference_points"] = cfd["impact_percent"] - cfd["paper_percent"]
+def step_tables(statistics: Mapping[str, str], params: Sequence[str], csv: str, md: str) -> None:
+    """The Table 2 analogue (and each variant's totals) as CSV and Markdown.
+
+    ``statistics`` maps each run (the main run first) to its gathered statistics file.
+    """
     import pandas as pd
 
-    table = pd.concat([t, cfd], ignore_index=True)
+    cfg = config_from_params(params)
+    f = cfg["fields"]
+    tables = []
+    for run, path in statistics.items():
+        st = open_dataset(path, what="statistics")
+        t = impact_table_from_statistics(st, confidence=f["confidence"], method=f["interval"])
+        model = str(st.attrs.get("aero_model", ""))
+        t.insert(2, "aero_model", model)
+        t.insert(3, "run", run)
+        t["paper_percent"] = [
+            paper.reference_percent(s, lv, model)
+            for s, lv in zip(t["store"], t["turbulence"], strict=True)
+        ]
+        t["paper_percent"] = t["paper_percent"].astype(float)
+        t["difference_points"] = t["impact_percent"] - t["paper_percent"]
+        tables.append(t)
+    table = pd.concat(tables, ignore_index=True)
     with atomic_path(csv) as tmp:
         table.to_csv(tmp, index=False, float_format="%.4f")
     pct = f"{100 * f['confidence']:g} %"
@@ -201,11 +353,11 @@ def step_field_figure(field: str, outputs: Sequence[str], title: str) -> None:
     log(f"figure -> {', '.join(outputs)}")
 
 
-def step_examples(config: Mapping[str, Any], outputs: Sequence[str], netcdf: str) -> None:
+def step_examples(params: Sequence[str], outputs: Sequence[str], netcdf: str) -> None:
     """Example trajectories relative to the aircraft, tail drawn (PNG, SVG, and the data)."""
     from stochsep.plots import plot_trajectories, save_figure
 
-    cfg = load_config(config)
+    cfg = config_from_params(params)
     trajs = []
     for ex in cfg["figures"]["examples"]:
         st = cfg["stores"][ex["store"]]
@@ -247,7 +399,7 @@ def step_examples(config: Mapping[str, Any], outputs: Sequence[str], netcdf: str
 
 
 def step_calibrate(
-    config: Mapping[str, Any],
+    params: Sequence[str],
     netcdf: str,
     json_path: str,
     figure: str,
@@ -256,7 +408,7 @@ def step_calibrate(
     """Bisection of the calibration key; writes the iterates, a JSON summary and a figure."""
     from stochsep.plots import plot_calibration, save_figure
 
-    cfg = load_config(config)
+    cfg = config_from_params(params)
     agreement = cfg["calibrate"]["agreement"]
     ds = calibrate(cfg, threads=threads)
     a = ds.attrs
@@ -305,20 +457,25 @@ def step_summary(
     calibration_json: str,
     output: str,
     sensitivity: str | None = None,
-    evaluations: str | None = None,
+    statistics: str | None = None,
 ) -> None:
     """``results/summary.md``: headline numbers beside the paper's."""
     import pandas as pd
 
     t = pd.read_csv(table_csv)
     cal = json.loads(Path(calibration_json).read_text())
-    main = t[t["aero_model"] != "cfd-paper"]
-    cfd = t[t["aero_model"] == "cfd-paper"]
+    main = t[t["run"] == MAIN_RUN]
+    cfd = t[t["run"] != MAIN_RUN]
     lines = [
         "# stochsep study summary",
         "",
         f"Trajectories evaluated in the envelope study: {int(main['n_trials'].sum())} "
-        f"(the paper ran {paper.N_TRAJECTORIES}); Figure 5 study: {int(cfd['n_trials'].sum())}.",
+        f"(the paper ran {paper.N_TRAJECTORIES}); variants: "
+        + (
+            ", ".join(f"{r} {int(g['n_trials'].sum())}" for r, g in cfd.groupby("run", sort=False))
+            or "none"
+        )
+        + ".",
         "",
         "## Impact probability (%), ours [95 % interval] beside the paper's Table 2",
         "",
@@ -332,12 +489,18 @@ def step_summary(
             f"| {r['store']} | {r['turbulence']} | {r['impact_percent']:.2f} | "
             f"[{r['ci_lower_percent']:.2f}, {r['ci_upper_percent']:.2f}] | {pp} | {dd} |"
         )
-    lines += ["", "## Figure 5 (aero model `cfd-paper`: C_D = 1.2, C_L = 0)", ""]
+    if not cfd.empty:
+        lines += [
+            "",
+            "## Variants (the config's `variants`; `cfd-paper` is the paper's Figure 5)",
+            "",
+        ]
     for _, r in cfd.iterrows():
+        pp = "" if pd.isna(r["paper_percent"]) else f" (paper {r['paper_percent']:.2f} %)"
         lines.append(
-            f"- store {r['store']}, {r['turbulence']}: {r['impact_percent']:.2f} % "
-            f"[{r['ci_lower_percent']:.2f}, {r['ci_upper_percent']:.2f}] "
-            f"(paper {paper.FIGURE5['impact_percent']:.2f} %)"
+            f"- {r['run']} (aero model `{r['aero_model']}`), store {r['store']}, "
+            f"{r['turbulence']}: {r['impact_percent']:.2f} % "
+            f"[{r['ci_lower_percent']:.2f}, {r['ci_upper_percent']:.2f}]{pp}"
         )
     lines += [
         "",
@@ -357,8 +520,8 @@ def step_summary(
         )
         + ".",
     ]
-    if evaluations:
-        eff = turbulence_effect(open_dataset(evaluations, what="evaluations"))
+    if statistics:
+        eff = turbulence_effect_from_statistics(open_dataset(statistics, what="statistics"))
         if not eff.empty:
             lines += [
                 "",

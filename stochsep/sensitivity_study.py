@@ -12,7 +12,7 @@ is released over an inner grid of airspeed x alpha, and two smooth outputs are r
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -117,7 +117,7 @@ def envelope_metrics(
     config: Mapping[str, Any] | None = None,
     *,
     threads: int | None = None,
-    progress: bool = False,
+    block: int = 1 << 20,
 ) -> xr.Dataset:
     """The sensitivity model: one envelope evaluation per (m, L, D) sample.
 
@@ -128,6 +128,11 @@ def envelope_metrics(
     config : mapping, optional
         Uses ``envelope`` (ranges), ``sensitivity.grid`` (inner grid sizes) and
         ``sensitivity.level`` (turbulence level).
+    threads : int, optional
+        Numba threads.
+    block : int, optional
+        Trajectories evaluated at once (whole samples; results do not depend on it): memory
+        stays bounded whatever the number of samples.
 
     Returns
     -------
@@ -137,6 +142,24 @@ def envelope_metrics(
         (G = grid points), so results do not depend on chunking.
     """
     cfg = load_config(config)
+    sg = cfg["sensitivity"]["grid"]
+    n = samples.sizes["sample"]
+    rows = max(1, block // (sg["airspeed"] * sg["alpha"]))
+    parts = [
+        _envelope_metrics_block(samples.isel(sample=slice(i, i + rows)), cfg, threads)
+        for i in range(0, n, rows)
+    ]
+    if not parts:
+        parts = [_envelope_metrics_block(samples, cfg, threads)]
+    out = concat(parts, "sample") if len(parts) > 1 else parts[0]
+    out.attrs["inner_grid"] = f"{sg['airspeed']} x {sg['alpha']}"
+    return out
+
+
+def _envelope_metrics_block(
+    samples: xr.Dataset, cfg: Mapping[str, Any], threads: int | None
+) -> xr.Dataset:
+    """:func:`envelope_metrics` of a block of samples, evaluated in one engine call."""
     env = cfg["envelope"]
     sg = cfg["sensitivity"]["grid"]
     (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
@@ -158,7 +181,7 @@ def envelope_metrics(
         },
         coords={"sample": (np.repeat(idx.astype(np.int64), G) * G + np.tile(np.arange(G), n))},
     )
-    ev = evaluate(inner, cfg, threads=threads, progress=progress)
+    ev = evaluate(inner, cfg, threads=threads)
     c = ev["min_clearance"].values.reshape(n, v.size, a.size)
     frac_alpha = fraction_below_zero(c, a)
     p = _trapezoid_mean(frac_alpha, v) if v.size > 1 else frac_alpha[:, 0]
@@ -169,7 +192,6 @@ def envelope_metrics(
     )
     for k, attrs in OUTPUT_ATTRS.items():
         out[k].attrs.update(attrs)
-    out.attrs["inner_grid"] = f"{sg['airspeed']} x {sg['alpha']}"
     return out
 
 
@@ -185,13 +207,13 @@ def design_seed(config: Mapping[str, Any], design: str, kind: str) -> int:
     return int(ss.generate_state(1)[0])
 
 
-def step_sens_sample(config: Mapping[str, Any], design: str, kind: str, output: str) -> None:
+def step_sens_sample(params: Sequence[str], design: str, kind: str, output: str) -> None:
     """Write the samples of one sensitivity design (``kind`` 'sobol' or 'pce')."""
     from stochsep.io import write_netcdf
-    from stochsep.pipeline import log
+    from stochsep.pipeline import config_from_params, log
     from stochsep.sensitivity import n_pce_terms, pce_design, sobol_design
 
-    cfg = load_config(config)
+    cfg = config_from_params(params)
     s = cfg["sensitivity"]
     params = expand_designs(cfg)[design]
     seed = design_seed(cfg, design, kind)
@@ -206,15 +228,16 @@ def step_sens_sample(config: Mapping[str, Any], design: str, kind: str, output: 
 
 
 def step_sens_evaluate(
-    samples: str, config: Mapping[str, Any], scatteritem: str, output: str, threads: int = 1
+    samples: str, params: Sequence[str], scatteritem: str, output: str, threads: int = 1
 ) -> None:
-    """Evaluate one chunk of a sensitivity design (a whole envelope per sample)."""
+    """Evaluate one chunk of a sensitivity design (a whole envelope per sample), reduced to
+    the sample's outputs inside the job: no per-trajectory file is written."""
     import time
 
     from stochsep.io import open_dataset, write_netcdf
-    from stochsep.pipeline import chunk_bounds, log
+    from stochsep.pipeline import chunk_bounds, config_from_params, log
 
-    cfg = load_config(config)
+    cfg = config_from_params(params)
     ds = open_dataset(samples, what="samples")
     lo, hi = chunk_bounds(scatteritem, ds.sizes["sample"])
     g = cfg["sensitivity"]["grid"]
@@ -222,9 +245,22 @@ def step_sens_evaluate(
         f"{samples} chunk {scatteritem}: {hi - lo} samples x {g['airspeed'] * g['alpha']} trajectories"
     )
     t0 = time.perf_counter()
-    out = envelope_metrics(ds.isel(sample=slice(lo, hi)), cfg, threads=threads, progress=True)
+    out = envelope_metrics(ds.isel(sample=slice(lo, hi)), cfg, threads=threads)
     write_netcdf(out, output)
     log(f"done in {time.perf_counter() - t0:.1f} s")
+
+
+def step_sens_gather(chunks: Sequence[str], samples: str, output: str) -> None:
+    """Concatenate a sensitivity design's per-sample outputs by sample index."""
+    from stochsep.fields import gather
+    from stochsep.io import open_dataset, write_netcdf
+    from stochsep.pipeline import log
+
+    ref = open_dataset(samples, what="samples")
+    ds = gather([open_dataset(p, what="chunk") for p in chunks], expected=ref.sizes["sample"])
+    ds.attrs.update(ref.attrs)
+    write_netcdf(ds, output)
+    log(f"gathered {len(chunks)} chunks, {ds.sizes['sample']} samples -> {output}")
 
 
 def _design_table(paths: Mapping[str, tuple[str, str]]) -> dict[str, tuple[xr.Dataset, xr.Dataset]]:
@@ -253,13 +289,12 @@ def _write_indices(
     log(f"{title} {dict(ds.sizes)} -> {output}")
 
 
-def step_sobol(
-    paths: Mapping[str, tuple[str, str]], config: Mapping[str, Any], output: str
-) -> None:
-    """SALib Sobol' indices of every design: ``results/sensitivity/sobol.nc``."""
+def step_sobol(paths: Mapping[str, tuple[str, str]], params: Sequence[str], output: str) -> None:
+    """SALib Sobol' indices of every design: ``results/<study>/sensitivity/sobol.nc``."""
+    from stochsep.pipeline import config_from_params
     from stochsep.sensitivity import sobol_analyze
 
-    cfg = load_config(config)
+    cfg = config_from_params(params)
     n = cfg["sensitivity"]["n_resamples"]
     res = {
         d: sobol_analyze(design, outputs, seed=design_seed(cfg, d, "bootstrap"), n_resamples=n)
@@ -268,11 +303,12 @@ def step_sobol(
     _write_indices(res, cfg, "Sobol' sensitivity indices", output)
 
 
-def step_pce(paths: Mapping[str, tuple[str, str]], config: Mapping[str, Any], output: str) -> None:
-    """Polynomial-chaos Sobol' indices of every design: ``results/sensitivity/pce.nc``."""
+def step_pce(paths: Mapping[str, tuple[str, str]], params: Sequence[str], output: str) -> None:
+    """Polynomial-chaos Sobol' indices of every design: ``results/<study>/sensitivity/pce.nc``."""
+    from stochsep.pipeline import config_from_params
     from stochsep.sensitivity import pce_fit
 
-    cfg = load_config(config)
+    cfg = config_from_params(params)
     designs = expand_designs(cfg)
     order = cfg["sensitivity"]["pce_order"]
     res = {
@@ -361,12 +397,14 @@ def sensitivity_summary(
     return "\n".join(lines) + "\n"
 
 
-def step_sens_summary(sobol: str, pce: str, config: Mapping[str, Any], output: str) -> None:
-    """The report section on sensitivity (``results/sensitivity/summary.md``)."""
+def step_sens_summary(sobol: str, pce: str, params: Sequence[str], output: str) -> None:
+    """The report section on sensitivity (``results/<study>/sensitivity/summary.md``)."""
     from stochsep.io import atomic_path, open_dataset
+    from stochsep.pipeline import config_from_params
 
+    cfg = config_from_params(params)
     text = sensitivity_summary(
-        open_dataset(sobol, what="sobol"), open_dataset(pce, what="pce"), expand_designs(config)
+        open_dataset(sobol, what="sobol"), open_dataset(pce, what="pce"), expand_designs(cfg)
     )
     with atomic_path(output) as tmp:
         tmp.write_text(text)

@@ -2,19 +2,19 @@ rule calibrate:
     input:
         KERNELS,
     output:
-        nc="results/calibration/calibration.nc",
+        nc=f"{R}/calibration/calibration.nc",
         json=report(
-            "results/calibration/calibration.json",
+            f"{R}/calibration/calibration.json",
             caption="../report/calibration.rst",
             category="Calibration",
         ),
         png=report(
-            "results/calibration/calibration.png",
+            f"{R}/calibration/calibration.png",
             caption="../report/calibration.rst",
             category="Calibration",
         ),
     log:
-        "results/logs/calibrate.log",
+        f"{R}/logs/calibrate.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 2
@@ -22,6 +22,6 @@ rule calibrate:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(15),
     params:
-        config=study_config(),
+        *config_params("calibrate"),
     script:
         "../scripts/calibrate.py"

@@ -1,21 +1,34 @@
 import stochsep
 from snakemake.utils import validate
-from stochsep.pipeline import CFD_SUFFIX
+from stochsep.pipeline import rule_params, run_trajectories
 from stochsep.sensitivity_study import expand_designs
+from stochsep.study import MAIN_RUN, field_name, records_plan, runs
+
 
 # Validate the configuration before any job runs: JSON Schema (types, ranges, defaults)
 # and then the library's own checks (the same schema plus cross-key rules).
 validate(config, schema="../schemas/config.schema.yaml", set_default=True)
 try:
     STUDY_CONFIG = stochsep.load_config(config)
+    RUNS = runs(STUDY_CONFIG)
+    RUN_SIZES = {r: run_trajectories(STUDY_CONFIG, r) for r in RUNS}
 except stochsep.ConfigError as exc:
     raise WorkflowError(f"invalid configuration: {exc}")
 
 STUDY = STUDY_CONFIG["study"]
-RUNS = [STUDY, STUDY + CFD_SUFFIX]
+# Every output of a study lives under results/<study>/: two studies share a working directory.
+R = f"results/{STUDY}"
 SENSITIVITY = STUDY_CONFIG["sensitivity"]["enabled"]
 # Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
-KERNELS = "results/logs/compile_kernels.txt"
+KERNELS = f"{R}/logs/compile_kernels.txt"
+# Runs whose per-trajectory records are kept (config section `records`).
+RECORDED = [r for r in RUNS if records_plan(STUDY_CONFIG["records"], RUN_SIZES[r])[0] != "none"]
+# Impact-field file stem -> run (declared variants; no run name is parsed).
+RUN_OF_FIELD = {field_name(r): r for r in RUNS}
+# Figure of each variant's impact field -> run; the cfd-paper variant is the paper's Figure 5.
+FIGURE_OF_VARIANT = {
+    ("figure5_cfd_paper" if r == "cfd-paper" else f"figure_{r}"): r for r in RUNS[1:]
+}
 
 
 scattergather:
@@ -24,46 +37,70 @@ scattergather:
 
 
 wildcard_constraints:
-    run="[A-Za-z0-9_.-]+",
+    run="|".join(RUNS),
     design="[A-Za-z0-9_-]+",
 
 
-def study_config():
-    """The validated configuration, as passed to every script (a change reruns the steps)."""
-    return {k: v for k, v in STUDY_CONFIG.items() if not k.startswith("_")}
+def config_params(rule):
+    """A rule's params: one 'key=value' string per config leaf it reads, for the job's run.
+
+    Snakemake compares params one by one, so an edit reruns only the rules that read the
+    edited key, and the rerun reason names it (stochsep.pipeline.RULE_SECTIONS).
+    """
+    n = len(rule_params(STUDY_CONFIG, rule))
+
+    def leaf(i):
+        def value(wildcards):
+            return rule_params(STUDY_CONFIG, rule, wildcards.get("run", MAIN_RUN))[i]
+
+        return value
+
+    return [leaf(i) for i in range(n)]
 
 
 def final_outputs():
-    out = [
-        "results/fields/impact_field.nc",
-        f"results/fields/impact_field{CFD_SUFFIX}.nc",
-        "results/tables/impact_probability.csv",
-        "results/tables/impact_probability.md",
-        "results/figures/figure3_impact_field.png",
-        "results/figures/figure3_impact_field.svg",
-        "results/figures/figure5_cfd_paper.png",
-        "results/figures/figure5_cfd_paper.svg",
-        "results/figures/example_trajectories.png",
-        "results/figures/example_trajectories.svg",
-        "results/calibration/calibration.json",
-        "results/summary.md",
+    out = [f"{R}/fields/{field_name(r)}.nc" for r in RUNS]
+    out += [f"{R}/statistics/{r}.nc" for r in RUNS]
+    out += [f"{R}/evaluations/{r}.nc" for r in RECORDED]
+    out += [
+        f"{R}/tables/impact_probability.csv",
+        f"{R}/tables/impact_probability.md",
+        f"{R}/figures/figure3_impact_field.png",
+        f"{R}/figures/figure3_impact_field.svg",
+        f"{R}/figures/example_trajectories.png",
+        f"{R}/figures/example_trajectories.svg",
+        f"{R}/calibration/calibration.json",
+        f"{R}/summary.md",
     ]
+    for fig in FIGURE_OF_VARIANT:
+        out += [f"{R}/figures/{fig}.png", f"{R}/figures/{fig}.svg"]
     if SENSITIVITY:
         out += [
-            "results/sensitivity/sobol.nc",
-            "results/sensitivity/pce.nc",
-            "results/figures/sobol_indices.png",
+            f"{R}/sensitivity/sobol.nc",
+            f"{R}/sensitivity/pce.nc",
+            f"{R}/figures/sobol_indices.png",
         ]
     return out
 
 
-def run_of_field(wildcards):
-    """Evaluation run behind an impact field: the study, or its cfd-paper variant."""
-    return STUDY + wildcards.field[len("impact_field") :]
+def statistics_of_field(wildcards):
+    return f"{R}/statistics/{RUN_OF_FIELD[wildcards.field]}.nc"
 
 
-def evaluations_of_field(wildcards):
-    return f"results/evaluations/{run_of_field(wildcards)}.nc"
+def field_of_figure(wildcards):
+    return f"{R}/fields/{field_name(FIGURE_OF_VARIANT[wildcards.figure])}.nc"
+
+
+def title_of_figure(wildcards):
+    run = FIGURE_OF_VARIANT[wildcards.figure]
+    model = stochsep.study.run_config(STUDY_CONFIG, run)["aero"]["model"]
+    return f"Variant {run}: aero model {model}" + (
+        " (Figure 5 analogue)" if wildcards.figure == "figure5_cfd_paper" else ""
+    )
+
+
+def statistics_of_runs(wildcards):
+    return {r: f"{R}/statistics/{r}.nc" for r in RUNS}
 
 
 def attempt_scaled(base):
@@ -77,12 +114,12 @@ def attempt_scaled(base):
 
 def summary_inputs(wildcards):
     inputs = {
-        "table": "results/tables/impact_probability.csv",
-        "calibration": "results/calibration/calibration.json",
-        "evaluations": f"results/evaluations/{STUDY}.nc",
+        "table": f"{R}/tables/impact_probability.csv",
+        "calibration": f"{R}/calibration/calibration.json",
+        "statistics": f"{R}/statistics/{MAIN_RUN}.nc",
     }
     if SENSITIVITY:
-        inputs["sensitivity"] = "results/sensitivity/summary.md"
+        inputs["sensitivity"] = f"{R}/sensitivity/summary.md"
     return inputs
 
 
@@ -95,8 +132,8 @@ def sensitivity_inputs(kind):
     def inputs(wildcards):
         out = {}
         for d in SENS_DESIGNS_EXPANDED:
-            out[f"samples_{d}"] = f"results/sensitivity/samples/{d}-{kind}.nc"
-            out[f"outputs_{d}"] = f"results/sensitivity/evaluations/{d}-{kind}.nc"
+            out[f"samples_{d}"] = f"{R}/sensitivity/samples/{d}-{kind}.nc"
+            out[f"outputs_{d}"] = f"{R}/sensitivity/evaluations/{d}-{kind}.nc"
         return out
 
     return inputs

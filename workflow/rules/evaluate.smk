@@ -2,7 +2,7 @@ rule compile_kernels:
     output:
         KERNELS,
     log:
-        "results/logs/compile_kernels.log",
+        f"{R}/logs/compile_kernels.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -15,32 +15,57 @@ rule compile_kernels:
 
 rule evaluate:
     input:
-        "results/samples/{run}.nc",
-        KERNELS,
+        design=f"{R}/design/{{run}}.nc",
+        kernels=KERNELS,
     output:
-        "results/evaluations/{run}/chunk-{scatteritem}.nc",
+        partial=f"{R}/partials/{{run}}/chunk-{{scatteritem}}.nc",
+        records=f"{R}/records/{{run}}/chunk-{{scatteritem}}.nc",
     log:
-        "results/logs/evaluate/{run}/{scatteritem}.log",
+        f"{R}/logs/evaluate/{{run}}/{{scatteritem}}.log",
+    benchmark:
+        f"{R}/benchmarks/evaluate/{{run}}/{{scatteritem}}.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 2
     resources:
-        mem_mb=attempt_scaled(1500),
-        runtime=attempt_scaled(20),
+        mem_mb=attempt_scaled(2000),
+        runtime=attempt_scaled(60),
     params:
-        config=study_config(),
+        *config_params("evaluate"),
     script:
         "../scripts/evaluate.py"
 
 
+rule gather_statistics:
+    input:
+        partials=gather.evaluate(f"{R}/partials/{{{{run}}}}/chunk-{{scatteritem}}.nc"),
+        design=f"{R}/design/{{run}}.nc",
+    output:
+        f"{R}/statistics/{{run}}.nc",
+    log:
+        f"{R}/logs/gather_statistics/{{run}}.log",
+    benchmark:
+        f"{R}/benchmarks/gather_statistics/{{run}}.tsv"
+    conda:
+        "../envs/stochsep.yaml"
+    threads: 1
+    resources:
+        mem_mb=attempt_scaled(2000),
+        runtime=attempt_scaled(10),
+    script:
+        "../scripts/gather_statistics.py"
+
+
 rule gather_evaluations:
     input:
-        chunks=gather.evaluate("results/evaluations/{{run}}/chunk-{scatteritem}.nc"),
-        samples="results/samples/{run}.nc",
+        chunks=gather.evaluate(f"{R}/records/{{{{run}}}}/chunk-{{scatteritem}}.nc"),
+        design=f"{R}/design/{{run}}.nc",
     output:
-        "results/evaluations/{run}.nc",
+        f"{R}/evaluations/{{run}}.nc",
     log:
-        "results/logs/gather/{run}.log",
+        f"{R}/logs/gather_evaluations/{{run}}.log",
+    benchmark:
+        f"{R}/benchmarks/gather_evaluations/{{run}}.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1

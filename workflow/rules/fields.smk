@@ -1,16 +1,16 @@
 rule impact_field:
     input:
-        evaluations_of_field,
+        statistics_of_field,
     output:
         report(
-            "results/fields/{field}.nc",
+            f"{R}/fields/{{field}}.nc",
             caption="../report/impact_field.rst",
             category="Impact fields",
         ),
     log:
-        "results/logs/fields/{field}.log",
+        f"{R}/logs/fields/{{field}}.log",
     wildcard_constraints:
-        field=f"impact_field|impact_field{CFD_SUFFIX}",
+        field="|".join(RUN_OF_FIELD),
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -18,25 +18,23 @@ rule impact_field:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
-        run=run_of_field,
+        *config_params("impact_field"),
     script:
         "../scripts/field.py"
 
 
 rule tables:
     input:
-        evaluations=f"results/evaluations/{STUDY}.nc",
-        cfd=f"results/evaluations/{STUDY}{CFD_SUFFIX}.nc",
+        unpack(statistics_of_runs),
     output:
         csv=report(
-            "results/tables/impact_probability.csv",
+            f"{R}/tables/impact_probability.csv",
             caption="../report/table.rst",
             category="Tables",
         ),
-        md="results/tables/impact_probability.md",
+        md=f"{R}/tables/impact_probability.md",
     log:
-        "results/logs/tables.log",
+        f"{R}/logs/tables.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -44,6 +42,6 @@ rule tables:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
+        *config_params("tables"),
     script:
         "../scripts/tables.py"

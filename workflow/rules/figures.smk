@@ -1,15 +1,15 @@
 rule figure3:
     input:
-        "results/fields/impact_field.nc",
+        f"{R}/fields/impact_field.nc",
     output:
         png=report(
-            "results/figures/figure3_impact_field.png",
+            f"{R}/figures/figure3_impact_field.png",
             caption="../report/figure3.rst",
             category="Figures",
         ),
-        svg="results/figures/figure3_impact_field.svg",
+        svg=f"{R}/figures/figure3_impact_field.svg",
     log:
-        "results/logs/figures/figure3.log",
+        f"{R}/logs/figures/figure3.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -22,18 +22,20 @@ rule figure3:
         "../scripts/field_figure.py"
 
 
-rule figure5:
+rule variant_figure:
     input:
-        f"results/fields/impact_field{CFD_SUFFIX}.nc",
+        field_of_figure,
     output:
         png=report(
-            "results/figures/figure5_cfd_paper.png",
+            f"{R}/figures/{{figure}}.png",
             caption="../report/figure5.rst",
             category="Figures",
         ),
-        svg="results/figures/figure5_cfd_paper.svg",
+        svg=f"{R}/figures/{{figure}}.svg",
     log:
-        "results/logs/figures/figure5.log",
+        f"{R}/logs/figures/{{figure}}.log",
+    wildcard_constraints:
+        figure="|".join(FIGURE_OF_VARIANT) or "no-variant",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -41,7 +43,7 @@ rule figure5:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        title="Aero model cfd-paper: C_D = 1.2, C_L = 0 (Figure 5 analogue)",
+        title=title_of_figure,
     script:
         "../scripts/field_figure.py"
 
@@ -51,14 +53,14 @@ rule example_trajectories:
         KERNELS,
     output:
         png=report(
-            "results/figures/example_trajectories.png",
+            f"{R}/figures/example_trajectories.png",
             caption="../report/examples.rst",
             category="Figures",
         ),
-        svg="results/figures/example_trajectories.svg",
-        nc="results/figures/example_trajectories.nc",
+        svg=f"{R}/figures/example_trajectories.svg",
+        nc=f"{R}/figures/example_trajectories.nc",
     log:
-        "results/logs/figures/examples.log",
+        f"{R}/logs/figures/examples.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -66,6 +68,6 @@ rule example_trajectories:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
+        *config_params("example_trajectories"),
     script:
         "../scripts/examples.py"

@@ -3,12 +3,12 @@ rule summary:
         unpack(summary_inputs),
     output:
         report(
-            "results/summary.md",
+            f"{R}/summary.md",
             caption="../report/summary.rst",
             category="Summary",
         ),
     log:
-        "results/logs/summary.log",
+        f"{R}/logs/summary.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1

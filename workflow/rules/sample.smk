@@ -1,8 +1,8 @@
 rule sample:
     output:
-        "results/samples/{run}.nc",
+        f"{R}/design/{{run}}.nc",
     log:
-        "results/logs/sample/{run}.log",
+        f"{R}/logs/sample/{{run}}.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -10,6 +10,6 @@ rule sample:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
+        *config_params("sample"),
     script:
         "../scripts/sample.py"

@@ -1,8 +1,8 @@
 rule sensitivity_sample:
     output:
-        "results/sensitivity/samples/{design}-{kind}.nc",
+        f"{R}/sensitivity/samples/{{design}}-{{kind}}.nc",
     log:
-        "results/logs/sensitivity/sample-{design}-{kind}.log",
+        f"{R}/logs/sensitivity/sample-{{design}}-{{kind}}.log",
     wildcard_constraints:
         kind="sobol|pce",
     conda:
@@ -12,19 +12,19 @@ rule sensitivity_sample:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
+        *config_params("sensitivity_sample"),
     script:
         "../scripts/sensitivity_sample.py"
 
 
 rule sensitivity_evaluate:
     input:
-        "results/sensitivity/samples/{design}-{kind}.nc",
+        f"{R}/sensitivity/samples/{{design}}-{{kind}}.nc",
         KERNELS,
     output:
-        "results/sensitivity/evaluations/{design}-{kind}/chunk-{scatteritem}.nc",
+        f"{R}/sensitivity/evaluations/{{design}}-{{kind}}/chunk-{{scatteritem}}.nc",
     log:
-        "results/logs/sensitivity/evaluate-{design}-{kind}-{scatteritem}.log",
+        f"{R}/logs/sensitivity/evaluate-{{design}}-{{kind}}-{{scatteritem}}.log",
     wildcard_constraints:
         kind="sobol|pce",
     conda:
@@ -34,7 +34,7 @@ rule sensitivity_evaluate:
         mem_mb=attempt_scaled(2000),
         runtime=attempt_scaled(30),
     params:
-        config=study_config(),
+        *config_params("sensitivity_evaluate"),
     script:
         "../scripts/sensitivity_evaluate.py"
 
@@ -42,13 +42,13 @@ rule sensitivity_evaluate:
 rule sensitivity_gather:
     input:
         chunks=gather.sensitivity(
-            "results/sensitivity/evaluations/{{design}}-{{kind}}/chunk-{scatteritem}.nc"
+            f"{R}/sensitivity/evaluations/{{{{design}}}}-{{{{kind}}}}/chunk-{{scatteritem}}.nc"
         ),
-        samples="results/sensitivity/samples/{design}-{kind}.nc",
+        samples=f"{R}/sensitivity/samples/{{design}}-{{kind}}.nc",
     output:
-        "results/sensitivity/evaluations/{design}-{kind}.nc",
+        f"{R}/sensitivity/evaluations/{{design}}-{{kind}}.nc",
     log:
-        "results/logs/sensitivity/gather-{design}-{kind}.log",
+        f"{R}/logs/sensitivity/gather-{{design}}-{{kind}}.log",
     wildcard_constraints:
         kind="sobol|pce",
     conda:
@@ -58,7 +58,7 @@ rule sensitivity_gather:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     script:
-        "../scripts/gather.py"
+        "../scripts/sensitivity_gather.py"
 
 
 rule sobol:
@@ -66,12 +66,12 @@ rule sobol:
         unpack(sensitivity_inputs("sobol")),
     output:
         report(
-            "results/sensitivity/sobol.nc",
+            f"{R}/sensitivity/sobol.nc",
             caption="../report/sobol.rst",
             category="Sensitivity",
         ),
     log:
-        "results/logs/sensitivity/sobol.log",
+        f"{R}/logs/sensitivity/sobol.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -79,8 +79,7 @@ rule sobol:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
-        designs=SENS_DESIGNS_EXPANDED,
+        *config_params("sobol"),
     script:
         "../scripts/sensitivity_indices.py"
 
@@ -90,12 +89,12 @@ rule pce:
         unpack(sensitivity_inputs("pce")),
     output:
         report(
-            "results/sensitivity/pce.nc",
+            f"{R}/sensitivity/pce.nc",
             caption="../report/pce.rst",
             category="Sensitivity",
         ),
     log:
-        "results/logs/sensitivity/pce.log",
+        f"{R}/logs/sensitivity/pce.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -103,24 +102,23 @@ rule pce:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
-        designs=SENS_DESIGNS_EXPANDED,
+        *config_params("pce"),
     script:
         "../scripts/sensitivity_indices.py"
 
 
 rule sensitivity_figure:
     input:
-        "results/sensitivity/sobol.nc",
+        f"{R}/sensitivity/sobol.nc",
     output:
         png=report(
-            "results/figures/sobol_indices.png",
+            f"{R}/figures/sobol_indices.png",
             caption="../report/sobol_figure.rst",
             category="Sensitivity",
         ),
-        svg="results/figures/sobol_indices.svg",
+        svg=f"{R}/figures/sobol_indices.svg",
     log:
-        "results/logs/sensitivity/figure.log",
+        f"{R}/logs/sensitivity/figure.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -133,12 +131,12 @@ rule sensitivity_figure:
 
 rule sensitivity_summary:
     input:
-        sobol="results/sensitivity/sobol.nc",
-        pce="results/sensitivity/pce.nc",
+        sobol=f"{R}/sensitivity/sobol.nc",
+        pce=f"{R}/sensitivity/pce.nc",
     output:
-        "results/sensitivity/summary.md",
+        f"{R}/sensitivity/summary.md",
     log:
-        "results/logs/sensitivity/summary.log",
+        f"{R}/logs/sensitivity/summary.log",
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -146,6 +144,6 @@ rule sensitivity_summary:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
     params:
-        config=study_config(),
+        *config_params("sensitivity_summary"),
     script:
         "../scripts/sensitivity_summary.py"

@@ -6,7 +6,7 @@ from stochsep.pipeline import step_calibrate
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_calibrate(
-    snakemake.params.config,
+    list(snakemake.params),
     snakemake.output.nc,
     snakemake.output.json,
     snakemake.output.png,

@@ -1,4 +1,4 @@
-"""Adapter: evaluate one chunk of samples (threads go to numba)."""
+"""Adapter: evaluate one chunk of a run's trajectories, reduced to per-point statistics."""
 
 import sys
 
@@ -6,10 +6,10 @@ from stochsep.pipeline import step_evaluate
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_evaluate(
-    snakemake.input[0],
-    snakemake.params.config,
-    snakemake.wildcards.run,
+    snakemake.input.design,
+    list(snakemake.params),
     snakemake.wildcards.scatteritem,
-    snakemake.output[0],
+    snakemake.output.partial,
+    snakemake.output.records,
     threads=snakemake.threads,
 )

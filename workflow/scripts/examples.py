@@ -6,5 +6,5 @@ from stochsep.pipeline import step_examples
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_examples(
-    snakemake.params.config, [snakemake.output.png, snakemake.output.svg], snakemake.output.nc
+    list(snakemake.params), [snakemake.output.png, snakemake.output.svg], snakemake.output.nc
 )

@@ -1,8 +1,8 @@
-"""Adapter: write a run's samples."""
+"""Adapter: write a run's design points."""
 
 import sys
 
 from stochsep.pipeline import step_sample
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
-step_sample(snakemake.params.config, snakemake.wildcards.run, snakemake.output[0])
+step_sample(list(snakemake.params), snakemake.wildcards.run, snakemake.output[0])

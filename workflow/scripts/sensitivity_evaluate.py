@@ -7,7 +7,7 @@ from stochsep.sensitivity_study import step_sens_evaluate
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_sens_evaluate(
     snakemake.input[0],
-    snakemake.params.config,
+    list(snakemake.params),
     snakemake.wildcards.scatteritem,
     snakemake.output[0],
     threads=snakemake.threads,

@@ -6,7 +6,7 @@ from stochsep.sensitivity_study import step_sens_sample
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_sens_sample(
-    snakemake.params.config,
+    list(snakemake.params),
     snakemake.wildcards.design,
     snakemake.wildcards.kind,
     snakemake.output[0],

@@ -6,5 +6,5 @@ from stochsep.sensitivity_study import step_sens_summary
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_sens_summary(
-    snakemake.input.sobol, snakemake.input.pce, snakemake.params.config, snakemake.output[0]
+    snakemake.input.sobol, snakemake.input.pce, list(snakemake.params), snakemake.output[0]
 )

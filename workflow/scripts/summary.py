@@ -1,4 +1,4 @@
-"""Adapter: results/summary.md."""
+"""Adapter: results/<study>/summary.md."""
 
 import sys
 
@@ -10,5 +10,5 @@ step_summary(
     snakemake.input.calibration,
     snakemake.output[0],
     sensitivity=snakemake.input.get("sensitivity"),
-    evaluations=snakemake.input.evaluations,
+    statistics=snakemake.input.statistics,
 )

@@ -6,9 +6,8 @@ from stochsep.pipeline import step_tables
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_tables(
-    snakemake.input.evaluations,
-    snakemake.input.cfd,
-    snakemake.params.config,
+    dict(snakemake.input.items()),
+    list(snakemake.params),
     snakemake.output.csv,
     snakemake.output.md,
 )
