@@ -12,7 +12,7 @@ import xarray as xr
 
 from stochsep.errors import InputError
 
-__all__ = ["open_dataset", "write_netcdf", "atomic_path"]
+__all__ = ["open_dataset", "write_netcdf", "atomic_path", "current_umask"]
 
 _MAGIC = (b"CDF\x01", b"CDF\x02", b"CDF\x05", b"\x89HDF\r\n\x1a\n")
 
@@ -44,12 +44,34 @@ def open_dataset(path: str | os.PathLike[str], *, what: str = "input") -> xr.Dat
         ) from None
 
 
+def current_umask() -> int:
+    """The process umask, read without changing it where the platform allows.
+
+    Linux reports it in ``/proc/self/status`` (kernel 4.7+), which is thread-safe. Elsewhere it
+    is read by ``os.umask(0)`` and restored at once: a file another thread creates in that
+    instant would get mode 0666/0777. It is read per call (not once at import) so a umask set
+    after import, by the program or by a test, is honoured.
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path in the target's folder; rename it onto ``path`` on success.
 
     Nothing is left behind on failure, and readers never see a partial file. Temporary files
     of an earlier writer of the same target that was killed (SIGKILL, power loss) are removed.
+    The file gets the mode a plain ``open(path, "w")`` would give a new file, 0o666 & ~umask
+    (``tempfile.mkstemp`` creates it 0o600, readable by its owner only).
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -60,6 +82,8 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     tmp_path = Path(tmp)
     try:
         yield tmp_path
+        # after the writer, which may have re-created the file with its own mode
+        os.chmod(tmp_path, 0o666 & ~current_umask())
         os.replace(tmp_path, target)
     finally:
         if tmp_path.exists():
