@@ -29,6 +29,9 @@ FIGURE5: dict[str, str | float] = {
 #: Figure 3 remark: no risk below about 110 KTAS.
 FIGURE3_NO_RISK_BELOW_KTAS = 110.0
 
+#: §4.1: the store parameter the paper found most influential on the impact probability.
+MOST_INFLUENTIAL_PARAMETER = "length"
+
 #: Trajectories the paper ran in all.
 N_TRAJECTORIES = 368_000
 

@@ -1,0 +1,423 @@
+"""Report builders: pure functions from result Datasets to Markdown (no file I/O, no Snakemake).
+
+Every sentence that states a finding (a ranking, a dominance, a tie, a significance) is derived
+from the numbers passed in, so a builder fed made-up indices says what those indices say.
+
+Conventions of :func:`sensitivity_summary`
+------------------------------------------
+* An index's interval is ``ST ± ST_conf`` (``ST_conf`` is the half-width of SALib's bootstrap
+  interval, at the Dataset's ``conf_level``, 95 % by default).
+* The leader *leads clearly* when its interval lies wholly above the runner-up's; otherwise it
+  leads, but its interval overlaps the runner-up's. Two parameters *tie* when their intervals
+  overlap. Non-overlap of two intervals is a conservative test of a difference.
+* Interactions are measured by ``ΣST − 1`` (zero for an additive model, positive with
+  interactions). Its half-width combines the ``ST_conf`` in quadrature, which treats the
+  bootstrap errors of the indices as independent (they share resamples, so this is an
+  approximation). Interactions are *significant* when the interval excludes zero from above.
+* The polynomial-chaos (PCE) ranking *agrees* when its order equals SALib's, or differs only
+  between parameters that SALib's intervals cannot separate.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Collection, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import xarray as xr
+
+from stochsep import paper
+
+__all__ = [
+    "IndexFinding",
+    "POOR_LOO",
+    "index_finding",
+    "ranking_text",
+    "sensitivity_summary",
+]
+
+#: A PCE leave-one-out error above this is reported as a poor surrogate whose ranking carries
+#: little weight (relative error: 0.1 = the surrogate misses 10 % of the output variance).
+POOR_LOO = 0.1
+
+#: The store parameters for which the model's physical explanation below holds.
+STORE_PARAMETERS = ("mass", "length", "diameter")
+
+
+@dataclass(frozen=True)
+class IndexFinding:
+    """What the total-order indices of one design × output say.
+
+    Attributes
+    ----------
+    order : tuple of str
+        Parameters by decreasing ST.
+    st, conf : dict
+        ST and its interval half-width per parameter.
+    leads_clearly : bool
+        The leader's interval lies wholly above the runner-up's.
+    overlaps_leader : tuple of str
+        Parameters whose interval overlaps the leader's.
+    ties : tuple of tuple of str
+        Runs of consecutive parameters in ``order`` (leader excluded) whose intervals overlap.
+    interactions, interactions_conf : float
+        ``ΣST − 1`` and its half-width (quadrature).
+    pce_order : tuple of str or None
+        Parameters by decreasing PCE ST, when a PCE estimate is given.
+    pce_agrees : bool or None
+        The PCE order equals ``order`` up to swaps of parameters whose intervals overlap.
+    loo_error : float
+        The PCE leave-one-out error (NaN when unknown).
+    """
+
+    order: tuple[str, ...]
+    st: dict[str, float]
+    conf: dict[str, float]
+    leads_clearly: bool
+    overlaps_leader: tuple[str, ...]
+    ties: tuple[tuple[str, ...], ...]
+    interactions: float
+    interactions_conf: float
+    pce_order: tuple[str, ...] | None = None
+    pce_agrees: bool | None = None
+    loo_error: float = math.nan
+
+    @property
+    def leader(self) -> str:
+        return self.order[0]
+
+    @property
+    def interactions_significant(self) -> bool:
+        return self.interactions - self.interactions_conf > 0
+
+    @property
+    def interactions_negative(self) -> bool:
+        """ΣST − 1 significantly below zero: impossible for exact indices (estimator error)."""
+        return self.interactions + self.interactions_conf < 0
+
+    def overlap(self, a: str, b: str) -> bool:
+        return _overlap(self.st[a], self.conf[a], self.st[b], self.conf[b])
+
+
+def _overlap(x: float, cx: float, y: float, cy: float) -> bool:
+    return abs(x - y) <= cx + cy
+
+
+def _ordered(values: Mapping[str, float]) -> tuple[str, ...]:
+    # stable: equal values keep the parameter order of the Dataset
+    return tuple(sorted(values, key=lambda q: -values[q]))
+
+
+def _agrees(order: Sequence[str], other: Sequence[str], finding_overlap: Any) -> bool:
+    """``other`` equals ``order`` up to swaps of parameters whose intervals overlap."""
+    pos = {q: i for i, q in enumerate(other)}
+    for i, a in enumerate(order):
+        for b in order[i + 1 :]:
+            if pos[a] > pos[b] and not finding_overlap(a, b):
+                return False
+    return True
+
+
+def index_finding(
+    st: Mapping[str, float],
+    conf: Mapping[str, float],
+    pce_st: Mapping[str, float] | None = None,
+    loo_error: float = math.nan,
+) -> IndexFinding:
+    """Rank, dominance, ties, interactions and PCE agreement from total-order indices.
+
+    Parameters
+    ----------
+    st, conf : mapping
+        Parameter -> ST and the half-width of its interval (finite values).
+    pce_st : mapping, optional
+        Parameter -> ST of the polynomial-chaos surrogate.
+    loo_error : float
+        Leave-one-out error of that surrogate.
+    """
+    st = {q: float(v) for q, v in st.items()}
+    conf = {q: float(conf[q]) for q in st}
+    order = _ordered(st)
+    lead = order[0]
+    if len(order) > 1:
+        second = order[1]
+        clearly = st[lead] - conf[lead] > st[second] + conf[second]
+    else:
+        clearly = True
+    overl = tuple(q for q in order[1:] if _overlap(st[lead], conf[lead], st[q], conf[q]))
+    ties: list[tuple[str, ...]] = []
+    run: list[str] = []
+    for a, b in zip(order[1:], order[2:], strict=False):
+        if _overlap(st[a], conf[a], st[b], conf[b]):
+            run = run or [a]
+            run.append(b)
+        elif run:
+            ties.append(tuple(run))
+            run = []
+    if run:
+        ties.append(tuple(run))
+    inter = sum(st.values()) - 1.0
+    inter_conf = math.sqrt(sum(c * c for c in conf.values()))
+    p_order = None
+    p_agree = None
+    if pce_st is not None and all(math.isfinite(float(pce_st[q])) for q in st):
+        p_order = _ordered({q: float(pce_st[q]) for q in st})
+        p_agree = _agrees(order, p_order, lambda a, b: _overlap(st[a], conf[a], st[b], conf[b]))
+    return IndexFinding(
+        order=order,
+        st=st,
+        conf=conf,
+        leads_clearly=clearly,
+        overlaps_leader=overl,
+        ties=tuple(ties),
+        interactions=inter,
+        interactions_conf=inter_conf,
+        pce_order=p_order,
+        pce_agrees=p_agree,
+        loo_error=float(loo_error),
+    )
+
+
+def ranking_text(f: IndexFinding, *, with_ties: bool = True) -> str:
+    """``a > b ≈ c``: decreasing ST, ``≈`` between neighbours whose intervals overlap."""
+    out = f.order[0]
+    for a, b in zip(f.order, f.order[1:], strict=False):
+        out += (" ≈ " if with_ties and f.overlap(a, b) else " > ") + b
+    return out
+
+
+def _and(names: Sequence[str]) -> str:
+    names = list(names)
+    if len(names) <= 1:
+        return "".join(names)
+    return ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def _fmt(x: float, c: float) -> str:
+    return f"{x:.3f} ± {c:.3f}"
+
+
+def finding_sentences(f: IndexFinding) -> list[str]:
+    """The findings of one design × output, each sentence computed from ``f``."""
+    lead = f.leader
+    out = []
+    if len(f.order) == 1:
+        out.append(f"{lead} is the only parameter (ST {_fmt(f.st[lead], f.conf[lead])}).")
+    elif f.leads_clearly:
+        second = f.order[1]
+        out.append(
+            f"{lead} leads clearly (ST {_fmt(f.st[lead], f.conf[lead])}; next {second} "
+            f"{_fmt(f.st[second], f.conf[second])}, the intervals are separated)."
+        )
+    else:
+        over = f.overlaps_leader
+        whose = _and([f"{q}'s" for q in over])
+        out.append(
+            f"{lead} leads, but its interval overlaps {whose} "
+            f"(ST {_fmt(f.st[lead], f.conf[lead])} against "
+            + ", ".join(f"{q} {_fmt(f.st[q], f.conf[q])}" for q in over)
+            + "): the data do not separate them."
+        )
+    for run in f.ties:
+        out.append(f"{_and(run)} tie (their intervals overlap).")
+    inter = f"ΣST − 1 = {_fmt(f.interactions, f.interactions_conf)}"
+    if f.interactions_significant:
+        out.append(f"{inter}: the interactions are significant (the interval excludes 0).")
+    elif f.interactions_negative:
+        out.append(
+            f"{inter} lies below 0, which exact indices cannot: the estimates are unreliable at "
+            "this sample size."
+        )
+    else:
+        out.append(f"{inter}: no significant interactions (the interval includes 0).")
+    if f.pce_order is not None:
+        poor = math.isfinite(f.loo_error) and f.loo_error > POOR_LOO
+        if list(f.pce_order) == list(f.order):
+            s = "The polynomial chaos gives the same ranking"
+        elif f.pce_agrees:
+            s = (
+                f"The polynomial chaos ranks {' > '.join(f.pce_order)}, which differs only where "
+                "SALib's intervals overlap"
+            )
+        else:
+            s = f"The polynomial chaos disagrees: it ranks {' > '.join(f.pce_order)}"
+        if poor:
+            s += f" (but its LOO error {f.loo_error:.2g} > {POOR_LOO:g}: a poor surrogate)"
+        out.append(s + ".")
+    return out
+
+
+def _spans(designs: Mapping[str, Mapping[str, Any]], relative: Collection[str]) -> list[str]:
+    from stochsep.sensitivity import parse_distribution
+
+    spans = []
+    for d, params in designs.items():
+        if d in relative:
+            continue
+        parts = []
+        for q, spec in params.items():
+            dist = parse_distribution(spec, key=f"sensitivity.designs.{d}.parameters.{q}")
+            lo, hi = float(dist.inv(0.025)), float(dist.inv(0.975))  # central 95 % range
+            parts.append(f"{q} ±{100 * (hi - lo) / (hi + lo):.0f} %")
+        spans.append(f"{d}: central 95 % of " + ", ".join(parts) + " around the mid-range")
+    return spans
+
+
+def _with_design(ds: xr.Dataset) -> xr.Dataset:
+    if "design" not in ds.dims:
+        ds = ds.expand_dims(design=[str(ds.attrs.get("design_name", "design"))])
+    return ds
+
+
+def _finite(*values: float) -> bool:
+    return all(math.isfinite(v) for v in values)
+
+
+def sensitivity_summary(
+    sobol: xr.Dataset,
+    pce: xr.Dataset | None,
+    designs: Mapping[str, Mapping[str, Any]] | None = None,
+    *,
+    relative_designs: Collection[str] | None = None,
+) -> str:
+    """Markdown section on the sensitivity study: table, findings per case, leaders, and why.
+
+    Parameters
+    ----------
+    sobol : xarray.Dataset
+        SALib indices with dims (``design``, ``output``, ``parameter``) (``design`` optional):
+        ``ST``, ``ST_conf`` (interval half-widths); attribute ``conf_level`` if known.
+    pce : xarray.Dataset or None
+        Polynomial-chaos indices on the same dims: ``ST`` and ``loo_error`` (``output``).
+    designs : mapping, optional
+        Design -> {parameter: distribution spec} (``sensitivity_study.expand_designs``); adds
+        each parameter's relative span for the non-relative designs.
+    relative_designs : collection of str, optional
+        Designs that vary each parameter by the same relative spread around one store's
+        nominal values (default: the design names starting with ``relative``).
+
+    Returns
+    -------
+    str
+        Markdown ending in a newline. Parameter names are taken from the Datasets.
+    """
+    sobol = _with_design(sobol)
+    pce = _with_design(pce) if pce is not None else None
+    params = [str(q) for q in sobol["parameter"].values]
+    design_names = [str(d) for d in sobol["design"].values]
+    relative = (
+        set(relative_designs)
+        if relative_designs is not None
+        else {d for d in design_names if d.startswith("relative")}
+    )
+    conf_level = float(sobol.attrs.get("conf_level", 0.95))
+    lines = [
+        "## Sensitivity to " + _and(params),
+        "",
+        f"Total-order Sobol' indices ST (SALib, Saltelli design, bootstrap {100 * conf_level:g} % "
+        "interval as ±half-width) and the polynomial-chaos estimate of the same indices "
+        "(chaospy regression, LOO error). In a ranking, `≈` joins neighbours whose intervals "
+        "overlap.",
+        "",
+        "| design | output | "
+        + " | ".join(f"ST {q}" for q in params)
+        + " | ranking (SALib) | ranking (PCE) | PCE LOO |",
+        "|---|---|" + "---|" * len(params) + "---|---|---|",
+    ]
+    findings: dict[tuple[str, str], IndexFinding] = {}
+    notes: list[str] = []
+    for d in design_names:
+        for o in (str(x) for x in sobol["output"].values):
+            s = sobol.sel(design=d, output=o)
+            st = {q: float(s["ST"].sel(parameter=q)) for q in params}
+            ci = {q: float(s["ST_conf"].sel(parameter=q)) for q in params}
+            p_st: dict[str, float] | None = None
+            loo = math.nan
+            if pce is not None and d in pce["design"].values and o in pce["output"].values:
+                p = pce.sel(design=d, output=o)
+                p_st = {q: float(p["ST"].sel(parameter=q)) for q in params}
+                loo = float(p["loo_error"]) if "loo_error" in p else math.nan
+            cells = " | ".join(_fmt(st[q], ci[q]) for q in params)
+            if not _finite(*st.values(), *ci.values()):
+                lines.append(f"| {d} | {o} | {cells} | n/a | n/a | {loo:.2e} |")
+                notes.append(f"**{d}, {o}**: no finite indices (a constant output?).")
+                continue
+            f = index_finding(st, ci, p_st, loo)
+            findings[(d, o)] = f
+            prank = " > ".join(f.pce_order) if f.pce_order is not None else "–"
+            lines.append(f"| {d} | {o} | {cells} | {ranking_text(f)} | {prank} | {loo:.2e} |")
+    lines.append("")
+    for (d, o), f in findings.items():
+        lines.append(f"- **{d}, {o}**: " + " ".join(finding_sentences(f)))
+    for n in notes:
+        lines.append(f"- {n}")
+    if findings:
+        lines += ["", _leaders_paragraph(findings)]
+    why = _explanation(findings, relative, params)
+    if why:
+        lines += ["", why]
+    spans = _spans(designs or {}, relative)
+    if spans:
+        lines += [
+            "",
+            "A population design ranks by how widely each parameter varies as much as by its "
+            "effect: " + "; ".join(spans) + ".",
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def _leaders_paragraph(findings: Mapping[tuple[str, str], IndexFinding]) -> str:
+    by_leader: dict[str, list[str]] = {}
+    for (d, o), f in findings.items():
+        by_leader.setdefault(f.leader, []).append(f"{d} / {o}")
+    n = len(findings)
+    parts = [
+        f"{q} in {len(cases)} of {n} ({', '.join(cases)})"
+        for q, cases in sorted(by_leader.items(), key=lambda kv: -len(kv[1]))
+    ]
+    text = "Largest total index by design × output: " + "; ".join(parts) + "."
+    ref = paper.MOST_INFLUENTIAL_PARAMETER
+    params = set(next(iter(findings.values())).order)
+    if ref in params:
+        n_ref = len(by_leader.get(ref, []))
+        n_clear = sum(1 for f in findings.values() if f.leader == ref and f.leads_clearly)
+        if n_ref == n:
+            text += f" As the paper found, {ref} is the most influential parameter everywhere"
+            text += "." if n_clear == n else f", clearly so in {n_clear} of {n} cases."
+        elif n_ref == 0:
+            text += f" Unlike the paper, which found {ref} the most influential, it leads nowhere."
+        else:
+            text += (
+                f" The paper found {ref} the most influential; here it leads in {n_ref} of {n} "
+                "cases."
+            )
+    return text
+
+
+def _explanation(
+    findings: Mapping[tuple[str, str], IndexFinding],
+    relative: Collection[str],
+    params: Sequence[str],
+) -> str:
+    """The physical reason for length leading, printed only where the numbers show it."""
+    if set(params) != set(STORE_PARAMETERS):
+        return ""
+    rel = {k: f for k, f in findings.items() if k[0] in relative}
+    if not rel or any(f.leader != "length" for f in rel.values()):
+        return ""
+    text = (
+        "Why length leads in the relative designs (each parameter varied by the same relative "
+        "spread): mass, length and diameter enter the aerodynamics only through the ratio "
+        "S/m = L·D/m (the acceleration scale ρS/2m), so at equal relative spread they act "
+        "alike there; length alone also sets the bounding radius R = ½√(L² + D²) that must "
+        "clear the tail (L > D, so R grows almost one for one with L while D barely moves it)."
+    )
+    tied = [
+        f for f in rel.values() if ("mass", "diameter") in f.ties or ("diameter", "mass") in f.ties
+    ]
+    if len(tied) == len(rel):
+        text += " Accordingly mass and diameter tie behind it in every relative case."
+    elif tied:
+        text += f" Mass and diameter tie behind it in {len(tied)} of {len(rel)} relative cases."
+    return text
