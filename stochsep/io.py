@@ -1,4 +1,9 @@
-"""NetCDF input and output: clean errors on bad files, atomic writes (temp file + rename)."""
+"""NetCDF input and output: clean errors on bad files, atomic writes (temp file + rename).
+
+Files are written CF-1.10 clean at the structural level (:func:`write_netcdf`); the producer of a
+Dataset still owns its content attributes (``units``, ``long_name`` of data variables,
+``Conventions`` and provenance).
+"""
 
 from __future__ import annotations
 
@@ -7,12 +12,14 @@ import os
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from stochsep.errors import InputError
 
-__all__ = ["open_dataset", "write_netcdf", "atomic_path", "current_umask"]
+__all__ = ["open_dataset", "write_netcdf", "atomic_path", "current_umask", "cf_layout"]
 
 _MAGIC = (b"CDF\x01", b"CDF\x02", b"CDF\x05", b"\x89HDF\r\n\x1a\n")
 
@@ -37,7 +44,7 @@ def open_dataset(path: str | os.PathLike[str], *, what: str = "input") -> xr.Dat
         raise InputError(f"{what} file '{p}': not a NetCDF file")
     try:
         with xr.open_dataset(p) as ds:
-            return ds.load()
+            return _decode_labels(ds.load())
     except Exception as exc:  # noqa: BLE001 - any decoder failure is a bad input file
         raise InputError(
             f"{what} file '{p}': not a readable NetCDF file ({type(exc).__name__})"
@@ -90,12 +97,86 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
             tmp_path.unlink()
 
 
+#: Attribute that marks the auxiliary label variable written for a string dimension coordinate.
+LABELS_OF = "stochsep_labels_of"
+
+
+def _is_string(var: xr.Variable | xr.DataArray) -> bool:
+    return var.dtype.kind in "USO"
+
+
+def cf_layout(ds: xr.Dataset) -> tuple[xr.Dataset, dict[str, dict[str, Any]]]:
+    """The Dataset as :func:`write_netcdf` stores it, and the per-variable encoding.
+
+    Structural CF-1.10 rules applied here, so that no producer has to remember them:
+
+    * A coordinate variable (1-D, named like its dimension) must be numeric (CF §1.3, §5). A
+      string dimension coordinate such as ``store`` or ``output`` is stored as the auxiliary
+      label variable ``<dim>_label`` (CF §6.1, referenced by the data variables' ``coordinates``
+      attribute) with the dimension left without a coordinate variable; :func:`open_dataset`
+      turns it back into the dimension coordinate, so the round trip is transparent.
+    * Coordinate variables and the boundary variables named by their ``bounds`` attribute carry
+      no ``_FillValue`` (CF §2.5.1, §7.1); neither does any floating-point variable without NaN
+      (xarray would otherwise add ``_FillValue = NaN`` to every float).
+    * A dimension coordinate with neither ``long_name`` nor ``standard_name`` gets a generic
+      ``long_name`` (CF §3.3 recommends one on every variable): ``"<dim> index"`` for integers,
+      else the dimension's name. An existing ``long_name`` is never changed.
+    * Numeric data variables are compressed (zlib level 1).
+    """
+    ds = ds.copy(deep=False)
+    for dim in list(ds.dims):
+        if dim in ds.coords and ds[dim].ndim == 1 and _is_string(ds[dim]):
+            label = f"{dim}_label"
+            if label in ds.variables:
+                raise ValueError(
+                    f"write_netcdf: cannot store string coordinate {dim!r}: {label!r} exists"
+                )
+            var = ds[dim].variable.to_base_variable()
+            values = np.asarray(var.values).astype(str)
+            attrs = dict(var.attrs) | {LABELS_OF: str(dim)}
+            attrs.setdefault("long_name", f"{dim} name")
+            ds = ds.drop_vars([dim]).assign_coords({label: ((dim,), values.astype(object), attrs)})
+    bounds = {str(ds[c].attrs["bounds"]) for c in ds.variables if "bounds" in ds[c].attrs} & {
+        str(v) for v in ds.variables
+    }
+    enc: dict[str, dict[str, Any]] = {}
+    for name in ds.variables:
+        arr = ds[name]
+        e: dict[str, Any] = {}
+        is_coord_var = name in ds.dims and arr.ndim == 1
+        if is_coord_var and not ({"long_name", "standard_name"} & set(arr.attrs)):
+            generic = f"{name} index" if arr.dtype.kind in "iu" else str(name).replace("_", " ")
+            ds[name].attrs["long_name"] = generic
+        if arr.dtype.kind == "f":
+            no_nan = not bool(np.isnan(arr.values).any())
+            if is_coord_var or name in bounds or no_nan:
+                e["_FillValue"] = None
+        if name in ds.data_vars and arr.dtype.kind in "fiub" and arr.ndim > 0:
+            e.update(zlib=True, complevel=1)
+        if e:
+            enc[str(name)] = e
+    return ds, enc
+
+
+def _decode_labels(ds: xr.Dataset) -> xr.Dataset:
+    """Undo the string-coordinate encoding of :func:`cf_layout`."""
+    for name in list(ds.variables):
+        dim = ds[name].attrs.get(LABELS_OF)
+        if dim is None or ds[name].dims != (dim,):
+            continue
+        attrs = {k: v for k, v in ds[name].attrs.items() if k != LABELS_OF}
+        values = np.asarray(ds[name].values).astype(str)
+        ds = ds.drop_vars([name]).assign_coords({dim: ((dim,), values, attrs)})
+    return ds
+
+
 def write_netcdf(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
-    """Write ``ds`` to NetCDF-4 atomically (compressed numeric variables)."""
-    enc = {}
-    for name, var in ds.data_vars.items():
-        if var.dtype.kind in "fiub" and var.ndim > 0:
-            enc[name] = {"zlib": True, "complevel": 1}
+    """Write ``ds`` to NetCDF-4 atomically, CF-1.10 clean in structure (see :func:`cf_layout`).
+
+    Read it back with :func:`open_dataset` to get the same Dataset (string dimension
+    coordinates included).
+    """
+    out, enc = cf_layout(ds)
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=enc)
+        out.to_netcdf(tmp, engine="netcdf4", encoding=enc)
     return Path(path)

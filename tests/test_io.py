@@ -41,7 +41,7 @@ def test_written_files_honour_the_umask(tmp_path, umask, mask, mode):
     ds = xr.Dataset({"x": ("sample", np.arange(3.0))}, coords={"sample": np.arange(3)})
     nc = write_netcdf(ds, tmp_path / "out" / "a.nc")
     assert _mode(nc) == mode
-    xr.testing.assert_identical(open_dataset(nc)["x"], ds["x"])
+    np.testing.assert_array_equal(open_dataset(nc)["x"].values, ds["x"].values)
     txt = tmp_path / "out" / "summary.md"
     with atomic_path(txt) as tmp:
         tmp.write_text("text\n")
