@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import stochsep
+from stochsep import paper
 from stochsep.calibration import calibrate, envelope_grid_samples, impact_probability
 from stochsep.config import set_key
 
@@ -23,10 +24,11 @@ def test_bisection_hits_the_target_within_the_grid_resolution():
     assert impact_probability(fitted_cfg, samples) == pytest.approx(a["fitted_probability"])
     # a 7 x 19 grid resolves the probability in steps of 1/133; the bisection ends within
     # one or two steps of the target (the probability is a step function of the height)
-    assert abs(a["fitted_probability"] - 0.1943) <= 2.0 / 133
+    target = paper.TABLE2["I"]["none"] / 100.0
+    assert abs(a["fitted_probability"] - target) <= 2.0 / 133
     # the iterates bracket the target: some above, some below
     p = ds["impact_probability"].values
-    assert (p > 0.1943).any() and (p < 0.1943).any()
+    assert (p > target).any() and (p < target).any()
     assert a["configured_value"] == -0.85
 
 
@@ -96,3 +98,8 @@ def test_second_derivative_is_exact_on_a_parabola():
 
     x = 0.1 * np.arange(-2, 3) + 1.3
     assert second_derivative(3.0 * x**2 - x + 2.0, 0.1) == pytest.approx(6.0)
+
+
+def test_default_target_is_the_papers_table2_value():
+    c = stochsep.load_config()["calibrate"]
+    assert c["target"] == pytest.approx(paper.TABLE2[c["store"]][c["level"]] / 100.0)
