@@ -398,6 +398,11 @@ def step_examples(params: Sequence[str], outputs: Sequence[str], netcdf: str) ->
     log(f"{len(trajs)} example trajectories -> {', '.join(outputs)}")
 
 
+def _json_scalar(value: Any) -> Any:
+    """JSON form of numpy scalars and arrays (netCDF attributes come back as numpy types)."""
+    return value.tolist() if hasattr(value, "tolist") else str(value)
+
+
 def step_calibrate(
     params: Sequence[str],
     netcdf: str,
@@ -429,8 +434,17 @@ def step_calibrate(
             "tolerance",
             "grid",
             "units",
+            "branch",
+            "branch_description",
+            "monotone_over_bracket",
+            "fd_step",
         )
+        if k in a
     }
+    summary["bracket"] = [float(x) for x in np.ravel(a.get("bracket", cfg["calibrate"]["bracket"]))]
+    for k in ("d2p_dh2", "d2p_dh2_resolution"):
+        if k in ds:
+            summary[k] = float(ds[k])
     summary.update(
         {
             "difference": diff,
@@ -440,7 +454,7 @@ def step_calibrate(
         }
     )
     with atomic_path(json_path) as tmp:
-        tmp.write_text(json.dumps(summary, indent=2) + "\n")
+        tmp.write_text(json.dumps(summary, indent=2, default=_json_scalar) + "\n")
     save_figure(plot_calibration(ds, key=a["key"], target=a["target"]), figure)
     log(
         f"calibrated {a['key']} = {a['fitted_value']:.4f} (config {a['configured_value']:.4f}); "

@@ -21,9 +21,24 @@ import xarray as xr
 from stochsep.config import load_config
 from stochsep.engine import evaluate
 from stochsep.fields import concat
+from stochsep.reports import sensitivity_summary
 from stochsep.sensitivity import parse_distribution
 
-__all__ = ["expand_designs", "envelope_metrics", "fraction_below_zero", "OUTPUT_ATTRS"]
+__all__ = [
+    "expand_designs",
+    "envelope_metrics",
+    "fraction_below_zero",
+    "sensitivity_summary",
+    "OUTPUT_ATTRS",
+    "design_seed",
+    "step_sens_sample",
+    "step_sens_evaluate",
+    "step_sens_gather",
+    "step_sobol",
+    "step_pce",
+    "step_sens_figure",
+    "step_sens_summary",
+]
 
 OUTPUT_ATTRS = {
     "impact_probability": {
@@ -329,72 +344,6 @@ def step_sens_figure(sobol: str, outputs: list[str]) -> None:
             plot_sobol(ds, title="Sobol' indices of tail-strike risk (SALib, bootstrap 95 % CI)"),
             out,
         )
-
-
-def sensitivity_summary(
-    sobol: xr.Dataset, pce: xr.Dataset, designs: Mapping[str, Mapping[str, Any]] | None = None
-) -> str:
-    """Markdown: the ranking per design and output, whether length dominates, and why.
-
-    ``designs`` (from :func:`expand_designs`) adds each parameter's relative span per design.
-    """
-    spans = []
-    for d, params in (designs or {}).items():
-        if d.startswith("relative"):
-            continue
-        parts = []
-        for q, spec in params.items():
-            dist = parse_distribution(spec, key=f"sensitivity.designs.{d}.parameters.{q}")
-            lo, hi = float(dist.inv(0.025)), float(dist.inv(0.975))  # central 95 % range
-            parts.append(f"{q} ±{100 * (hi - lo) / (hi + lo):.0f} %")
-        spans.append(f"{d}: central 95 % of " + ", ".join(parts) + " around the mid-range")
-    lines = [
-        "## Sensitivity to mass, length and diameter",
-        "",
-        "Total-order Sobol' indices ST (SALib, Saltelli design, bootstrap 95 % CI) and the "
-        "polynomial-chaos estimate of the same indices (chaospy regression, LOO error).",
-        "",
-        "| design | output | ST mass | ST length | ST diameter | ranking (SALib) | ranking (PCE) | PCE LOO |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    dominant = []
-    for d in sobol["design"].values:
-        for o in sobol["output"].values:
-            s = sobol.sel(design=d, output=o)
-            p = pce.sel(design=d, output=o)
-            st = {q: float(s["ST"].sel(parameter=q)) for q in s["parameter"].values}
-            ci = {q: float(s["ST_conf"].sel(parameter=q)) for q in s["parameter"].values}
-            pst = {q: float(p["ST"].sel(parameter=q)) for q in p["parameter"].values}
-            rank = sorted(st, key=lambda q: -st[q])
-            prank = sorted(pst, key=lambda q: -pst[q])
-            dominant.append((str(d), str(o), rank[0]))
-            cells = " | ".join(f"{st[q]:.3f} ± {ci[q]:.3f}" for q in ("mass", "length", "diameter"))
-            loo = float(p["loo_error"]) if "loo_error" in p else float("nan")
-            lines.append(
-                f"| {d} | {o} | {cells} | {' > '.join(rank)} | {' > '.join(prank)} | {loo:.2e} |"
-            )
-    n_len = sum(1 for *_, r in dominant if r == "length")
-    lines += [
-        "",
-        f"Length has the largest total index in {n_len} of {len(dominant)} design × output "
-        "cases"
-        + (
-            " — as the paper found, length dominates."
-            if n_len == len(dominant)
-            else "; where it does not, the table says which parameter does."
-        ),
-        "",
-        "Why: mass, length and diameter enter the aerodynamics only through the ratio "
-        "S/m = L·D/m (the acceleration scale ρS/2m), so at equal relative spread they act "
-        "alike there; length alone also sets the bounding radius R = ½√(L² + D²) that must "
-        "clear the tail (L > D, so R grows almost one for one with L while D barely moves "
-        "it). That is why, in the relative designs (each parameter ±10 %), length comes "
-        "first and mass and diameter tie behind it, with sizeable interactions (ΣST > 1).",
-        "",
-        "A population design ranks by how widely each parameter varies as much as by its "
-        "effect: " + "; ".join(spans) + ".",
-    ]
-    return "\n".join(lines) + "\n"
 
 
 def step_sens_summary(sobol: str, pce: str, params: Sequence[str], output: str) -> None:

@@ -13,14 +13,18 @@ import pytest
 import xarray as xr
 
 import stochsep
+from stochsep import paper
 from stochsep.fields import gather, impact_field, impact_table
 from stochsep.io import open_dataset, write_netcdf
 from stochsep.pipeline import chunk_bounds, run_config
-from stochsep.sampling import envelope_design
+from stochsep.sampling import design_points, envelope_design, n_trajectories, point_of, samples_of
+from stochsep.study import CLEARANCE_QUANTUM, clearance_moments
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = REPO / "tests" / "data" / "tiny_config.yaml"
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+R = "results/tiny"  # every output of the tiny study lives under results/<study>/
+OUTPUTS = ("impact", "min_clearance", "t_closest", "x_closest", "z_closest", "t_end")
 
 
 def snakemake_cmd(workdir: Path, *args: str) -> list[str]:
@@ -37,7 +41,7 @@ def snakemake_cmd(workdir: Path, *args: str) -> list[str]:
     ]
 
 
-def snakemake(workdir: Path, *args: str, timeout: int = 300) -> subprocess.CompletedProcess:
+def snakemake(workdir: Path, *args: str, timeout: int = 900) -> subprocess.CompletedProcess:
     workdir.mkdir(parents=True, exist_ok=True)
     cmd = snakemake_cmd(workdir, *args)
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}:{os.environ.get('PATH', '')}"}
@@ -57,40 +61,35 @@ def _data_equal(a: xr.Dataset, b: xr.Dataset) -> None:
     xr.testing.assert_equal(a.drop_attrs(), b.drop_attrs())
 
 
-def test_samples_follow_the_contract(tiny_run):
+def test_design_follows_the_contract(tiny_run):
     cfg = stochsep.load_config(TINY)
-    s = open_dataset(tiny_run / "results/samples/tiny.nc")
-    _data_equal(s, envelope_design(cfg).assign_attrs(study="tiny"))
-    assert {"study", "design", "seed", "config_sha256", "stochsep_version"} <= set(s.attrs)
-    np.testing.assert_array_equal(s["sample"].values, np.arange(s.sizes["sample"]))
-    # 3 stores x (7 x 19 points) x (1 none + 2 strong realisations)
-    assert s.sizes["sample"] == 3 * 133 * 3
-    assert s["airspeed"].attrs["units"] == "m s-1" and s["alpha"].attrs["units"] == "degree"
+    d = open_dataset(tiny_run / f"{R}/design/envelope.nc")
+    _data_equal(d, design_points(cfg))
+    assert {"study", "design", "seed", "config_sha256", "stochsep_version"} <= set(d.attrs)
+    # 3 stores x 2 levels x (7 x 19 points); 1 realisation at none, 2 at strong
+    assert d.sizes["point"] == 3 * 2 * 133
+    assert n_trajectories(d) == d.attrs["n_trajectories"] == 3 * 133 * 3
+    assert d["airspeed"].attrs["units"] == "m s-1" and d["alpha"].attrs["units"] == "degree"
+    # the implicit samples are the rows of the materialised table, keys included
+    _data_equal(samples_of(d, 0, n_trajectories(d)), envelope_design(cfg))
 
 
-def test_gathered_evaluations_equal_a_direct_evaluation(tiny_run):
+def test_gathered_records_equal_a_direct_evaluation(tiny_run):
     cfg = stochsep.load_config(TINY)
-    s = open_dataset(tiny_run / "results/samples/tiny.nc")
-    ev = open_dataset(tiny_run / "results/evaluations/tiny.nc")
-    direct = stochsep.evaluate(s, run_config(cfg, "tiny"))
-    for name in (
-        "impact",
-        "min_clearance",
-        "t_closest",
-        "x_closest",
-        "z_closest",
-        "t_end",
-        "store",
-        "turbulence",
-    ):
+    ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
+    direct = stochsep.evaluate(envelope_design(cfg), run_config(cfg, "envelope"))
+    for name in OUTPUTS + ("store", "turbulence"):
         np.testing.assert_array_equal(ev[name].values, direct[name].values, err_msg=name)
     assert set(np.unique(ev["store"].values)) == {"I", "II", "III"}
+    assert ev.attrs["records"] == "all"
 
 
-def test_impact_field_layout_and_values(tiny_run):
+def test_streamed_field_equals_the_field_of_the_records(tiny_run):
+    """The impact field binned from per-point statistics equals, bit for bit, the field
+    binned from every trajectory's record."""
     cfg = stochsep.load_config(TINY)
-    f = open_dataset(tiny_run / "results/fields/impact_field.nc")
-    ev = open_dataset(tiny_run / "results/evaluations/tiny.nc")
+    f = open_dataset(tiny_run / f"{R}/fields/impact_field.nc")
+    ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
     assert f["impact_probability"].dims == ("store", "turbulence", "airspeed", "alpha")
     assert list(f["turbulence"].values) == ["none", "strong"]
     assert f.sizes["airspeed"] == 6 and f.sizes["alpha"] == 18  # 5 m/s x 5 degree bins
@@ -111,30 +110,53 @@ def test_impact_field_layout_and_values(tiny_run):
     direct = impact_field(ev, cfg)
     for name in ("impact_probability", "n_trials", "n_impacts", "ci_lower", "ci_upper"):
         np.testing.assert_array_equal(f[name].values, direct[name].values)
-    # each bin's probability equals the count ratio, and lies inside its interval
     p = f["impact_probability"].values
     assert np.all((f["ci_lower"].values <= p + 1e-12) & (p <= f["ci_upper"].values + 1e-12))
 
 
+def test_statistics_equal_the_records_point_by_point(tiny_run):
+    st = open_dataset(tiny_run / f"{R}/statistics/envelope.nc")
+    ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
+    p = point_of(st, ev["sample"].values)
+    c = ev["min_clearance"].values
+    np.testing.assert_array_equal(
+        st["n_trials"].values, np.bincount(p, minlength=st.sizes["point"])
+    )
+    np.testing.assert_array_equal(
+        st["n_impacts"].values, np.bincount(p, weights=ev["impact"].values).astype(int)
+    )
+    cmin = np.full(st.sizes["point"], np.inf)
+    np.minimum.at(cmin, p, c)
+    np.testing.assert_array_equal(st["clearance_min"].values, cmin)
+    s1, s2 = clearance_moments(st)
+    # fixed point: each term is rounded to 2**-20 m (m2), so a sum of n terms is within n/2 units
+    n = st["n_trials"].values
+    tol = n * CLEARANCE_QUANTUM / 2 + 1e-12
+    assert np.all(np.abs(s1 - np.bincount(p, weights=c)) <= tol)
+    assert np.all(np.abs(s2 - np.bincount(p, weights=c * c)) <= tol)
+    np.testing.assert_array_equal(st["clearance_histogram"].sum("clearance_bin").values, n)
+
+
 def test_table_matches_direct_counts(tiny_run):
-    t = pd.read_csv(tiny_run / "results/tables/impact_probability.csv")
-    ev = open_dataset(tiny_run / "results/evaluations/tiny.nc")
+    t = pd.read_csv(tiny_run / f"{R}/tables/impact_probability.csv")
+    ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
     direct = impact_table(ev)
-    main = t[t["aero_model"] == "hoerner"].reset_index(drop=True)
+    main = t[t["run"] == "envelope"].reset_index(drop=True)
+    assert set(main["aero_model"]) == {"hoerner"}
     np.testing.assert_array_equal(main["n_impacts"].values, direct["n_impacts"].values)
     np.testing.assert_allclose(
         main["impact_percent"].values, direct["impact_percent"].values, atol=1e-4
     )
     row = main[(main.store == "I") & (main.turbulence == "none")].iloc[0]
-    assert row["paper_percent"] == 19.43
+    assert row["paper_percent"] == paper.TABLE2["I"]["none"]
     cfd = t[t["aero_model"] == "cfd-paper"]
-    assert list(cfd["store"]) == ["II"] and cfd["paper_percent"].iloc[0] == 3.80
-    md = (tiny_run / "results/tables/impact_probability.md").read_text()
-    assert "| I | none | hoerner |" in md
+    assert list(cfd["store"]) == ["II"] and cfd["paper_percent"].iloc[0] == paper.FIGURE5_PERCENT
+    md = (tiny_run / f"{R}/tables/impact_probability.md").read_text()
+    assert "| I | none | hoerner | envelope |" in md
 
 
 def test_figures_calibration_summary_and_sensitivity_exist(tiny_run):
-    r = tiny_run / "results"
+    r = tiny_run / R
     for name in (
         "figure3_impact_field",
         "figure5_cfd_paper",
@@ -148,6 +170,7 @@ def test_figures_calibration_summary_and_sensitivity_exist(tiny_run):
     cal = json.loads((r / "calibration/calibration.json").read_text())
     assert cal["key"] == "aircraft.tail.height" and cal["iterations"] >= 3
     assert abs(cal["fitted_probability"] - 0.1943) < 0.05
+    assert cal["branch"] in ("increasing", "decreasing") and len(cal["bracket"]) == 2
     sob = open_dataset(r / "sensitivity/sobol.nc")
     assert sob["ST"].dims == ("design", "output", "parameter")
     assert list(sob["parameter"].values) == ["mass", "length", "diameter"]
@@ -156,6 +179,12 @@ def test_figures_calibration_summary_and_sensitivity_exist(tiny_run):
     assert "loo_error" in pce
     summary = (r / "summary.md").read_text()
     assert "19.43" in summary and "Calibration" in summary and "Sobol" in summary
+    # nothing of the study is written outside results/<study>/
+    assert sorted(p.name for p in (tiny_run / "results").iterdir()) == ["tiny"]
+    # the sensitivity stage writes no per-trajectory file: one row per design sample
+    out = open_dataset(r / "sensitivity/evaluations/relative-II-sobol.nc")
+    smp = open_dataset(r / "sensitivity/samples/relative-II-sobol.nc")
+    assert out.sizes["sample"] == smp.sizes["sample"]
 
 
 def test_finished_run_rerun_does_nothing(tiny_run):
@@ -167,14 +196,108 @@ def test_no_partial_files_left(tiny_run):
     assert not list((tiny_run / "results").rglob("*.part"))
 
 
-def test_bit_identical_across_scatter_and_cores(tmp_path):
-    target = "results/evaluations/tiny.nc"
-    snakemake(tmp_path / "a", target, "--cores", "1", "--set-scatter", "evaluate=1")
-    snakemake(tmp_path / "b", target, "--cores", "2", "--set-scatter", "evaluate=7")
-    a = open_dataset(tmp_path / "a" / target)
-    b = open_dataset(tmp_path / "b" / target)
-    assert len(list((tmp_path / "b/results/evaluations/tiny").glob("chunk-*.nc"))) == 7
-    _data_equal(a, b)
+def test_chunk_counts_1_3_7_give_identical_outputs(tmp_path, tiny_run):
+    targets = [
+        f"{R}/statistics/envelope.nc",
+        f"{R}/fields/impact_field.nc",
+        f"{R}/evaluations/envelope.nc",
+    ]
+    snakemake(tmp_path / "a", *targets, "--cores", "1", "--set-scatter", "evaluate=1")
+    snakemake(tmp_path / "b", *targets, "--cores", "2", "--set-scatter", "evaluate=7")
+    assert len(list((tmp_path / f"b/{R}/partials/envelope").glob("chunk-*.nc"))) == 7
+    for t in targets:
+        ref = open_dataset(tiny_run / t)  # 3 chunks
+        for run in ("a", "b"):
+            _data_equal(open_dataset(tmp_path / run / t), ref)
+
+
+# ---------------------------------------------------------------- incremental reruns
+def _dry_run(work: Path, tmp_path: Path, edit: str) -> tuple[dict[str, int], str]:
+    """Jobs that ``snakemake -n`` schedules in a finished tiny run after a config edit."""
+    import yaml
+
+    cfg = yaml.safe_load(TINY.read_text())
+    for dotted, value in yaml.safe_load(edit).items():
+        node = cfg
+        parts = dotted.split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+        node[parts[-1]] = value
+    edited = tmp_path / "edited.yaml"
+    edited.write_text(yaml.safe_dump(cfg))
+    cmd = snakemake_cmd(work, "-n", "--cores", "2")
+    cmd[cmd.index(str(TINY))] = str(edited)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = proc.stdout + proc.stderr
+    jobs: dict[str, int] = {}
+    if "Job stats:" in out:
+        table = out.split("Job stats:")[1].split("\n\n")[0].splitlines()[3:]
+        for line in table:
+            name, count = line.split()
+            if name != "total":
+                jobs[name] = int(count)
+    return jobs, out
+
+
+EVALUATIONS = {
+    "sample",
+    "evaluate",
+    "gather_statistics",
+    "gather_evaluations",
+    "sensitivity_sample",
+    "sensitivity_evaluate",
+    "calibrate",
+}
+
+
+def test_editing_a_field_setting_reruns_no_evaluation(tiny_run, tmp_path):
+    jobs, out = _dry_run(tiny_run, tmp_path, "{fields.alpha_bin: 10.0}")
+    assert "impact_field" in jobs and not EVALUATIONS & set(jobs), jobs
+    assert "fields.alpha_bin=10.0" in out and "fields.alpha_bin=5.0" in out
+    assert "aircraft.mass" not in out  # the reason names the edited key, not the config
+
+
+def test_editing_a_figure_setting_reruns_only_its_figure(tiny_run, tmp_path):
+    jobs, _ = _dry_run(
+        tiny_run, tmp_path, "{figures.examples: [{store: I, airspeed: 60.0, alpha: 40.0}]}"
+    )
+    assert set(jobs) == {"example_trajectories", "all"}, jobs
+
+
+def test_editing_an_analysis_setting_reruns_only_the_analysis(tiny_run, tmp_path):
+    jobs, out = _dry_run(tiny_run, tmp_path, "{sensitivity.n_resamples: 60}")
+    assert "sobol" in jobs and not EVALUATIONS & set(jobs) and "pce" not in jobs, jobs
+    assert "sensitivity.n_resamples=60" in out
+
+
+def test_editing_the_aircraft_reruns_the_evaluations(tiny_run, tmp_path):
+    jobs, out = _dry_run(tiny_run, tmp_path, "{aircraft.mass: 50000.0}")
+    assert jobs["evaluate"] == 6 and "calibrate" in jobs and "sensitivity_evaluate" in jobs
+    assert "sample" not in jobs  # the design does not depend on the aircraft
+    assert "aircraft.mass=50000.0" in out
+
+
+def test_a_second_study_changes_none_of_the_first_studys_files(tiny_run, tmp_path):
+    import hashlib
+    import shutil
+
+    work = tmp_path / "two"
+    shutil.copytree(tiny_run, work, symlinks=True)
+    before = {
+        p: hashlib.sha256(p.read_bytes()).hexdigest() for p in (work / R).rglob("*") if p.is_file()
+    }
+    other = tmp_path / "other.yaml"
+    other.write_text(TINY.read_text().replace("study: tiny", "study: other"))
+    cmd = snakemake_cmd(work, "--cores", "2", "results/other/fields/impact_field.nc")
+    cmd[cmd.index(str(TINY))] = str(other)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    after = {
+        p: hashlib.sha256(p.read_bytes()).hexdigest() for p in (work / R).rglob("*") if p.is_file()
+    }
+    assert after == before
+    assert (work / "results/other/fields/impact_field.nc").exists()
 
 
 # ---------------------------------------------------------------- library pieces
@@ -286,12 +409,12 @@ def test_run_killed_mid_way_then_rerun_completes_without_partial_files(tmp_path,
 
     work = tmp_path / "killed"
     work.mkdir()
-    target = "results/evaluations/tiny.nc"
+    target = f"{R}/statistics/envelope.nc"
     cmd = snakemake_cmd(work, "--cores", "1", target)
     proc = subprocess.Popen(
         cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
     )
-    chunks = work / "results/evaluations/tiny"
+    chunks = work / f"{R}/partials/envelope"
     deadline = time.monotonic() + 180
     while time.monotonic() < deadline and not list(chunks.glob("chunk-*.nc")):
         time.sleep(0.2)

@@ -4,7 +4,6 @@ from stochsep.pipeline import rule_params, run_trajectories
 from stochsep.sensitivity_study import expand_designs
 from stochsep.study import MAIN_RUN, field_name, records_plan, runs
 
-
 # Validate the configuration before any job runs: JSON Schema (types, ranges, defaults)
 # and then the library's own checks (the same schema plus cross-key rules).
 validate(config, schema="../schemas/config.schema.yaml", set_default=True)
@@ -22,7 +21,9 @@ SENSITIVITY = STUDY_CONFIG["sensitivity"]["enabled"]
 # Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
 KERNELS = f"{R}/logs/compile_kernels.txt"
 # Runs whose per-trajectory records are kept (config section `records`).
-RECORDED = [r for r in RUNS if records_plan(STUDY_CONFIG["records"], RUN_SIZES[r])[0] != "none"]
+RECORDED = [
+    r for r in RUNS if records_plan(STUDY_CONFIG["records"], RUN_SIZES[r])[0] != "none"
+]
 # Impact-field file stem -> run (declared variants; no run name is parsed).
 RUN_OF_FIELD = {field_name(r): r for r in RUNS}
 # Figure of each variant's impact field -> run; the cfd-paper variant is the paper's Figure 5.
