@@ -96,7 +96,7 @@ _COV_RIDGE = 1e-8
 #: A mixture component whose share of the elite weight falls below this is dropped.
 _MIN_COMPONENT_WEIGHT = 1e-6
 _EM_MAX_ITER = 100
-_EM_TOL = 1e-8
+_EM_TOL = 1e-6
 _CI_NOTE = (
     "95 % interval of a lognormal estimator with mean = probability and CoV = cov: "
     "probability / sqrt(1 + cov^2) * exp(-+1.96 sqrt(ln(1 + cov^2)))"
@@ -646,7 +646,7 @@ class _Mixture:
         return out
 
     def logpdf(self, u: np.ndarray) -> np.ndarray:
-        return scipy.special.logsumexp(self.component_logpdf(u), axis=1)
+        return _logsumexp_rows(self.component_logpdf(u))
 
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
         comp = rng.choice(self.weights.size, size=n, p=self.weights)
@@ -656,6 +656,12 @@ class _Mixture:
             idx = comp == k
             u[idx] = self.means[k] + z[idx] @ np.linalg.cholesky(self.covs[k]).T
         return u
+
+
+def _logsumexp_rows(a: np.ndarray) -> np.ndarray:
+    """log(sum(exp(a), axis=1)) for finite ``a`` of shape (n, K)."""
+    top = a.max(axis=1)
+    return top + np.log(np.exp(a - top[:, None]).sum(axis=1))
 
 
 def _std_normal_logpdf(u: np.ndarray) -> np.ndarray:
@@ -703,7 +709,7 @@ def _fit_mixture(
     prev = -math.inf
     for _ in range(_EM_MAX_ITER):
         comp = mix.component_logpdf(u)
-        log_norm = scipy.special.logsumexp(comp, axis=1)
+        log_norm = _logsumexp_rows(comp)
         resp = np.exp(comp - log_norm[:, None]) * w[:, None]  # (n, K), sums to 1 overall
         nk = resp.sum(axis=0)
         keep = nk > _MIN_COMPONENT_WEIGHT
