@@ -10,8 +10,9 @@ limits at targets of 1e-4 to 1e-6 are out of reach of plain Monte Carlo):
   coefficient of variation accounts for the correlation of the Markov chains.
 * :func:`cross_entropy_is` -- importance sampling with a Gaussian-mixture
   density fitted by the cross-entropy method (Rubinstein & Kroese 2004;
-  Kurtz & Song 2013); a mixture of ``K`` components covers a series system
-  with up to ``K`` separate failure modes.
+  Kurtz & Song 2013) in its improved, smoothed form (iCE, Papaioannou et al.
+  2019); a mixture of ``K`` components covers a series system with up to
+  ``K`` separate failure modes.
 
 Both work in independent standard-normal space: ``u ~ N(0, I)`` is mapped to
 the physical inputs by ``x_j = F_j^{-1}(Phi(u_j))`` (chaospy ``dist.inv``;
@@ -45,6 +46,10 @@ References
 .. [KurtzSong2013] Kurtz, N., Song, J. (2013). Cross-entropy-based adaptive
    importance sampling using Gaussian mixture. Structural Safety 42, 35-44.
    doi:10.1016/j.strusafe.2013.01.006
+.. [Papaioannou2019] Papaioannou, I., Geyer, S., Straub, D. (2019). Improved
+   cross entropy-based importance sampling with a flexible mixture model.
+   Reliability Engineering & System Safety 191, 106564.
+   doi:10.1016/j.ress.2019.106564
 .. [Geyer2019] Geyer, S., Papaioannou, I., Straub, D. (2019). Cross
    entropy-based importance sampling using Gaussian densities revisited.
    Structural Safety 76, 15-27. doi:10.1016/j.strusafe.2018.07.001

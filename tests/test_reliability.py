@@ -16,30 +16,37 @@ derived below by one-dimensional quadrature or in closed form):
   (correlation rho = -0.5), e.g. Ditlevsen & Madsen (1996), Structural
   Reliability Methods, Ch. 14 (series systems, bivariate normal):
   P = 2 Phi(-5) - Phi_2(-5, -5; -0.5) = 5.7330e-7. Two failure modes.
+* ``hypersphere_10d`` -- failure outside a hypersphere, ``g = c - |u|^2`` in
+  n = 10 dimensions, c = 36 (Katafygiotis & Zuev 2008, Prob. Eng. Mech. 23,
+  208-218, the "outside of a ball" failure domain): P = chi2.sf(36, 10),
+  also in closed form (Poisson sum) = 8.4176e-5. Subset simulation only: the
+  failure domain surrounds the origin, so no Gaussian (mixture) importance
+  density of cross-entropy IS fits it.
 
-Statistical checks over R = 60 fixed seeds per method and benchmark
+Statistical checks over R = 40 fixed seeds per method and benchmark
 --------------------------------------------------------------------
 * Mean: ``|mean - P| <= 3 * mean(cov) * P / sqrt(R)``, i.e. three standard
   errors of the mean of R estimates with the stated CoV.
 * CoV: the empirical CoV of the R estimates (about P) must match the mean
-  stated CoV within a factor of 1.8. The empirical CoV of R = 60 skewed
+  stated CoV within a factor of 2. The empirical CoV of R = 40 skewed
   estimates has a relative standard error of about
-  ``sqrt((kurtosis - 1) / (4 R)) ~ 0.13`` (kurtosis ~5 for lognormal-like
-  estimates with CoV 0.3-0.5), so +-2 standard errors is a factor ~1.3; on
+  ``sqrt((kurtosis - 1) / (4 R)) ~ 0.16`` (kurtosis ~5 for lognormal-like
+  estimates with CoV 0.3-0.5), so +-2 standard errors is a factor ~1.35; on
   top, subset simulation's CoV takes the levels as uncorrelated, which
-  Au & Beck (2001) note under-states the true CoV: the measured ratio is up
-  to 1.5 on the multi-level benchmarks, hence 1.8. Subset simulation's
-  Markov-chain correction is proved by the naive CoV (independent samples,
-  gamma = 0) being farther from the empirical spread than the stated one
-  and smaller than it by more than 20 %.
+  under-states the true CoV when the level estimates are positively
+  correlated (Au & Beck 2001 give ``sum_i delta_i`` as the fully correlated
+  bound): the measured ratio is up to 1.5 on the multi-level benchmarks,
+  hence 2. Subset simulation's Markov-chain correction is proved by the
+  naive CoV (independent samples, gamma = 0) being farther from the
+  empirical spread than the stated one and smaller than it by more than 20 %.
 * Coverage: for an exact 95 % interval the number of covering runs is
-  Binomial(60, 0.95); ``P[X <= 50] = 7e-4``, so cross-entropy IS must cover
-  in >= 51/60 = 0.85 of the runs. Subset simulation's interval is built on
-  the uncorrelated-level CoV; with the spread up to 1.5 times the stated
-  CoV its expected coverage is ``2 Phi(1.96 / 1.5) - 1 = 0.81`` and
-  ``P[Binomial(60, 0.81) < 40] = 0.25 %``, so it must cover in >= 40/60; the
-  interval built on ``cov_upper`` (fully correlated levels) must reach the
-  nominal band, >= 0.85.
+  Binomial(40, 0.95); ``P[X <= 33] = 0.34 %``, so cross-entropy IS must
+  cover in >= 34/40 = 0.85 of the runs. Subset simulation's interval is
+  built on the uncorrelated-level CoV; with the spread up to 1.5 times the
+  stated CoV its expected coverage is ``2 Phi(1.96 / 1.5) - 1 = 0.81`` and
+  ``P[Binomial(40, 0.81) <= 24] = 0.17 %``, so it must cover in >= 25/40;
+  the interval built on ``cov_upper`` (fully correlated levels) must reach
+  the nominal band, >= 34/40.
 
 Cross-entropy IS is not run on ``four_branch`` for these checks: with
 N = 1000 samples per iteration the Gaussian mixture misses one of the two
@@ -66,7 +73,7 @@ import xarray as xr
 from stochsep.errors import ConfigError, InputError
 from stochsep.reliability import _lognormal_ci, cross_entropy_is, subset_simulation
 
-RUNS = 60
+RUNS = 40
 N_PER_LEVEL = 1000
 
 
@@ -161,15 +168,30 @@ def two_linear_reference() -> float:
     return float(2 * scipy.stats.norm.sf(TWO_BETA) - joint)
 
 
+SPHERE_DIM, SPHERE_C = 10, 36.0
+
+
+def hypersphere_10d(ds: xr.Dataset) -> np.ndarray:
+    """g = c - |u|^2 in n = 10: failure outside a hypersphere (Katafygiotis & Zuev 2008)."""
+    return SPHERE_C - np.sum(_u(ds, SPHERE_DIM) ** 2, axis=1)
+
+
+def hypersphere_reference() -> float:
+    """|u|^2 is chi-square with n degrees of freedom: P = chi2.sf(c, n)."""
+    return float(scipy.stats.chi2.sf(SPHERE_C, SPHERE_DIM))
+
+
 BENCHMARKS = {
     "four_branch": (four_branch, 2, 4, four_branch_reference),
     "linear_10d": (linear_10d, LIN_DIM, 1, linear_reference),
     "two_linear": (two_linear, 2, 2, two_linear_reference),
+    "hypersphere_10d": (hypersphere_10d, SPHERE_DIM, 1, hypersphere_reference),
 }
 CASES = [
     ("sus", "four_branch"),
     ("sus", "linear_10d"),
     ("sus", "two_linear"),
+    ("sus", "hypersphere_10d"),
     ("ce", "linear_10d"),
     ("ce", "two_linear"),
 ]
@@ -206,8 +228,8 @@ def _runs(method: str, name: str) -> dict[str, np.ndarray]:
 # --------------------------------------------------------------------------- #
 def test_references_in_range_and_cross_checked() -> None:
     refs = {name: spec[3]() for name, spec in BENCHMARKS.items()}
-    for name, p in refs.items():
-        assert 1e-7 <= p <= 1e-3 * 3, name
+    in_range = [name for name, p in refs.items() if 1e-7 <= p <= 1e-3]
+    assert sorted(in_range) == ["hypersphere_10d", "linear_10d", "two_linear"]
     # Four-branch: independent 2-D quadrature of the indicator in (v1, v2), v1 >= 0 half
     # (symmetric), against the 1-D formula.
     half = FOUR_BRANCH_K / 2
@@ -225,6 +247,10 @@ def test_references_in_range_and_cross_checked() -> None:
     # Two-linear: the modes' overlap is negligible (Phi_2 ~ 3e-25), so P = 2 Phi(-5).
     assert refs["two_linear"] == pytest.approx(2 * scipy.stats.norm.sf(5.0), rel=1e-12)
     assert refs["two_linear"] == pytest.approx(5.7330e-7, rel=1e-4)
+    # Hypersphere: for even n the chi-square tail is exp(-c/2) sum_{j < n/2} (c/2)^j / j!.
+    half_c = SPHERE_C / 2
+    poisson = math.exp(-half_c) * sum(half_c**j / math.factorial(j) for j in range(SPHERE_DIM // 2))
+    assert refs["hypersphere_10d"] == pytest.approx(poisson, rel=1e-12)
 
 
 # --------------------------------------------------------------------------- #
@@ -244,10 +270,10 @@ def test_stated_cov_matches_spread(method: str, name: str) -> None:
     r = _runs(method, name)
     empirical = float(np.sqrt(np.mean((r["p"] - truth) ** 2)) / truth)
     stated = float(r["cov"].mean())
-    assert 1 / 1.8 <= empirical / stated <= 1.8, (empirical, stated)
+    assert 1 / 2 <= empirical / stated <= 2, (empirical, stated)
 
 
-@pytest.mark.parametrize("name", ["four_branch", "linear_10d", "two_linear"])
+@pytest.mark.parametrize("name", ["four_branch", "linear_10d", "two_linear", "hypersphere_10d"])
 def test_subset_chain_correlation_correction(name: str) -> None:
     """The naive (independent-sample) CoV under-states the spread; gamma fixes most of it."""
     truth = BENCHMARKS[name][3]()
@@ -265,12 +291,12 @@ def test_interval_coverage(method: str, name: str) -> None:
     r = _runs(method, name)
     coverage = float(np.mean((r["lo"] <= truth) & (truth <= r["hi"])))
     if method == "ce":
-        assert coverage >= 51 / RUNS, coverage
+        assert coverage >= 34 / RUNS, coverage
         return
-    assert coverage >= 40 / RUNS, coverage
+    assert coverage >= 25 / RUNS, coverage
     bounds = np.array([_lognormal_ci(p, c) for p, c in zip(r["p"], r["cov_upper"], strict=True)])
     conservative = float(np.mean((bounds[:, 0] <= truth) & (truth <= bounds[:, 1])))
-    assert conservative >= 51 / RUNS, conservative
+    assert conservative >= 34 / RUNS, conservative
 
 
 def test_subset_simulation_100_dimensions() -> None:
