@@ -755,7 +755,7 @@ def _next_sigma(g: np.ndarray, log_prev: np.ndarray, sigma_prev: float, cov_targ
         return abs(_log_ratio_cov(scipy.special.log_ndtr(-g / sigma) - log_prev) - cov_target)
 
     res = scipy.optimize.minimize_scalar(
-        mismatch, bounds=(1e-12 * scale, upper), method="bounded", options={"xatol": 1e-10 * scale}
+        mismatch, bounds=(1e-12 * scale, upper), method="bounded", options={"xatol": 1e-6 * scale}
     )
     return float(res.x)
 

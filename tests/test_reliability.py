@@ -78,7 +78,8 @@ N_PER_LEVEL = 1000
 
 
 def _u(ds: xr.Dataset, d: int) -> np.ndarray:
-    return np.column_stack([ds[f"u{i}"].values for i in range(d)])
+    # ds.variables avoids building a DataArray per column (the batches are many and small).
+    return np.column_stack([ds.variables[f"u{i}"].values for i in range(d)])
 
 
 def _params(d: int) -> dict[str, chaospy.Distribution]:
@@ -93,7 +94,7 @@ FOUR_BRANCH_K = 7.0
 
 def four_branch(ds: xr.Dataset) -> np.ndarray:
     """Four-branch series system (Waarts 2000; Papaioannou et al. 2015, Ex. 6.3), k = 7."""
-    a, b = ds["u0"].values, ds["u1"].values
+    a, b = ds.variables["u0"].values, ds.variables["u1"].values
     k = FOUR_BRANCH_K
     return np.minimum.reduce(
         [
