@@ -7,8 +7,10 @@ STAMP  := $(VENV)/.stochsep-installed
 CORES  ?= $(shell nproc 2>/dev/null || echo 2)
 CONFIG ?= config/config.yaml
 SNAKE  := $(BIN)/snakemake --snakefile Snakefile --configfile $(CONFIG)
+# The study named in the config (its outputs live under results/<study>/).
+STUDY   = $(shell $(BIN)/python -c "import sys, yaml; c = {**yaml.safe_load(open('config/config.yaml')), **(yaml.safe_load(open(sys.argv[1])) or {})}; print(c.get('study', 'default'))" $(CONFIG))
 
-.PHONY: run test report lint bench clean-results
+.PHONY: run test report lint bench bench-scale clean-results
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -18,8 +20,8 @@ $(STAMP): pyproject.toml
 
 run: $(STAMP)
 	$(SNAKE) --cores $(CORES) --workflow-profile workflow/profiles/default
-	$(SNAKE) --cores 1 --report results/report.html
-	@echo "results: results/summary.md, results/report.html"
+	$(SNAKE) --cores 1 --report results/$(STUDY)/report.html
+	@echo "results: results/$(STUDY)/summary.md, results/$(STUDY)/report.html"
 
 # In CI (CI=true) the Slurm test must not skip: a broken cluster setup is a failure.
 test: $(STAMP)
@@ -34,6 +36,10 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/engine.py
+
+# The pipeline end to end at 10^7 and 10^8 trajectories (a few minutes on 2 cores).
+bench-scale: $(STAMP)
+	$(BIN)/python benchmarks/pipeline_scale.py
 
 clean-results:
 	rm -rf results/* .snakemake && touch results/.gitkeep

@@ -37,9 +37,10 @@ except ImportError:  # tests/ became a package
 REPO = Path(__file__).resolve().parents[1]
 SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
 
-#: Hard limits per snakemake call; the whole test must stay under ~3 minutes.
-LOCAL_TIMEOUT = 60
-SLURM_TIMEOUT = 110
+#: Hard limits per snakemake call. Each allows for a cold numba compile in its first job
+#: (up to several minutes on a loaded 2-core machine) and 16 one-at-a-time Slurm jobs.
+LOCAL_TIMEOUT = 900
+SLURM_TIMEOUT = 900
 
 
 @dataclasses.dataclass(frozen=True)
@@ -54,14 +55,18 @@ class Workflow:
 
 
 WORKFLOWS = [
-    # The real pipeline on the tiny study: samples -> 3 evaluation chunks (scattergather) ->
-    # gather -> impact field. Logs carry timestamps and are not compared.
+    # The real pipeline on the tiny study, streamed: design -> 16 evaluate chunks that reduce
+    # their trajectories to per-point partials (scattergather) -> summed statistics -> impact
+    # field. Logs and Snakemake's benchmark records carry timestamps and are not compared.
     Workflow(
         "pipeline",
         snakefile=REPO / "Snakefile",
-        configfile=REPO / "tests" / "data" / "tiny_config.yaml",
-        extra_args=("results/fields/impact_field.nc",),
-        ignore=("logs/*", "logs/**/*"),
+        configfile=REPO / "tests" / "data" / "tiny_streamed.yaml",
+        extra_args=(
+            "results/tiny-streamed/fields/impact_field.nc",
+            "results/tiny-streamed/statistics/envelope.nc",
+        ),
+        ignore=("*/logs/*", "*/benchmarks/*"),
     ),
 ]
 
@@ -280,5 +285,7 @@ def test_slurm_matches_local(slurm: SlurmCluster, workflow: Workflow, tmp_path: 
     results_local = tmp_path / "local" / "results"
     results_slurm = tmp_path / "slurm" / "results"
     assert any(results_local.rglob("*")), "local run produced no results/"
+    partials = list((results_slurm / "tiny-streamed/partials/envelope").glob("chunk-*.nc"))
+    assert len(partials) >= 16, partials
     problems = compare_results(results_local, results_slurm, ignore=workflow.ignore)
     assert not problems, "Slurm and local results differ:\n" + "\n".join(problems)

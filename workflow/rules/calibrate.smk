@@ -15,6 +15,8 @@ rule calibrate:
         ),
     log:
         f"{R}/logs/calibrate.log",
+    benchmark:
+        f"{R}/benchmarks/calibrate.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 2

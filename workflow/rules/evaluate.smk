@@ -3,6 +3,8 @@ rule compile_kernels:
         KERNELS,
     log:
         f"{R}/logs/compile_kernels.log",
+    benchmark:
+        f"{R}/benchmarks/compile_kernels.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1

@@ -9,6 +9,8 @@ rule impact_field:
         ),
     log:
         f"{R}/logs/fields/{{field}}.log",
+    benchmark:
+        f"{R}/benchmarks/fields/{{field}}.tsv"
     wildcard_constraints:
         field="|".join(RUN_OF_FIELD),
     conda:
@@ -35,6 +37,8 @@ rule tables:
         md=f"{R}/tables/impact_probability.md",
     log:
         f"{R}/logs/tables.log",
+    benchmark:
+        f"{R}/benchmarks/tables.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1

@@ -10,6 +10,8 @@ rule figure3:
         svg=f"{R}/figures/figure3_impact_field.svg",
     log:
         f"{R}/logs/figures/figure3.log",
+    benchmark:
+        f"{R}/benchmarks/figures/figure3.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -34,6 +36,8 @@ rule variant_figure:
         svg=f"{R}/figures/{{figure}}.svg",
     log:
         f"{R}/logs/figures/{{figure}}.log",
+    benchmark:
+        f"{R}/benchmarks/figures/{{figure}}.tsv"
     wildcard_constraints:
         figure="|".join(FIGURE_OF_VARIANT) or "no-variant",
     conda:
@@ -61,6 +65,8 @@ rule example_trajectories:
         nc=f"{R}/figures/example_trajectories.nc",
     log:
         f"{R}/logs/figures/examples.log",
+    benchmark:
+        f"{R}/benchmarks/figures/examples.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1

@@ -9,6 +9,8 @@ rule summary:
         ),
     log:
         f"{R}/logs/summary.log",
+    benchmark:
+        f"{R}/benchmarks/summary.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1

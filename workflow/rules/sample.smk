@@ -3,6 +3,8 @@ rule sample:
         f"{R}/design/{{run}}.nc",
     log:
         f"{R}/logs/sample/{{run}}.log",
+    benchmark:
+        f"{R}/benchmarks/sample/{{run}}.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1

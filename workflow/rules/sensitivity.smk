@@ -3,6 +3,8 @@ rule sensitivity_sample:
         f"{R}/sensitivity/samples/{{design}}-{{kind}}.nc",
     log:
         f"{R}/logs/sensitivity/sample-{{design}}-{{kind}}.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/sample-{{design}}-{{kind}}.tsv"
     wildcard_constraints:
         kind="sobol|pce",
     conda:
@@ -25,6 +27,8 @@ rule sensitivity_evaluate:
         f"{R}/sensitivity/evaluations/{{design}}-{{kind}}/chunk-{{scatteritem}}.nc",
     log:
         f"{R}/logs/sensitivity/evaluate-{{design}}-{{kind}}-{{scatteritem}}.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/evaluate-{{design}}-{{kind}}-{{scatteritem}}.tsv"
     wildcard_constraints:
         kind="sobol|pce",
     conda:
@@ -49,6 +53,8 @@ rule sensitivity_gather:
         f"{R}/sensitivity/evaluations/{{design}}-{{kind}}.nc",
     log:
         f"{R}/logs/sensitivity/gather-{{design}}-{{kind}}.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/gather-{{design}}-{{kind}}.tsv"
     wildcard_constraints:
         kind="sobol|pce",
     conda:
@@ -72,6 +78,8 @@ rule sobol:
         ),
     log:
         f"{R}/logs/sensitivity/sobol.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/sobol.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -95,6 +103,8 @@ rule pce:
         ),
     log:
         f"{R}/logs/sensitivity/pce.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/pce.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -119,6 +129,8 @@ rule sensitivity_figure:
         svg=f"{R}/figures/sobol_indices.svg",
     log:
         f"{R}/logs/sensitivity/figure.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/figure.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1
@@ -137,6 +149,8 @@ rule sensitivity_summary:
         f"{R}/sensitivity/summary.md",
     log:
         f"{R}/logs/sensitivity/summary.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/summary.tsv"
     conda:
         "../envs/stochsep.yaml"
     threads: 1

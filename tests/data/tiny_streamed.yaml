@@ -1,0 +1,13 @@
+# The tiny study streamed as a large one is: no per-trajectory records, 16 evaluate chunks of
+# about 75 trajectories each (the Slurm test runs it locally and through the Slurm profile).
+study: tiny-streamed
+seed: 7
+envelope:
+  design: grid
+  grid: {airspeed: 7, alpha: 19}
+  realizations: 2
+  levels: [none, strong]
+records: {mode: none}
+scatter: {evaluate: 16}
+variants: {}
+sensitivity: {enabled: false}
