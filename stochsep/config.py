@@ -23,6 +23,9 @@ from stochsep.errors import ConfigError
 
 __all__ = ["load_config", "schema", "config_sha256", "get_key", "set_key"]
 
+#: The turbulence levels, in the order of their stream-key codes (MODEL §6).
+LEVELS = ("none", "weak", "moderate", "strong")
+
 #: Marker key set on a validated configuration (ignored by the schema check on reload).
 _LOADED = "_stochsep_validated"
 

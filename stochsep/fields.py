@@ -11,13 +11,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import xarray as xr
-from scipy import stats
 
 import stochsep
 from stochsep import paper
-from stochsep.config import config_sha256, load_config
+from stochsep.config import LEVELS, config_sha256, load_config
 from stochsep.errors import InputError
-from stochsep.turbulence import LEVELS
 
 __all__ = [
     "binomial_interval",
@@ -52,6 +50,8 @@ def binomial_interval(
     lower, upper : ndarray
         Bounds in [0, 1], shaped like ``k``.
     """
+    from scipy import stats  # scipy.stats costs a second of start-up: only where used
+
     k = np.asarray(k, float)
     n = np.asarray(n, float)
     alpha = 1.0 - confidence

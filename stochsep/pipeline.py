@@ -1,5 +1,9 @@
 """The pipeline's steps as plain functions: each workflow script makes exactly one call here.
 
+Each Snakemake job is a fresh process, so the engine (numba) and chaospy are imported only by
+the steps that use them: a job that bins statistics or draws a table starts in about half the
+time.
+
 Every output is written atomically (temporary name, then rename), so a killed run never
 leaves a partial file that a rerun would take for finished.
 """
@@ -18,9 +22,6 @@ import numpy as np
 import xarray as xr
 
 from stochsep import paper
-from stochsep.calibration import calibrate
-from stochsep.config import load_config
-from stochsep.engine import evaluate, trajectory
 from stochsep.errors import InputError
 from stochsep.fields import (
     gather,
@@ -30,16 +31,17 @@ from stochsep.fields import (
     turbulence_effect_from_statistics,
 )
 from stochsep.io import atomic_path, open_dataset, write_netcdf
-from stochsep.sampling import design_points, n_trajectories
-from stochsep.study import (
+from stochsep.runs import (
     MAIN_RUN,
-    combine_partials,
-    evaluate_range,
-    point_statistics,
+    RULE_SECTIONS,
+    config_from_params,
     records_plan,
+    rule_keys,
+    rule_params,
     run_config,
-    run_selection,
+    run_trajectories,
 )
+from stochsep.study import combine_partials, evaluate_range, point_statistics
 
 __all__ = [
     "RULE_SECTIONS",
@@ -62,127 +64,11 @@ __all__ = [
     "step_compile",
 ]
 
-#: What every trajectory depends on.
-PHYSICS = (
-    "study",
-    "seed",
-    "aircraft",
-    "atmosphere",
-    "aero",
-    "release",
-    "integration",
-    "turbulence",
-)
-
-#: The config (dotted prefixes) each rule reads: its params carry exactly these leaves, so an
-#: edit reruns only the rules that read the edited key. ``run.stores`` and ``run.levels`` are a
-#: run's selection (the study's, or a variant's).
-RULE_SECTIONS: dict[str, tuple[str, ...]] = {
-    "sample": ("study", "seed", "envelope", "stores", "run"),
-    "evaluate": (*PHYSICS, "statistics", "records"),
-    "impact_field": ("study", "seed", "envelope.airspeed", "envelope.alpha", "fields"),
-    "tables": ("study", "seed", "fields.confidence", "fields.interval"),
-    "example_trajectories": (*PHYSICS, "stores", "figures.examples"),
-    "calibrate": (
-        *PHYSICS,
-        "stores",
-        "envelope.airspeed",
-        "envelope.alpha",
-        "envelope.grid",
-        "calibrate",
-    ),
-    "sensitivity_sample": (
-        "study",
-        "seed",
-        "stores",
-        "sensitivity.designs",
-        "sensitivity.n_base",
-        "sensitivity.pce_order",
-        "sensitivity.pce_samples",
-    ),
-    "sensitivity_evaluate": (
-        *PHYSICS,
-        "envelope.airspeed",
-        "envelope.alpha",
-        "sensitivity.grid",
-        "sensitivity.level",
-    ),
-    "sobol": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.n_resamples"),
-    "pce": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.pce_order"),
-    "sensitivity_summary": ("study", "seed", "stores", "sensitivity.designs"),
-}
-
 
 def log(msg: str) -> None:
     """A timestamped progress line on standard error (the rule's log file)."""
     sys.stderr.write(f"[{time.strftime('%H:%M:%S')}] {msg}\n")
     sys.stderr.flush()
-
-
-def _leaves(node: Any, prefix: str) -> list[tuple[str, Any]]:
-    if isinstance(node, Mapping) and node:
-        out: list[tuple[str, Any]] = []
-        for k in sorted(node):
-            out += _leaves(node[k], f"{prefix}.{k}")
-        return out
-    return [(prefix, node)]
-
-
-def _node(cfg: Mapping[str, Any], dotted: str) -> Any:
-    node: Any = cfg
-    for part in dotted.split("."):
-        node = node[part]
-    return node
-
-
-def _run_view(config: Mapping[str, Any], run: str) -> dict[str, Any]:
-    cfg = dict(run_config(config, run))
-    stores, levels = run_selection(config, run)
-    cfg["run"] = {"stores": stores, "levels": levels}
-    return cfg
-
-
-def rule_keys(config: Mapping[str, Any], rule: str, run: str = MAIN_RUN) -> list[str]:
-    """The dotted config keys (leaves) that ``rule`` reads, for one run."""
-    view = _run_view(config, run)
-    return [k for prefix in RULE_SECTIONS[rule] for k, _ in _leaves(_node(view, prefix), prefix)]
-
-
-def rule_params(config: Mapping[str, Any], rule: str, run: str = MAIN_RUN) -> list[str]:
-    """A rule's params: one ``'dotted.key=<json>'`` string per config leaf it reads.
-
-    Snakemake compares params one by one, so its rerun reason names the edited keys.
-    """
-    view = _run_view(config, run)
-    return [
-        f"{k}={json.dumps(v, sort_keys=True)}"
-        for prefix in RULE_SECTIONS[rule]
-        for k, v in _leaves(_node(view, prefix), prefix)
-    ]
-
-
-def config_from_params(params: Sequence[str]) -> dict[str, Any]:
-    """The configuration a rule received (:func:`rule_params`), validated; keys it did not
-    receive take their defaults, and ``run`` (the run's selection) is kept beside them."""
-    raw: dict[str, Any] = {}
-    for item in params:
-        key, _, text = str(item).partition("=")
-        node = raw
-        parts = key.split(".")
-        for part in parts[:-1]:
-            node = node.setdefault(part, {})
-        node[parts[-1]] = json.loads(text)
-    run = raw.pop("run", None)
-    cfg = load_config(raw)
-    if run is not None:
-        cfg["run"] = run
-    return cfg
-
-
-def run_trajectories(config: Mapping[str, Any], run: str) -> int:
-    """Trajectories of a run (its design's realisations summed)."""
-    stores, levels = run_selection(config, run)
-    return n_trajectories(design_points(config, stores=stores, levels=levels))
 
 
 def chunk_bounds(scatteritem: str, n_samples: int) -> tuple[int, int]:
@@ -198,6 +84,8 @@ def chunk_bounds(scatteritem: str, n_samples: int) -> tuple[int, int]:
 
 def step_sample(params: Sequence[str], run: str, output: str) -> None:
     """Write a run's design points (``results/<study>/design/<run>.nc``)."""
+    from stochsep.sampling import design_points  # engine and chaospy: only where needed
+
     cfg = config_from_params(params)
     sel = cfg.pop("run")
     ds = design_points(cfg, stores=sel["stores"], levels=sel["levels"])
@@ -222,6 +110,8 @@ def step_evaluate(
     Writes the chunk's partial statistics and its per-trajectory records (empty unless the
     ``records`` section keeps some).
     """
+    from stochsep.sampling import n_trajectories
+
     cfg = config_from_params(params)
     d = open_dataset(design, what="design")
     n = n_trajectories(d)
@@ -265,6 +155,8 @@ def step_gather_statistics(partials: Sequence[str], design: str, output: str) ->
 
 def step_gather(inputs: Sequence[str], design: str, output: str) -> None:
     """Concatenate a run's per-trajectory records by sample index."""
+    from stochsep.sampling import n_trajectories
+
     d = open_dataset(design, what="design")
     chunks = [open_dataset(p, what="records chunk") for p in inputs]
     mode = chunks[0].attrs.get("records", "all") if chunks else "all"
@@ -355,6 +247,7 @@ def step_field_figure(field: str, outputs: Sequence[str], title: str) -> None:
 
 def step_examples(params: Sequence[str], outputs: Sequence[str], netcdf: str) -> None:
     """Example trajectories relative to the aircraft, tail drawn (PNG, SVG, and the data)."""
+    from stochsep.engine import trajectory
     from stochsep.plots import plot_trajectories, save_figure
 
     cfg = config_from_params(params)
@@ -411,6 +304,7 @@ def step_calibrate(
     threads: int = 1,
 ) -> None:
     """Bisection of the calibration key; writes the iterates, a JSON summary and a figure."""
+    from stochsep.calibration import calibrate
     from stochsep.plots import plot_calibration, save_figure
 
     cfg = config_from_params(params)
@@ -571,6 +465,7 @@ def step_compile(output: str) -> None:
     import numba
 
     import stochsep
+    from stochsep.engine import evaluate, trajectory
 
     lines = [f"stochsep {stochsep.__version__}, numba {numba.__version__}"]
     base = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}

@@ -19,10 +19,8 @@ import numpy as np
 import xarray as xr
 
 from stochsep.config import load_config
-from stochsep.engine import evaluate
 from stochsep.fields import concat
 from stochsep.reports import sensitivity_summary
-from stochsep.sensitivity import parse_distribution
 
 __all__ = [
     "expand_designs",
@@ -92,6 +90,8 @@ def expand_designs(config: Mapping[str, Any] | None = None) -> dict[str, dict[st
 
                 raise ConfigError(f"config key '{key}.parameters': missing {sorted(missing)}")
             for q in ("mass", "length", "diameter"):
+                from stochsep.sensitivity import parse_distribution  # chaospy, where needed
+
                 parse_distribution(params[q], key=f"{key}.parameters.{q}")
             out[name] = {q: params[q] for q in ("mass", "length", "diameter")}
     return out
@@ -196,6 +196,8 @@ def _envelope_metrics_block(
         },
         coords={"sample": (np.repeat(idx.astype(np.int64), G) * G + np.tile(np.arange(G), n))},
     )
+    from stochsep.engine import evaluate  # numba: only in the jobs that evaluate
+
     ev = evaluate(inner, cfg, threads=threads)
     c = ev["min_clearance"].values.reshape(n, v.size, a.size)
     frac_alpha = fraction_below_zero(c, a)

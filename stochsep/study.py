@@ -18,21 +18,28 @@ chunking (:func:`combine_partials`). Per-trajectory records are an opt-in (:func
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
-from stochsep.config import VARIANT_SECTIONS, load_config
-from stochsep.engine import evaluate
-from stochsep.errors import ConfigError, InputError
-from stochsep.sampling import point_of, samples_of
+from stochsep.config import load_config
+from stochsep.errors import InputError
+from stochsep.runs import (
+    MAIN_RUN,
+    field_name,
+    records_plan,
+    run_config,
+    run_selection,
+    run_trajectories,
+    runs,
+)
 
 __all__ = [
     "MAIN_RUN",
     "runs",
+    "run_trajectories",
     "run_config",
     "run_selection",
     "field_name",
@@ -75,65 +82,6 @@ STAT_ATTRS: dict[str, dict[str, str]] = {
         "long_name": "trajectories per min_clearance bin (first and last bins open)",
     },
 }
-
-
-# ---------------------------------------------------------------- runs
-#: Name of a study's main evaluation run; the other runs are its declared ``variants``.
-MAIN_RUN = "envelope"
-
-
-def runs(config: Mapping[str, Any]) -> list[str]:
-    """The evaluation runs of a study: the main run, then each declared variant."""
-    cfg = load_config(config)
-    return [MAIN_RUN, *cfg["variants"]]
-
-
-def _merged(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
-    out = copy.deepcopy(dict(base))
-    for k, v in override.items():
-        out[k] = _merged(out[k], v) if isinstance(v, Mapping) else copy.deepcopy(v)
-    return out
-
-
-def run_config(config: Mapping[str, Any], run: str) -> dict[str, Any]:
-    """The configuration of one run: the study's, with a variant's overrides applied.
-
-    Raises
-    ------
-    ConfigError
-        An unknown run, or an override that makes the configuration invalid (the message
-        names the variant).
-    """
-    cfg = load_config(config)
-    if run == MAIN_RUN:
-        return cfg
-    if run not in cfg["variants"]:
-        raise ConfigError(
-            f"run {run!r}: not {MAIN_RUN!r} nor one of the variants {list(cfg['variants'])}"
-        )
-    var = cfg["variants"][run]
-    merged = dict(cfg)
-    for section in VARIANT_SECTIONS:
-        if section in var:
-            merged[section] = _merged(cfg[section], var[section])
-    try:
-        return load_config(merged)
-    except ConfigError as exc:
-        raise ConfigError(f"config key 'variants.{run}': {exc}") from None
-
-
-def run_selection(config: Mapping[str, Any], run: str) -> tuple[list[str], list[str]]:
-    """The stores and turbulence levels a run evaluates."""
-    cfg = load_config(config)
-    var = {} if run == MAIN_RUN else cfg["variants"][run]
-    return list(var.get("stores", cfg["stores"])), list(
-        var.get("levels", cfg["envelope"]["levels"])
-    )
-
-
-def field_name(run: str) -> str:
-    """File stem of a run's impact field: ``impact_field`` or ``impact_field-<variant>``."""
-    return "impact_field" if run == MAIN_RUN else f"impact_field-{run}"
 
 
 # ---------------------------------------------------------------- reduction
@@ -304,20 +252,6 @@ def clearance_moments(stats: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
 
 
 # ---------------------------------------------------------------- records
-def records_plan(records: Mapping[str, Any], n: int) -> tuple[str, int]:
-    """What an evaluate job keeps per trajectory: ``('all'|'every'|'none', k)``.
-
-    ``records.mode: auto`` keeps every trajectory up to ``records.max_trajectories`` in the
-    run and none beyond; ``every`` keeps realisations 0, k, 2k, ... of every point.
-    """
-    mode = records["mode"]
-    if mode == "auto":
-        return ("all", 1) if n <= records["max_trajectories"] else ("none", 0)
-    if mode == "every":
-        return "every", int(records["every"])
-    return mode, 1 if mode == "all" else 0
-
-
 def record_mask(realization: np.ndarray, plan: tuple[str, int]) -> np.ndarray | None:
     """Rows of a block to keep as records (None: keep none)."""
     mode, k = plan
@@ -372,6 +306,9 @@ def evaluate_range(
     records : xarray.Dataset or None
         The kept trajectories' evaluations (dim ``sample``), or None when none are kept.
     """
+    from stochsep.engine import evaluate
+    from stochsep.sampling import point_of, samples_of
+
     cfg = load_config(config)
     edges = histogram_edges(cfg["statistics"])
     parts: list[xr.Dataset] = []

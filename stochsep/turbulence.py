@@ -52,6 +52,7 @@ import scipy.linalg
 import xarray as xr
 from numba import njit
 
+from stochsep.config import LEVELS
 from stochsep.core.gusts import (
     B_C,
     B_LQ,
@@ -85,7 +86,6 @@ __all__ = [
 ]
 
 #: Turbulence levels, in increasing intensity.
-LEVELS = ("none", "weak", "moderate", "strong")
 #: Low-altitude coefficient c (1/m): exact metric form of 0.000823 1/ft.
 C_EXACT = 0.0027
 #: Low-altitude coefficient c (1/m) as printed in the seed paper.

@@ -18,6 +18,7 @@ from stochsep.study import (
     reduce_block,
     run_config,
     run_selection,
+    run_trajectories,
     runs,
 )
 
@@ -93,6 +94,23 @@ def test_implicit_samples_equal_the_materialised_table():
         )
     with pytest.raises(stochsep.InputError, match="outside"):
         samples_of(d, 0, n + 1)
+
+
+@pytest.mark.parametrize(
+    "env",
+    [
+        {"design": "grid", "grid": {"airspeed": 3, "alpha": 5}, "realizations": 4},
+        {"design": "sobol", "n_points": 17, "realizations": 2, "levels": ["weak", "none"]},
+    ],
+)
+def test_run_sizes_from_the_config_equal_the_designs(env):
+    cfg = stochsep.load_config(
+        {"envelope": env, "variants": {"v": {"stores": ["II"], "levels": ["strong"]}}}
+    )
+    for run in runs(cfg):
+        stores, levels = run_selection(cfg, run)
+        d = design_points(cfg, stores=stores, levels=levels)
+        assert run_trajectories(cfg, run) == n_trajectories(d) == d.attrs["n_trajectories"]
 
 
 def test_records_plans():

@@ -1,8 +1,17 @@
+import functools
+
 import stochsep
 from snakemake.utils import validate
-from stochsep.pipeline import rule_params, run_trajectories
+from stochsep.runs import (
+    MAIN_RUN,
+    field_name,
+    records_plan,
+    rule_params,
+    run_config,
+    run_trajectories,
+    runs,
+)
 from stochsep.sensitivity_study import expand_designs
-from stochsep.study import MAIN_RUN, field_name, records_plan, runs
 
 # Validate the configuration before any job runs: JSON Schema (types, ranges, defaults)
 # and then the library's own checks (the same schema plus cross-key rules).
@@ -48,15 +57,20 @@ def config_params(rule):
     Snakemake compares params one by one, so an edit reruns only the rules that read the
     edited key, and the rerun reason names it (stochsep.pipeline.RULE_SECTIONS).
     """
-    n = len(rule_params(STUDY_CONFIG, rule))
+    n = len(run_params(rule, MAIN_RUN))
 
     def leaf(i):
         def value(wildcards):
-            return rule_params(STUDY_CONFIG, rule, wildcards.get("run", MAIN_RUN))[i]
+            return run_params(rule, wildcards.get("run", MAIN_RUN))[i]
 
         return value
 
     return [leaf(i) for i in range(n)]
+
+
+@functools.lru_cache(maxsize=None)
+def run_params(rule, run):
+    return tuple(rule_params(STUDY_CONFIG, rule, run))
 
 
 def final_outputs():
@@ -94,7 +108,7 @@ def field_of_figure(wildcards):
 
 def title_of_figure(wildcards):
     run = FIGURE_OF_VARIANT[wildcards.figure]
-    model = stochsep.study.run_config(STUDY_CONFIG, run)["aero"]["model"]
+    model = run_config(STUDY_CONFIG, run)["aero"]["model"]
     return f"Variant {run}: aero model {model}" + (
         " (Figure 5 analogue)" if wildcards.figure == "figure5_cfd_paper" else ""
     )
