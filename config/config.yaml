@@ -10,11 +10,12 @@ aircraft:                 # C-130H-like transport (MODEL §3) [assumption]
   cl_alpha: 5.16          # 1/rad
   pitch_attitude: null    # deg; null = level-flight trim
   tail:                   # chord at the door's lateral station, aircraft axes from the door [assumption]
-    # z_A = -0.824 m is what the `calibrate` rule fits on this study's 61 x 181 grid so that
-    # store I without turbulence gives the paper's 19.43 % (MODEL.md's -0.85 m is the same fit
-    # on a 31 x 91 grid with a finer step; the schema default stays -0.85).
-    leading_edge: [-10.0, -0.824]   # m (x_A, z_A)
-    trailing_edge: [-13.5, -0.824]  # m
+    # z_A = -0.808 m is what the `calibrate` rule fits on this study's 61 x 181 grid, with the
+    # trapezoid rule over the envelope, so that store I without turbulence gives the paper's
+    # 19.43 % (MODEL.md's -0.85 m is an unweighted fit on a 31 x 91 grid with a finer step;
+    # the schema default stays -0.85).
+    leading_edge: [-10.0, -0.808]   # m (x_A, z_A)
+    trailing_edge: [-13.5, -0.808]  # m
     thickness: 0.4                  # m
     height: null                    # m; when set, moves both chord ends (the calibrated key)
 

@@ -20,6 +20,8 @@ from stochsep.errors import ConfigError
 __all__ = [
     "envelope_grid_samples",
     "impact_probability",
+    "grid_weights",
+    "curvature",
     "calibrate",
     "second_derivative",
     "N_SCAN",
@@ -64,10 +66,27 @@ def envelope_grid_samples(
 
 
 def impact_probability(
-    cfg: Mapping[str, Any], samples: xr.Dataset, threads: int | None = None
+    cfg: Mapping[str, Any],
+    samples: xr.Dataset,
+    threads: int | None = None,
+    weights: np.ndarray | None = None,
 ) -> float:
-    """Fraction of ``samples`` whose trajectory strikes the tail under ``cfg``."""
-    return float(evaluate(samples, cfg, threads=threads)["impact"].mean())
+    """Envelope impact probability of ``samples`` under ``cfg``.
+
+    With ``weights`` (one per sample, summing to 1, e.g. the trapezoid weights of
+    :func:`envelope_grid_samples`' grid) the weighted sum of the impact indicator, the
+    quadrature of MODEL §8; without, the fraction of impacting samples.
+    """
+    hit = evaluate(samples, cfg, threads=threads)["impact"].values.astype(float)
+    return float(hit.mean() if weights is None else np.dot(weights, hit))
+
+
+def grid_weights(cfg: Mapping[str, Any]) -> np.ndarray:
+    """Trapezoid weights of the calibration grid, in :func:`envelope_grid_samples` order."""
+    from stochsep.quadrature import trapezoid_weights
+
+    grid = cfg["calibrate"]["grid"] or cfg["envelope"]["grid"]
+    return trapezoid_weights(grid["airspeed"], grid["alpha"]).ravel()
 
 
 #: Heights (key values) of the coarse scan over the bracket before bisecting.
@@ -94,6 +113,50 @@ def second_derivative(values: np.ndarray, step: float) -> float:
     """
     k = FD_OFFSETS.astype(float)
     return float(np.sum((k**2 - 2.0) * np.asarray(values, float)) / (7.0 * step**2))
+
+
+def curvature(
+    config: Mapping[str, Any],
+    store: str,
+    *,
+    value: float,
+    step: float,
+    key: str = "aircraft.tail.height",
+    level: str = "none",
+    threads: int | None = None,
+) -> float:
+    """P''(value): the second derivative of a store's envelope impact probability with
+    respect to a config key, by :func:`second_derivative` on the calibration grid.
+
+    Parameters
+    ----------
+    config : Mapping
+        Study configuration.
+    store : str
+        Store name.
+    value, step : float
+        Centre and spacing of the five-point stencil (key units).
+    key : str
+        Numeric dotted config key (default the tail height, m).
+    level : str
+        Turbulence level of the envelope evaluation.
+
+    Returns
+    -------
+    float
+        P'' in 1 / (key units)², e.g. m-2.
+    """
+    cfg = load_config(config)
+    grid = cfg["calibrate"]["grid"] or cfg["envelope"]["grid"]
+    samples = envelope_grid_samples(cfg, store, level, grid["airspeed"], grid["alpha"])
+    weights = grid_weights(cfg)
+    p = [
+        impact_probability(
+            load_config(set_key(cfg, key, float(value + k * step))), samples, threads, weights
+        )
+        for k in FD_OFFSETS
+    ]
+    return second_derivative(np.array(p), step)
 
 
 def _scan_text(h: np.ndarray, p: np.ndarray, units: str) -> str:
@@ -181,8 +244,12 @@ def calibrate(
         configured = cfg["aircraft"]["tail"]["leading_edge"][1]
     units = _UNITS.get(key, "")
 
+    weights = grid_weights(cfg)
+
     def prob(x: float) -> float:
-        return impact_probability(load_config(set_key(cfg, key, float(x))), samples, threads)
+        return impact_probability(
+            load_config(set_key(cfg, key, float(x))), samples, threads, weights
+        )
 
     # 1. scan
     h_scan = np.linspace(lo, hi, n_scan)

@@ -320,9 +320,52 @@ def impact_table(
 def impact_table_from_statistics(
     statistics: xr.Dataset, *, confidence: float = 0.95, method: str = "wilson"
 ) -> pd.DataFrame:
-    """:func:`impact_table` from per-design-point statistics (the same counts)."""
-    st = statistics
-    return _table(st, st["n_trials"].values, st["n_impacts"].values, confidence, method)
+    """The Table 2 analogue from per-design-point statistics: envelope probabilities as
+    integrals (:func:`stochsep.quadrature.envelope_estimates`), each interval labelled.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of :func:`impact_table`, where ``impact_percent`` is the quadrature (grid)
+        or sample mean (random design) and ``ci_lower_percent``, ``ci_upper_percent`` are the
+        interval named in ``interval_kind``: the Monte Carlo ``confidence`` interval for a
+        turbulent cell, ± the discretisation estimate for a calm (deterministic) one. Also
+        ``mc_se_percent``, ``discretisation_percent``, ``effect_points`` (turbulent − calm on
+        the same points), ``effect_se_points``, ``effect_significant`` (its ``confidence``
+        interval excludes 0) and ``quadrature``. ``method`` is unused (binomial intervals
+        describe bins of the impact field, not envelope integrals).
+    """
+    from scipy import stats as sps
+
+    from stochsep.quadrature import envelope_estimates
+
+    del method
+    z = float(sps.norm.ppf(0.5 + confidence / 2))
+    e = envelope_estimates(statistics)
+    order = {lv: i for i, lv in enumerate(LEVELS)}
+    e = e.sort_values(
+        ["store", "turbulence"], key=lambda c: c.map(order) if c.name == "turbulence" else c
+    ).reset_index(drop=True)
+    calm = e["mc_se"] == 0
+    half = np.where(calm, e["discretisation"], z * e["mc_se"])
+    pct = f"{100 * confidence:g} %"
+    g = e[["store", "turbulence", "n_trials", "n_impacts"]].copy()
+    g["impact_percent"] = 100.0 * e["probability"]
+    g["ci_lower_percent"] = 100.0 * (e["probability"] - half)
+    g["ci_upper_percent"] = 100.0 * (e["probability"] + half)
+    g["interval_kind"] = np.where(calm, "discretisation (grid refinement)", f"Monte Carlo {pct}")
+    g["mc_se_percent"] = 100.0 * e["mc_se"]
+    g["discretisation_percent"] = 100.0 * e["discretisation"]
+    g["effect_points"] = 100.0 * e["effect"]
+    g["effect_se_points"] = 100.0 * e["effect_se"]
+    g["effect_significant"] = np.abs(e["effect"]) > z * e["effect_se"]
+    g["quadrature"] = e["quadrature"]
+    g["paper_percent"] = [
+        paper.paper_percent(s, lv) for s, lv in zip(g["store"], g["turbulence"], strict=True)
+    ]
+    g["paper_percent"] = g["paper_percent"].astype(float)
+    g["difference_points"] = g["impact_percent"] - g["paper_percent"]
+    return g
 
 
 def _table(

@@ -222,8 +222,11 @@ def step_tables(statistics: Mapping[str, str], params: Sequence[str], csv: str, 
     pct = f"{100 * f['confidence']:g} %"
     head = (
         f"# Impact probability (Table 2 analogue)\n\nTrajectories: {int(table['n_trials'].sum())}. "
-        f"Intervals: {pct} {f['interval']}. Paper: Silva & de Oliveira Neto (2002), Table 2 and "
-        "Figure 5 (moderate turbulence is defined but not tabulated there).\n\n"
+        "Envelope probabilities are integrals over the envelope (column `quadrature`); each "
+        f"cell's interval is the one named in `interval_kind` ({pct} Monte Carlo for turbulent "
+        "cells, the discretisation estimate for deterministic ones). Paper: Silva & de Oliveira "
+        "Neto (2002), Table 2 and Figure 5 (moderate turbulence is defined but not tabulated "
+        "there).\n\n"
     )
     with atomic_path(md) as tmp:
         tmp.write_text(head + _markdown_table(table))
@@ -304,7 +307,8 @@ def step_calibrate(
     threads: int = 1,
 ) -> None:
     """Bisection of the calibration key; writes the iterates, a JSON summary and a figure."""
-    from stochsep.calibration import calibrate
+    from stochsep.calibration import calibrate, curvature
+    from stochsep.config import set_key
     from stochsep.plots import plot_calibration, save_figure
 
     cfg = config_from_params(params)
@@ -336,6 +340,20 @@ def step_calibrate(
         if k in a
     }
     summary["bracket"] = [float(x) for x in np.ravel(a.get("bracket", cfg["calibrate"]["bracket"]))]
+    if cfg["calibrate"]["key"] == "aircraft.tail.height" and "fd_step" in a:
+        # P''(h) of every store at the fitted height: the curvature argument of the summary
+        fitted_cfg = set_key(cfg, "aircraft.tail.height", float(a["fitted_value"]))
+        summary["curvature"] = {
+            s: curvature(
+                fitted_cfg,
+                s,
+                value=float(a["fitted_value"]),
+                step=float(a["fd_step"]),
+                threads=threads,
+            )
+            for s in cfg["stores"]
+        }
+        summary["curvature_units"] = "m-2"
     for k in ("d2p_dh2", "d2p_dh2_resolution"):
         if k in ds:
             summary[k] = float(ds[k])
@@ -367,92 +385,24 @@ def step_summary(
     sensitivity: str | None = None,
     statistics: str | None = None,
 ) -> None:
-    """``results/summary.md``: headline numbers beside the paper's."""
+    """``results/<study>/summary.md``: headline numbers beside the paper's
+    (:func:`stochsep.reports.study_summary`)."""
     import pandas as pd
 
-    t = pd.read_csv(table_csv)
-    cal = json.loads(Path(calibration_json).read_text())
-    main = t[t["run"] == MAIN_RUN]
-    cfd = t[t["run"] != MAIN_RUN]
-    lines = [
-        "# stochsep study summary",
-        "",
-        f"Trajectories evaluated in the envelope study: {int(main['n_trials'].sum())} "
-        f"(the paper ran {paper.N_TRAJECTORIES}); variants: "
-        + (
-            ", ".join(f"{r} {int(g['n_trials'].sum())}" for r, g in cfd.groupby("run", sort=False))
-            or "none"
-        )
-        + ".",
-        "",
-        "## Impact probability (%), ours [95 % interval] beside the paper's Table 2",
-        "",
-        "| store | turbulence | ours | interval | paper | ours − paper |",
-        "|---|---|---|---|---|---|",
-    ]
-    for _, r in main.iterrows():
-        pp = "—" if pd.isna(r["paper_percent"]) else f"{r['paper_percent']:.2f}"
-        dd = "—" if pd.isna(r["difference_points"]) else f"{r['difference_points']:+.2f}"
-        lines.append(
-            f"| {r['store']} | {r['turbulence']} | {r['impact_percent']:.2f} | "
-            f"[{r['ci_lower_percent']:.2f}, {r['ci_upper_percent']:.2f}] | {pp} | {dd} |"
-        )
-    if not cfd.empty:
-        lines += [
-            "",
-            "## Variants (the config's `variants`; `cfd-paper` is the paper's Figure 5)",
-            "",
-        ]
-    for _, r in cfd.iterrows():
-        pp = "" if pd.isna(r["paper_percent"]) else f" (paper {r['paper_percent']:.2f} %)"
-        lines.append(
-            f"- {r['run']} (aero model `{r['aero_model']}`), store {r['store']}, "
-            f"{r['turbulence']}: {r['impact_percent']:.2f} % "
-            f"[{r['ci_lower_percent']:.2f}, {r['ci_upper_percent']:.2f}]{pp}"
-        )
-    lines += [
-        "",
-        "## Calibration",
-        "",
-        f"- `{cal['key']}` fitted to {cal['fitted_value']:.4f} {cal['units']} so that store "
-        f"{cal['store']} ({cal['level']}) gives {100 * cal['fitted_probability']:.2f} % "
-        f"(target {100 * cal['target']:.2f} %, grid {cal['grid']}); the config has "
-        f"{cal['configured_value']:.4f} {cal['units']} (difference {cal['difference']:+.4f}, "
-        f"{'within' if cal['agrees_with_config'] else 'OUTSIDE'} the {cal['agreement_tolerance']} tolerance).",
-        "- Residuals of the other Table 2 cells (ours − paper, points): "
-        + ", ".join(
-            f"{r['store']}/{r['turbulence']} {r['difference_points']:+.2f}"
-            for _, r in main.iterrows()
-            if not pd.isna(r["difference_points"])
-            and not (r["store"] == cal["store"] and r["turbulence"] == cal["level"])
-        )
-        + ".",
-    ]
+    from stochsep.reports import study_summary
+
+    effect = None
     if statistics:
-        eff = turbulence_effect_from_statistics(open_dataset(statistics, what="statistics"))
-        if not eff.empty:
-            lines += [
-                "",
-                "## What turbulence does to each trajectory",
-                "",
-                "Against the calm trajectory at the same airspeed and α_B: the change of the "
-                "minimum clearance, and the shares of trajectories that turbulence turns into "
-                "impacts and out of impacts. Zero-mean gusts push trajectories both ways, so "
-                "the envelope probability changes only by the small difference of the two.",
-                "",
-                "| store | turbulence | mean Δclearance (m) | std Δclearance (m) | clear → impact (%) | impact → clear (%) | net (points) |",
-                "|---|---|---|---|---|---|---|",
-            ]
-            for _, r in eff.iterrows():
-                lines.append(
-                    f"| {r['store']} | {r['turbulence']} | {r['mean_change_m']:+.3f} | "
-                    f"{r['std_change_m']:.3f} | {r['to_impact_percent']:.2f} | "
-                    f"{r['to_clear_percent']:.2f} | {r['net_points']:+.2f} |"
-                )
-    if sensitivity:
-        lines += ["", Path(sensitivity).read_text().strip()]
+        effect = turbulence_effect_from_statistics(open_dataset(statistics, what="statistics"))
+    text = study_summary(
+        pd.read_csv(table_csv),
+        json.loads(Path(calibration_json).read_text()),
+        effect=effect,
+        sensitivity=Path(sensitivity).read_text() if sensitivity else None,
+        main_run=MAIN_RUN,
+    )
     with atomic_path(output) as tmp:
-        tmp.write_text("\n".join(lines) + "\n")
+        tmp.write_text(text)
     log(f"summary -> {output}")
 
 

@@ -25,6 +25,7 @@ from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from stochsep import paper
@@ -35,6 +36,9 @@ __all__ = [
     "index_finding",
     "ranking_text",
     "sensitivity_summary",
+    "study_summary",
+    "table2_section",
+    "curvature_section",
 ]
 
 #: A PCE leave-one-out error above this is reported as a poor surrogate whose ranking carries
@@ -421,3 +425,241 @@ def _explanation(
     elif tied:
         text += f" Mass and diameter tie behind it in {len(tied)} of {len(rel)} relative cases."
     return text
+
+
+# ---------------------------------------------------------------- the study summary
+def _pm(x: float) -> str:
+    return "—" if not _finite(x) else f"{x:+.2f}"
+
+
+def table2_section(table: Any) -> list[str]:
+    """Markdown lines: Table 2 with each cell's error named, and the turbulence effects.
+
+    ``table`` is the main run's rows of :func:`stochsep.fields.impact_table_from_statistics`
+    (a pandas DataFrame).
+    """
+    lines = [
+        "## Impact probability (%), ours beside the paper's Table 2",
+        "",
+        "Each envelope probability is an integral over the release envelope "
+        f"({table['quadrature'].iloc[0]}). Calm cells are deterministic: their error is the "
+        "discretisation estimate (difference to the grid of every other point). Turbulent cells "
+        "carry the Monte Carlo standard error (s.e.); the turbulence effect is the turbulent − calm "
+        "difference on the same points, with its paired standard error (* where its 95 % interval "
+        "excludes zero).",
+        "",
+        "| store | turbulence | ours | error | paper | ours − paper | turbulence effect (points) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for _, r in table.iterrows():
+        calm = r["mc_se_percent"] == 0
+        if calm:
+            err = f"± {r['discretisation_percent']:.2f} discretisation"
+        else:
+            err = f"± {r['mc_se_percent']:.2f} s.e. (grid ± {r['discretisation_percent']:.2f})"
+        eff = "—"
+        if _finite(r["effect_points"]):
+            star = " *" if bool(r["effect_significant"]) else ""
+            eff = f"{r['effect_points']:+.2f} ± {r['effect_se_points']:.2f}{star}"
+        pp = "—" if not _finite(r["paper_percent"]) else f"{r['paper_percent']:.2f}"
+        lines.append(
+            f"| {r['store']} | {r['turbulence']} | {r['impact_percent']:.2f} | {err} | {pp} | "
+            f"{_pm(r['difference_points'])} | {eff} |"
+        )
+    eff = table[np.isfinite(table["effect_points"].astype(float))]
+    if len(eff):
+        sig = eff[eff["effect_significant"].astype(bool)]
+        up = sig[sig["effect_points"] > 0]
+        down = sig[sig["effect_points"] < 0]
+        parts = [
+            f"{len(sig)} of the {len(eff)} turbulence effects are distinguishable from zero at 95 %"
+        ]
+        if len(up):
+            parts.append(
+                "turbulence raises the risk for "
+                + _and([f"{r['store']}/{r['turbulence']}" for _, r in up.iterrows()])
+            )
+        if len(down):
+            parts.append(
+                "lowers it for "
+                + _and([f"{r['store']}/{r['turbulence']}" for _, r in down.iterrows()])
+            )
+        rng = (float(eff["effect_points"].min()), float(eff["effect_points"].max()))
+        lines += [
+            "",
+            "; ".join(parts)
+            + f". The effects range from {rng[0]:+.2f} to {rng[1]:+.2f} points"
+            + (
+                ", all smaller than the paper's +1.1 to +2.6."
+                if max(abs(rng[0]), abs(rng[1])) < 1.1
+                else "."
+            ),
+        ]
+    return lines
+
+
+def curvature_section(effect: Any, table: Any, curvature: Mapping[str, float]) -> list[str]:
+    """Markdown lines: the curvature prediction ΔP ≈ ½ σ_c² P''(h) beside the measured effect.
+
+    ``effect`` is :func:`stochsep.fields.turbulence_effect_from_statistics` (σ_c is its
+    ``std_change_m``), ``table`` the main run's Table 2 rows and ``curvature`` P''(h) (m-2)
+    per store at the calibrated tail height.
+    """
+    rows = []
+    for _, r in effect.iterrows():
+        if r["store"] not in curvature:
+            continue
+        t = table[(table["store"] == r["store"]) & (table["turbulence"] == r["turbulence"])]
+        if t.empty:
+            continue
+        t = t.iloc[0]
+        pred = 50.0 * r["std_change_m"] ** 2 * curvature[r["store"]]  # points
+        rows.append(
+            (r["store"], r["turbulence"], r["std_change_m"], curvature[r["store"]], pred, t)
+        )
+    if not rows:
+        return []
+    lines = [
+        "",
+        "### Why turbulence moves the probability so little: the curvature argument",
+        "",
+        "For zero-mean gusts that shift a trajectory's clearance by δ (spread σ_c), the envelope "
+        "probability becomes E[P(h − δ)] ≈ P(h) + ½ σ_c² P''(h), where P(h) is the calm envelope "
+        "probability as a function of the tail height: to first order the gusts cancel, and "
+        "what is left is set by the curvature of P at the calibrated height (five-point "
+        "stencil of the calibration).",
+        "",
+        "| store | turbulence | σ_c (m) | P'' (m⁻²) | predicted ΔP (points) | measured ΔP (points) |",
+        "|---|---|---|---|---|---|",
+    ]
+    agree = 0
+    for store, lv, sig, d2, pred, t in rows:
+        meas, se = float(t["effect_points"]), float(t["effect_se_points"])
+        same_sign = (pred > 0) == (meas > 0) or abs(meas) <= 2 * se
+        agree += int(same_sign)
+        lines.append(
+            f"| {store} | {lv} | {sig:.3f} | {d2:+.3f} | {pred:+.2f} | {meas:+.2f} ± {se:.2f} |"
+        )
+    lines += [
+        "",
+        f"The prediction has the measured sign (or the measurement is within two standard "
+        f"errors of zero) in {agree} of {len(rows)} cases. The prediction is second order in "
+        "σ_c and uses one height shift for the whole envelope, so it gives the sign and the "
+        "scale, not the exact value.",
+    ]
+    return lines
+
+
+def study_summary(
+    table: Any,
+    calibration: Mapping[str, Any],
+    *,
+    effect: Any = None,
+    sensitivity: str | None = None,
+    main_run: str = "envelope",
+    n_paper: int = paper.N_TRAJECTORIES,
+) -> str:
+    """``summary.md`` of a study, every finding computed from the numbers passed in.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's ``tables/impact_probability.csv`` (all runs).
+    calibration : Mapping
+        The calibration JSON.
+    effect : pandas.DataFrame, optional
+        :func:`stochsep.fields.turbulence_effect_from_statistics` of the main run.
+    sensitivity : str, optional
+        The sensitivity section (Markdown).
+    """
+    main = table[table["run"] == main_run]
+    var = table[table["run"] != main_run]
+    lines = [
+        "# stochsep study summary",
+        "",
+        f"Trajectories evaluated in the envelope study: {int(main['n_trials'].sum())} "
+        f"(the paper ran {n_paper}); variants: "
+        + (
+            ", ".join(f"{r} {int(g['n_trials'].sum())}" for r, g in var.groupby("run", sort=False))
+            or "none"
+        )
+        + ".",
+        "",
+        *table2_section(main),
+    ]
+    if not var.empty:
+        lines += [
+            "",
+            "## Variants (the config's `variants`; `cfd-paper` is the paper's Figure 5)",
+            "",
+        ]
+    for _, r in var.iterrows():
+        pp = "" if not _finite(r["paper_percent"]) else f" (paper {r['paper_percent']:.2f} %)"
+        err = (
+            f"± {r['discretisation_percent']:.2f} discretisation"
+            if r["mc_se_percent"] == 0
+            else f"± {r['mc_se_percent']:.2f} s.e."
+        )
+        lines.append(
+            f"- {r['run']} (aero model `{r['aero_model']}`), store {r['store']}, "
+            f"{r['turbulence']}: {r['impact_percent']:.2f} % {err}{pp}"
+        )
+    cal = calibration
+    lines += [
+        "",
+        "## Calibration",
+        "",
+        f"- `{cal['key']}` fitted to {cal['fitted_value']:.4f} {cal['units']} so that store "
+        f"{cal['store']} ({cal['level']}) gives {100 * cal['fitted_probability']:.2f} % "
+        f"(target {100 * cal['target']:.2f} %, grid {cal['grid']}, trapezoid rule); the config has "
+        f"{cal['configured_value']:.4f} {cal['units']} (difference {cal['difference']:+.4f}, "
+        f"{'within' if cal['agrees_with_config'] else 'OUTSIDE'} the {cal['agreement_tolerance']} tolerance).",
+    ]
+    if "branch" in cal:
+        lo, hi = cal["bracket"]
+        lines.append(
+            f"- Branch: P is {cal['branch']} in {cal['key']} over the whole bracket "
+            f"[{lo:g}, {hi:g}] (scanned before bisecting), so the root inside it is unique; "
+            "P is not monotone over all heights, and other roots may lie outside the bracket."
+        )
+    res = [
+        f"{r['store']}/{r['turbulence']} {r['difference_points']:+.2f}"
+        for _, r in main.iterrows()
+        if _finite(r["difference_points"])
+        and not (r["store"] == cal["store"] and r["turbulence"] == cal["level"])
+    ]
+    lines.append(
+        "- Residuals of the other Table 2 cells (ours − paper, points): " + ", ".join(res) + "."
+    )
+    if effect is not None and len(effect):
+        lines += [
+            "",
+            "## What turbulence does to each trajectory",
+            "",
+            "Against the calm trajectory at the same airspeed and α_B: the change of the "
+            "minimum clearance, and the shares of trajectories that turbulence turns into "
+            "impacts and out of impacts.",
+            "",
+            "| store | turbulence | mean Δclearance (m) | std Δclearance (m) | clear → impact (%) | impact → clear (%) | net (points) |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for _, r in effect.iterrows():
+            lines.append(
+                f"| {r['store']} | {r['turbulence']} | {r['mean_change_m']:+.3f} | "
+                f"{r['std_change_m']:.3f} | {r['to_impact_percent']:.2f} | "
+                f"{r['to_clear_percent']:.2f} | {r['net_points']:+.2f} |"
+            )
+        both = effect[(effect["to_impact_percent"] > 0) & (effect["to_clear_percent"] > 0)]
+        if len(both):
+            ratio = (both["to_clear_percent"] / both["to_impact_percent"]).to_numpy()
+            lines += [
+                "",
+                f"Gusts push trajectories both ways: per cell, {float(np.min(ratio)):.2f}–"
+                f"{float(np.max(ratio)):.2f} trajectories turn clear for each one that turns "
+                "into an impact, so the net change is a small difference of two larger flows.",
+            ]
+        if "curvature" in cal:
+            lines += curvature_section(effect, main, cal["curvature"])
+    if sensitivity:
+        lines += ["", sensitivity.strip()]
+    return "\n".join(lines) + "\n"

@@ -181,8 +181,13 @@ def design_points(
             "config_sha256": config_sha256(cfg),
             "stochsep_version": stochsep.__version__,
             "n_trajectories": int(reps.sum()),
+            "n_envelope_points": int(npt),
         }
     )
+    if env["design"] == "grid":  # the quadrature's shape (stochsep.quadrature)
+        ds.attrs.update(
+            {"grid_airspeed": int(env["grid"]["airspeed"]), "grid_alpha": int(env["grid"]["alpha"])}
+        )
     return ds
 
 
@@ -247,5 +252,11 @@ def envelope_design(
     """
     design = design_points(config, stores=stores, levels=levels)
     ds = samples_of(design, 0, n_trajectories(design))
-    ds.attrs.update({k: v for k, v in design.attrs.items() if k != "n_trajectories"})
+    ds.attrs.update(
+        {
+            k: v
+            for k, v in design.attrs.items()
+            if k not in ("n_trajectories", "n_envelope_points", "grid_airspeed", "grid_alpha")
+        }
+    )
     return ds

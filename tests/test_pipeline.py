@@ -137,16 +137,27 @@ def test_statistics_equal_the_records_point_by_point(tiny_run):
     np.testing.assert_array_equal(st["clearance_histogram"].sum("clearance_bin").values, n)
 
 
-def test_table_matches_direct_counts(tiny_run):
+def test_table_is_the_trapezoid_integral_of_the_records(tiny_run):
+    """Table 2 cells are integrals over the envelope: recomputed here from the records by
+    numpy's trapezoid rule on the 7 x 19 grid (a second implementation)."""
     t = pd.read_csv(tiny_run / f"{R}/tables/impact_probability.csv")
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
     direct = impact_table(ev)
     main = t[t["run"] == "envelope"].reset_index(drop=True)
     assert set(main["aero_model"]) == {"hoerner"}
     np.testing.assert_array_equal(main["n_impacts"].values, direct["n_impacts"].values)
-    np.testing.assert_allclose(
-        main["impact_percent"].values, direct["impact_percent"].values, atol=1e-4
-    )
+    v, a = np.linspace(50, 80, 7), np.linspace(0, 90, 19)
+    for _, row in main.iterrows():
+        m = (ev["store"].values == row["store"]) & (ev["turbulence"].values == row["turbulence"])
+        hit = ev["impact"].values[m].astype(float).reshape(7, 19, -1).mean(axis=2)
+        p = np.trapezoid(np.trapezoid(hit, a, axis=1), v) / (30 * 90)
+        assert row["impact_percent"] == pytest.approx(100 * p, abs=1e-9)
+        if row["turbulence"] == "none":
+            assert row["interval_kind"].startswith("discretisation") and row["mc_se_percent"] == 0
+            coarse = np.trapezoid(np.trapezoid(hit[::2, ::2], a[::2], axis=1), v[::2]) / 2700
+            assert row["discretisation_percent"] == pytest.approx(100 * abs(p - coarse), abs=1e-9)
+        else:
+            assert row["interval_kind"].startswith("Monte Carlo") and row["mc_se_percent"] > 0
     row = main[(main.store == "I") & (main.turbulence == "none")].iloc[0]
     assert row["paper_percent"] == paper.TABLE2["I"]["none"]
     cfd = t[t["aero_model"] == "cfd-paper"]
