@@ -4,11 +4,17 @@ Public API: :func:`load_config`, :func:`evaluate`, :func:`trajectory`, :class:`C
 :class:`InputError`.
 """
 
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _dist_version
+
 from stochsep.config import load_config
 from stochsep.engine import evaluate, trajectory
 from stochsep.errors import ConfigError, InputError, StochsepError
 
-__version__ = "0.1.0"
+try:  # one version source: pyproject.toml, read from the installed distribution's metadata
+    __version__: str = _dist_version("stochsep")
+except PackageNotFoundError:  # imported from a source tree that was never installed
+    __version__ = "0+unknown"
 
 __all__ = [
     "ConfigError",
