@@ -1,4 +1,4 @@
-"""Command line: ``stochsep evaluate`` and ``stochsep trajectory``.
+"""Command line: ``stochsep evaluate``, ``stochsep trajectory`` and ``stochsep --version``.
 
 Any bad input ends with exit status 2 and one line on standard error naming the field; no
 output file is left behind (outputs are written to a temporary file and renamed).
@@ -23,7 +23,10 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
+    from stochsep import __version__
+
     p = _Parser(prog="stochsep", description="Stochastic store-separation analysis.")
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     ev = sub.add_parser("evaluate", help="integrate every sample of a NetCDF samples file")
