@@ -1,30 +1,49 @@
-"""Figures: trajectories relative to the aircraft, impact-probability maps, Sobol bars."""
+"""Figures: trajectories relative to the aircraft, impact-probability maps, Sobol bars.
+
+Importing this module leaves matplotlib's backend alone (a notebook keeps its own): figures
+are :class:`matplotlib.figure.Figure` objects on an Agg canvas, made without :mod:`pyplot`,
+so writing one needs no display and registers nothing with pyplot.
+"""
 
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
-import matplotlib
+import numpy as np
+import xarray as xr
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
-
-from stochsep.io import atomic_path  # noqa: E402
+from stochsep.io import atomic_path
 
 __all__ = ["plot_trajectories", "save_figure"]
 
 
-def save_figure(fig: plt.Figure, path: str | os.PathLike[str]) -> Path:
-    """Save ``fig`` atomically in the format given by the path's suffix, then close it."""
+def _figure(**kwargs: Any) -> Figure:
+    """A new figure on its own non-interactive (Agg) canvas, outside pyplot's figure manager."""
+    fig = Figure(**kwargs)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
+    """Save ``fig`` atomically in the format given by the path's suffix, then close it.
+
+    The format's own non-interactive canvas writes the file, whatever backend is selected;
+    a figure made through pyplot is closed there too.
+    """
     path = Path(path)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format=path.suffix.lstrip(".") or "png", dpi=150, bbox_inches="tight")
-    plt.close(fig)
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    if pyplot is not None:  # only if someone imported it: never select a backend here
+        pyplot.close(fig)
     return path
 
 
@@ -36,8 +55,8 @@ def _tail_polygon(le: Sequence[float], te: Sequence[float], thickness: float) ->
 
 
 def plot_trajectories(
-    trajs: Sequence[xr.Dataset], ax: plt.Axes | None = None, *, title: str | None = None
-) -> plt.Figure:
+    trajs: Sequence[xr.Dataset], ax: Axes | None = None, *, title: str | None = None
+) -> Figure:
     """Store paths in aircraft axes (from the door), with the tail chord drawn to scale.
 
     Parameters
@@ -50,7 +69,8 @@ def plot_trajectories(
         Axes title.
     """
     if ax is None:
-        fig, ax = plt.subplots(figsize=(8, 4.5))
+        fig = _figure(figsize=(8, 4.5))
+        ax = fig.add_subplot()
     else:
         fig = ax.get_figure()  # type: ignore[assignment]
     first = trajs[0].attrs
@@ -97,7 +117,7 @@ def plot_impact_field(
     levels: Sequence[str] | None = None,
     suptitle: str | None = None,
     paper: dict[tuple[str, str], float] | None = None,
-) -> plt.Figure:
+) -> Figure:
     """Figure 3 analogue: impact probability (%) over airspeed (m/s and KTAS) x alpha.
 
     One panel per store (rows) and turbulence level (columns); each bin is annotated with its
@@ -109,15 +129,8 @@ def plot_impact_field(
     stores = list(field["store"].values) if stores is None else list(stores)
     levels = list(field["turbulence"].values) if levels is None else list(levels)
     nr, nc = len(stores), len(levels)
-    fig, axes = plt.subplots(
-        nr,
-        nc,
-        figsize=(3.6 * nc + 1.2, 3.0 * nr + 0.6),
-        squeeze=False,
-        sharex=True,
-        sharey=True,
-        constrained_layout=True,
-    )
+    fig = _figure(figsize=(3.6 * nc + 1.2, 3.0 * nr + 0.6), layout="constrained")
+    axes = fig.subplots(nr, nc, squeeze=False, sharex=True, sharey=True)
     ve = np.append(field["airspeed_bnds"].values[:, 0], field["airspeed_bnds"].values[-1, 1])
     ae = np.append(field["alpha_bnds"].values[:, 0], field["alpha_bnds"].values[-1, 1])
     mesh = None
@@ -159,9 +172,10 @@ def plot_impact_field(
     return fig
 
 
-def plot_calibration(iterations: xr.Dataset, *, key: str, target: float) -> plt.Figure:
+def plot_calibration(iterations: xr.Dataset, *, key: str, target: float) -> Figure:
     """Bisection iterates of a calibration: impact probability against the fitted key."""
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig = _figure(figsize=(6, 4))
+    ax = fig.add_subplot()
     x = iterations["value"].values
     y = 100.0 * iterations["impact_probability"].values
     ax.plot(x, y, "o", label="bisection iterates")
@@ -175,7 +189,7 @@ def plot_calibration(iterations: xr.Dataset, *, key: str, target: float) -> plt.
     return fig
 
 
-def plot_sobol(sobol: xr.Dataset, *, title: str | None = None) -> plt.Figure:
+def plot_sobol(sobol: xr.Dataset, *, title: str | None = None) -> Figure:
     """Bar chart of first-order (S1) and total (ST) Sobol' indices with their intervals.
 
     One panel per (design, output); ``sobol`` has dims (``design``, ``output``, ``parameter``)
@@ -186,14 +200,10 @@ def plot_sobol(sobol: xr.Dataset, *, title: str | None = None) -> plt.Figure:
     designs = list(sobol["design"].values)
     outputs = list(sobol["output"].values)
     params = list(sobol["parameter"].values)
-    fig, axes = plt.subplots(
-        len(outputs),
-        len(designs),
-        figsize=(3.2 * len(designs) + 0.5, 2.8 * len(outputs) + 0.5),
-        squeeze=False,
-        sharey=True,
-        constrained_layout=True,
+    fig = _figure(
+        figsize=(3.2 * len(designs) + 0.5, 2.8 * len(outputs) + 0.5), layout="constrained"
     )
+    axes = fig.subplots(len(outputs), len(designs), squeeze=False, sharey=True)
     x = np.arange(len(params))
     for j, d in enumerate(designs):
         for i, o in enumerate(outputs):
