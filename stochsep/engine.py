@@ -249,21 +249,46 @@ def _check_gust_spacing(turb: Mapping[str, Any], level: str, spacing: float) -> 
         )
 
 
+def _sample_index(ds: xr.Dataset, n: int) -> np.ndarray:
+    """The global sample indices (``sample`` coordinate, else 0..n-1), checked.
+
+    Integer, in [0, 2**32) and each index once: an index keys its trajectory's random stream,
+    so a repeated one would silently give two rows the same stream.
+    """
+    if "sample" not in ds.coords:
+        return np.arange(n)
+    index = np.asarray(ds["sample"].values)
+    if not np.issubdtype(index.dtype, np.integer):
+        raise InputError(
+            f"samples coordinate 'sample': must be integer sample indices, got dtype {index.dtype}"
+        )
+    if index.size and (index.min() < 0 or index.max() >= 2**32):
+        i = int(np.argmax((index < 0) | (index >= 2**32)))
+        raise InputError(
+            f"samples coordinate 'sample': {index[i]} at position {i} is outside [0, 2**32)"
+        )
+    if index.size > 1 and not bool(np.all(index[1:] > index[:-1])):  # strictly rising: unique
+        order = np.argsort(index, kind="stable")
+        repeat = index[order[1:]] == index[order[:-1]]
+        if repeat.any():
+            later = int(order[1:][repeat].min())  # the first position that repeats an index
+            first = int(np.argmax(index == index[later]))
+            raise InputError(
+                f"samples coordinate 'sample': index {index[later]} is repeated (first at "
+                f"positions {first} and {later}); each sample index keys its own random stream"
+            )
+    return index
+
+
 def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     """Kernel arrays for every sample of ``ds``."""
     v = _validated_inputs(ds)
     n = v["mass"].size
-    if "sample" in ds.coords:
-        index = np.asarray(ds["sample"].values)
-        if not np.issubdtype(index.dtype, np.integer):
-            raise InputError("samples coordinate 'sample': must be integer sample indices")
-        if index.size and (index.min() < 0 or index.max() >= 2**32):
-            i = int(np.argmax((index < 0) | (index >= 2**32)))
-            raise InputError(
-                f"samples coordinate 'sample': {index[i]} at position {i} is outside [0, 2**32)"
-            )
-    else:
-        index = np.arange(n)
+    if n == 0:
+        raise InputError(
+            "samples: no rows (dimension 'sample' has length 0); expected at least one sample"
+        )
+    index = _sample_index(ds, n)
     codes = _level_codes(ds, cfg, n)
     stores = np.asarray(ds["store"].values).astype(str) if "store" in ds else None
 
@@ -462,9 +487,10 @@ def evaluate(
     Raises
     ------
     InputError
-        A missing variable, NaN or inf, non-positive mass, length, diameter or airspeed,
-        alpha outside [-90, 90] degree, or an unknown turbulence level; the message names the
-        variable and the first bad sample index.
+        No rows, a missing variable, NaN or inf, non-positive mass, length, diameter or
+        airspeed, alpha outside [-90, 90] degree, or an unknown turbulence level; the message
+        names the variable and the first bad sample index. A ``sample`` coordinate that is not
+        integer, outside [0, 2**32) or repeats an index (names the index and both positions).
     ConfigError
         An invalid configuration.
     """

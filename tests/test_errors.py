@@ -112,6 +112,47 @@ def test_missing_variable_and_bad_turbulence_level():
         stochsep.evaluate(ds)
 
 
+def _six(index):
+    return make_samples(**{k: np.full(6, v) for k, v in GOOD.items()}).assign_coords(sample=index)
+
+
+def test_repeated_sample_index_names_index_and_positions():
+    # two rows with one index would share one random stream: refused, not run
+    with pytest.raises(
+        InputError, match=r"'sample': index 7 is repeated \(first at positions 1 and 4\)"
+    ):
+        stochsep.evaluate(_six([3, 7, 9, 2, 7, 9]))
+    # the first position that repeats decides, whatever the sort order of the indices
+    with pytest.raises(InputError, match=r"index 9 is repeated \(first at positions 0 and 2\)"):
+        stochsep.evaluate(_six([9, 5, 9, 5, 1, 0]))
+    # unsorted unique indices are fine and kept in their order
+    out = stochsep.evaluate(_six([5, 0, 4, 1, 3, 2]))
+    assert list(out["sample"].values) == [5, 0, 4, 1, 3, 2]
+
+
+@pytest.mark.parametrize(
+    "index",
+    [np.arange(6, dtype=float), np.array(list("abcdef")), np.array([1, 0, 1, 0, 1, 0], bool)],
+    ids=["float", "str", "bool"],
+)
+def test_non_integer_sample_index(index):
+    with pytest.raises(InputError, match="'sample': must be integer sample indices"):
+        stochsep.evaluate(_six(index))
+
+
+@pytest.mark.parametrize("index", [[0, 1, 2, 3, 4, -1], [0, 1, 2**32, 3, 4, 5]])
+def test_sample_index_outside_32_bits(index):
+    with pytest.raises(InputError, match=r"'sample': .* is outside \[0, 2\*\*32\)"):
+        stochsep.evaluate(_six(np.array(index, dtype=np.int64)))
+
+
+def test_empty_samples_are_refused():
+    empty = make_samples(**GOOD).isel(sample=slice(0, 0))
+    assert empty.sizes["sample"] == 0
+    with pytest.raises(InputError, match="samples: no rows"):
+        stochsep.evaluate(empty)
+
+
 def test_gust_grid_coarser_than_dryden_scale():
     # low band: L_w = h / 2, so at 30 m the shortest scale is 15 m and 1/15 of it is 1 m
     cfg = {"turbulence": {"altitude": 30.0, "spacing": 1.5}}
