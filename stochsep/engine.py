@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import zlib
 from collections.abc import Mapping
+from enum import IntEnum
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +31,8 @@ __all__ = [
     "aircraft_pitch",
     "tail_segment",
     "stream_key",
+    "AeroMode",
+    "aero_mode",
     "OUTPUT_ATTRS",
     "SAMPLE_ATTRS",
 ]
@@ -249,6 +252,28 @@ def _check_gust_spacing(turb: Mapping[str, Any], level: str, spacing: float) -> 
         )
 
 
+class AeroMode(IntEnum):
+    """How the kernel gets C_L, C_D: row 0 of its integer columns ``I`` (``I[0]``).
+
+    See :mod:`stochsep.core.kernel`; the codes are the kernel's, only named here.
+    """
+
+    #: constant coefficients of each trajectory, taken from ``P`` (attitude angle of attack
+    #: held, or the ``cfd-paper`` model either way)
+    CONSTANT = 0
+    #: Hoerner's model at the instantaneous angle of attack (pitch attitude held)
+    HOERNER = 1
+    #: the aerodynamic table at the instantaneous angle of attack (pitch attitude held)
+    TABLE = 2
+
+
+def aero_mode(aero: Mapping[str, Any]) -> AeroMode:
+    """The kernel's aerodynamic mode for the config's ``aero`` section (``model``, ``hold``)."""
+    if aero["hold"] != "pitch_attitude" or aero["model"] == "cfd-paper":
+        return AeroMode.CONSTANT
+    return AeroMode.HOERNER if aero["model"] == "hoerner" else AeroMode.TABLE
+
+
 def _sample_index(ds: xr.Dataset, n: int) -> np.ndarray:
     """The global sample indices (``sample`` coordinate, else 0..n-1), checked.
 
@@ -280,39 +305,58 @@ def _sample_index(ds: xr.Dataset, n: int) -> np.ndarray:
     return index
 
 
-def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
-    """Kernel arrays for every sample of ``ds``."""
-    v = _validated_inputs(ds)
+def _validated_samples(ds: xr.Dataset, cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The checked per-sample inputs: variables, ``index``, level ``codes``, ``stores``."""
+    v: dict[str, Any] = _validated_inputs(ds)
     n = v["mass"].size
     if n == 0:
         raise InputError(
             "samples: no rows (dimension 'sample' has length 0); expected at least one sample"
         )
-    index = _sample_index(ds, n)
-    codes = _level_codes(ds, cfg, n)
-    stores = np.asarray(ds["store"].values).astype(str) if "store" in ds else None
+    v["index"] = _sample_index(ds, n)
+    v["codes"] = _level_codes(ds, cfg, n)
+    v["stores"] = np.asarray(ds["store"].values).astype(str) if "store" in ds else None
+    return v
 
-    rho = air_density(cfg["atmosphere"])
+
+def _constant_coefficients(
+    v: Mapping[str, np.ndarray], alpha: np.ndarray, aero: Mapping[str, Any], table: Any
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """The cl, cd columns :func:`stochsep.core.kernel.fill_params` takes, and its ``hoerner``.
+
+    Zeros where the kernel computes the coefficients: in flight (modes HOERNER, TABLE), or in
+    ``fill_params`` from alpha (Hoerner's model with the angle of attack held).
+    """
+    n = alpha.size
+    mode = aero_mode(aero)
+    if mode != AeroMode.CONSTANT:
+        return np.zeros(n), np.zeros(n), False
+    if aero["model"] == "hoerner":
+        return np.zeros(1), np.zeros(1), True
+    if table is not None:
+        lo, hi = np.radians(table.alpha_deg[0]), np.radians(table.alpha_deg[-1])
+        _check(
+            "alpha",
+            v["alpha"],
+            (alpha < lo - 1e-12) | (alpha > hi + 1e-12),
+            f"the aerodynamic table's range [{table.alpha_deg[0]:g}, {table.alpha_deg[-1]:g}] degree",
+        )
+    cl, cd = _coefficients(alpha, aero, table)
+    return cl, cd, False
+
+
+def _param_columns(
+    v: Mapping[str, np.ndarray],
+    cfg: Mapping[str, Any],
+    rho: float,
+    alpha: np.ndarray,
+    pitch: np.ndarray,
+    table: Any,
+) -> np.ndarray:
+    """The kernel's float columns P (NP, n), one per trajectory."""
     aero = cfg["aero"]
-    table = aero_mod.load_table(aero["table"]) if aero["model"] == "tabulated" else None
-    alpha = np.radians(v["alpha"])
-    pitch = aircraft_pitch(v["airspeed"], cfg, rho)
     tail = cfg["aircraft"]["tail"]
-    hold_pitch = aero["hold"] == "pitch_attitude"
-
-    # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
-    cl = cd = np.zeros(n if hold_pitch else 1)
-    hoerner = not hold_pitch and aero["model"] == "hoerner"  # computed in fill_params
-    if not hoerner and (not hold_pitch or aero["model"] == "cfd-paper"):
-        if table is not None:
-            lo, hi = np.radians(table.alpha_deg[0]), np.radians(table.alpha_deg[-1])
-            _check(
-                "alpha",
-                v["alpha"],
-                (alpha < lo - 1e-12) | (alpha > hi + 1e-12),
-                f"the aerodynamic table's range [{table.alpha_deg[0]:g}, {table.alpha_deg[-1]:g}] degree",
-            )
-        cl, cd = _coefficients(alpha, aero, table)
+    cl, cd, hoerner = _constant_coefficients(v, alpha, aero, table)
     consts = np.array(
         [
             rho,
@@ -326,9 +370,9 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
         ],
         dtype=float,
     )
-    Pt = np.empty((kernel.NP, n))
+    P = np.empty((kernel.NP, alpha.size))
     kernel.fill_params(
-        Pt,
+        P,
         v["airspeed"],
         v["mass"],
         v["length"],
@@ -340,38 +384,61 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
         consts,
         hoerner,
     )
+    return P
 
-    It = np.zeros((kernel.NI, n), dtype=np.int64)
-    if hold_pitch and aero["model"] != "cfd-paper":
-        It[0] = 1 if aero["model"] == "hoerner" else 2
+
+def _gust_rows(codes: np.ndarray, cfg: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """The gust table (one row per turbulent level present) and each level code's row (-1)."""
     turb = cfg["turbulence"]
     spacing = _gust_spacing(cfg)
-    gust_rows: list[np.ndarray] = []
+    rows: list[np.ndarray] = []
     present = np.bincount(codes, minlength=len(LEVELS)) > 0
     row_of_code = np.full(len(LEVELS), -1, dtype=np.int64)
     for code, lv in enumerate(LEVELS):
         if code > 0 and present[code]:
             _check_gust_spacing(turb, lv, spacing)
-            row_of_code[code] = len(gust_rows)
-            gust_rows.append(
+            row_of_code[code] = len(rows)
+            rows.append(
                 gust_parameters(turb["altitude"], lv, spacing, paper_literal=turb["paper_literal"])
             )
-    gust_table = np.array(gust_rows) if gust_rows else np.zeros((1, 33))
-    It[1] = row_of_code[codes]
-    It[2] = _study_key(cfg["study"])
-    if stores is not None:
-        uniq, inv = np.unique(stores, return_inverse=True)
-        It[3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
-    It[4] = codes
-    It[5] = index
-    vmax = float(np.max(np.abs(Pt[16]))) if n else 0.0
-    if gust_rows and 2.0 * vmax * cfg["integration"]["dt"] > 0.9 * kernel._GUST_BUF * spacing:
+    table = np.array(rows) if rows else np.zeros((1, 33))
+    return table, row_of_code
+
+
+def _int_columns(
+    v: Mapping[str, Any], cfg: Mapping[str, Any], row_of_code: np.ndarray
+) -> np.ndarray:
+    """The kernel's integer columns I (NI, n): aero mode, gust row, random-stream key words."""
+    codes = v["codes"]
+    I = np.zeros((kernel.NI, codes.size), dtype=np.int64)
+    I[0] = aero_mode(cfg["aero"])
+    I[1] = row_of_code[codes]
+    I[2] = _study_key(cfg["study"])
+    if v["stores"] is not None:
+        uniq, inv = np.unique(v["stores"], return_inverse=True)
+        I[3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
+    I[4] = codes
+    I[5] = v["index"]
+    return I
+
+
+def _check_gust_buffer(P: np.ndarray, cfg: Mapping[str, Any], turbulent: bool) -> None:
+    """InputError when one step could outrun the kernel's gust ring buffer."""
+    spacing = _gust_spacing(cfg)
+    dt = cfg["integration"]["dt"]
+    vmax = float(np.max(np.abs(P[16]))) if P.shape[1] else 0.0
+    if turbulent and 2.0 * vmax * dt > 0.9 * kernel._GUST_BUF * spacing:
         raise InputError(
             f"config key 'turbulence.spacing': {spacing} m is too fine for dt = "
-            f"{cfg['integration']['dt']} s at {vmax:.0f} m/s; allowed: > "
-            f"{2 * vmax * cfg['integration']['dt'] / (0.9 * kernel._GUST_BUF):.3g} m"
+            f"{dt} s at {vmax:.0f} m/s; allowed: > "
+            f"{2 * vmax * dt / (0.9 * kernel._GUST_BUF):.3g} m"
         )
-    G = np.array(
+
+
+def _globals(cfg: Mapping[str, Any]) -> np.ndarray:
+    """The kernel's globals G: dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0."""
+    aero = cfg["aero"]
+    return np.array(
         [
             cfg["integration"]["dt"],
             cfg["integration"]["t_max"],
@@ -380,22 +447,37 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
             aero["cd0"] + aero["delta_cd0"],
         ]
     )
+
+
+def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
+    """Kernel arrays for every sample of ``ds``: validate, choose the aero mode, pack."""
+    v = _validated_samples(ds, cfg)
+    rho = air_density(cfg["atmosphere"])
+    aero = cfg["aero"]
+    table = aero_mod.load_table(aero["table"]) if aero["model"] == "tabulated" else None
+    alpha = np.radians(v["alpha"])
+    pitch = aircraft_pitch(v["airspeed"], cfg, rho)
+    # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
+    P = _param_columns(v, cfg, rho, alpha, pitch, table)
+    gust_table, row_of_code = _gust_rows(v["codes"], cfg)
+    I = _int_columns(v, cfg, row_of_code)
+    _check_gust_buffer(P, cfg, turbulent=bool(np.any(row_of_code >= 0)))
     if table is not None:
         tb, tcl, tcd = aero_mod.pchip_pieces(table)
     else:
         tb, tcl, tcd = np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))
     return {
-        "P": Pt,
-        "I": It,
-        "G": G,
+        "P": P,
+        "I": I,
+        "G": _globals(cfg),
         "tb": tb,
         "tcl": tcl,
         "tcd": tcd,
         "gust_table": gust_table,
         "seed_words": seed_words(int(cfg["seed"])),
-        "index": index,
-        "levels": codes,
-        "stores": stores,
+        "index": v["index"],
+        "levels": v["codes"],
+        "stores": v["stores"],
         "table": table,
         "pitch": pitch,
     }
