@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -48,3 +50,25 @@ def envelope_grid(store: str, nv: int = 31, na: int = 91) -> xr.Dataset:
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(12345)
+
+
+@pytest.fixture(scope="session")
+def warm_kernels() -> float:
+    """Compile (or load from numba's cache) every kernel path once; returns the seconds.
+
+    A test that times a subprocess running the kernels asks for this first: a cold compile
+    (~80 s, more on a busy machine) then happens here, outside any timeout. Subprocesses of
+    this checkout's stochsep (the CLI, Snakemake jobs, Slurm jobs on this machine) share its
+    numba cache in ``stochsep/core/__pycache__``. The calls are the pipeline's compile step
+    through the public API: calm and strong ``evaluate`` and one ``trajectory``.
+    """
+    import stochsep
+
+    t0 = time.monotonic()
+    one = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
+    for level in ("none", "strong"):
+        ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in one.items()})
+        ds["turbulence"] = ("sample", np.asarray([level]))
+        stochsep.evaluate(ds)
+    stochsep.trajectory(mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
+    return time.monotonic() - t0

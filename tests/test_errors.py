@@ -173,9 +173,17 @@ def test_alpha_outside_aero_table(tmp_path):
 
 
 # ---------------------------------------------------------------- CLI
+#: a CLI call's limit: enough for a cold numba compile (~80 s, more on a busy machine) should a
+#: test that runs the kernel not have warmed the cache first (``warm_kernels``)
+CLI_TIMEOUT = 360
+
+
 def _cli(*args: str) -> tuple[int, str]:
     proc = subprocess.run(
-        [sys.executable, "-m", "stochsep.cli", *args], capture_output=True, text=True, timeout=120
+        [sys.executable, "-m", "stochsep.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=CLI_TIMEOUT,
     )
     return proc.returncode, proc.stderr
 
@@ -238,7 +246,7 @@ STORE_ARGS = (
 )
 
 
-def test_cli_trajectory_plot_and_errors(tmp_path):
+def test_cli_trajectory_plot_and_errors(tmp_path, warm_kernels):
     png = tmp_path / "p.png"
     nc = tmp_path / "t.nc"
     code, err = _cli(

@@ -37,9 +37,14 @@ except ImportError:  # tests/ became a package
 REPO = Path(__file__).resolve().parents[1]
 SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
 
-#: Hard limits per snakemake call; the whole test must stay under ~3 minutes.
-LOCAL_TIMEOUT = 60
-SLURM_TIMEOUT = 110
+#: Seconds a cold numba compile of the kernels may take (~80 s alone, over twice that on a
+#: busy 2-core machine). The ``warm_kernels`` fixture (conftest.py) pays it once before any
+#: timed run, the workflow's jobs sharing this checkout's numba cache; the limits below still
+#: allow for it, in case a run cannot use the warmed cache.
+COLD_COMPILE = 240
+#: Hard limits per snakemake call; warm, the whole test stays under ~3 minutes.
+LOCAL_TIMEOUT = 60 + COLD_COMPILE
+SLURM_TIMEOUT = 110 + COLD_COMPILE
 
 
 @dataclasses.dataclass(frozen=True)
@@ -246,7 +251,9 @@ def _slurm_jobs(prefix: str = "stochsep_") -> list[tuple[str, str, str]]:
 
 @pytest.mark.slurm
 @pytest.mark.parametrize("workflow", WORKFLOWS, ids=[w.name for w in WORKFLOWS])
-def test_slurm_matches_local(slurm: SlurmCluster, workflow: Workflow, tmp_path: Path):
+def test_slurm_matches_local(
+    slurm: SlurmCluster, warm_kernels: float, workflow: Workflow, tmp_path: Path
+):
     before = {r[0] for r in _slurm_jobs()}
     local = run_workflow(
         workflow.snakefile,
@@ -267,7 +274,8 @@ def test_slurm_matches_local(slurm: SlurmCluster, workflow: Workflow, tmp_path: 
         env={"STOCHSEP_SLURM_PARTITION": slurm.partition, "STOCHSEP_SLURM_ACCOUNT": ""},
     )
     print(
-        f"slurm setup {slurm.setup_seconds:.1f} s, local run {local.elapsed:.1f} s, "
+        f"slurm setup {slurm.setup_seconds:.1f} s, kernel warm-up {warm_kernels:.1f} s, "
+        f"local run {local.elapsed:.1f} s, "
         f"slurm run {remote.elapsed:.1f} s"
     )
 
