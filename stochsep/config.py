@@ -21,9 +21,13 @@ import yaml
 
 from stochsep.errors import ConfigError
 
-__all__ = ["load_config", "schema", "config_sha256", "get_key", "set_key"]
+__all__ = ["load_config", "is_validated", "schema", "config_sha256", "get_key", "set_key"]
 
-#: Marker key set on a validated configuration (ignored by the schema check on reload).
+#: Marker key of a validated configuration. Its value is :func:`config_sha256` of the content
+#: that was validated, so the marker survives ``dict(cfg)``, ``copy.deepcopy`` and a round trip
+#: through YAML or Snakemake's ``params``, but not a change: :func:`load_config` skips the
+#: validation only where the content still hashes to the marker, and a configuration edited
+#: after loading (``cfg["aero"]["model"] = ...``, :func:`set_key`) is validated again.
 _LOADED = "_stochsep_validated"
 
 
@@ -153,6 +157,9 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
     -------
     dict
         A new nested dictionary with every default filled in. Units are SI, angles degrees.
+        It carries a marker (the SHA-256 of its content): passed to ``load_config`` again,
+        unchanged or as a copy, it is returned (copied) without being validated again; once
+        edited, it is validated again in full.
 
     Raises
     ------
@@ -181,7 +188,16 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
         raise ConfigError(
             f"config: expected a mapping of keys at the top level, got {type(raw).__name__}"
         )
+    if is_validated(raw):  # validated before, unchanged since: once per process is enough
+        return raw
     raw.pop(_LOADED, None)
+    _validate(raw, base)
+    raw[_LOADED] = config_sha256(raw)
+    return raw
+
+
+def _validate(raw: dict[str, Any], base: Path | None) -> None:
+    """Check ``raw`` against the schema, fill its defaults and run the semantic checks."""
     validator = jsonschema.Draft202012Validator(schema())
     errors = list(validator.iter_errors(raw))
     if errors:
@@ -191,8 +207,21 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
     if errors:
         _raise_first(errors)
     _semantic_checks(raw, base)
-    raw[_LOADED] = True
-    return raw
+
+
+def is_validated(cfg: Mapping[str, Any]) -> bool:
+    """Whether ``cfg`` is a configuration :func:`load_config` returned, unchanged since.
+
+    True when its marker holds the SHA-256 of its current content; a copy (``dict``,
+    ``copy.deepcopy``) of a loaded configuration keeps it, any edit loses it.
+    """
+    marker = cfg.get(_LOADED)
+    if not isinstance(marker, str):
+        return False
+    try:
+        return marker == config_sha256(cfg)
+    except (TypeError, ValueError):  # content that has no canonical JSON form
+        return False
 
 
 def config_sha256(cfg: Mapping[str, Any]) -> str:
