@@ -10,6 +10,8 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import math
+import os
 from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
@@ -17,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import jsonschema
+import numpy as np
 import yaml
 
 from stochsep.errors import ConfigError
@@ -99,7 +102,7 @@ def _raise_first(errors: list[jsonschema.ValidationError]) -> None:
     key = _dotted(err.path)
     if err.validator == "additionalProperties":
         known = set(err.schema.get("properties", {}))
-        unknown = sorted(set(err.instance) - known)
+        unknown = sorted(set(err.instance) - known, key=repr)  # keys may be of mixed types
         where = f"config key '{key}'" if err.path else "config"
         raise ConfigError(
             f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; allowed: {_allowed(err)}"
@@ -111,7 +114,20 @@ def _raise_first(errors: list[jsonschema.ValidationError]) -> None:
     )
 
 
+#: most RK4 steps one trajectory may take (integration.t_max / integration.dt): a step of
+#: 1e-9 s would otherwise run a batch for hours (and size trajectory()'s record at 40 GB)
+MAX_STEPS = 1_000_000
+
+
 def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
+    integ = cfg["integration"]
+    if integ["t_max"] / integ["dt"] > MAX_STEPS:
+        raise ConfigError(
+            f"config key 'integration.dt': {integ['dt']!r} s gives "
+            f"{integ['t_max'] / integ['dt']:.3g} steps over integration.t_max = "
+            f"{integ['t_max']!r} s; allowed: >= t_max / {MAX_STEPS:g} = "
+            f"{integ['t_max'] / MAX_STEPS:.3g} s"
+        )
     tail = cfg["aircraft"]["tail"]
     if tail.get("height") is not None:
         tail["leading_edge"] = [tail["leading_edge"][0], float(tail["height"])]
@@ -172,6 +188,11 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
         raw: Any = {}
     elif isinstance(source, Mapping):
         raw = copy.deepcopy(dict(source))
+    elif not isinstance(source, (str, os.PathLike)):
+        raise ConfigError(
+            "config: expected a YAML file path, a mapping of keys or None, "
+            f"got {type(source).__name__}"
+        )
     else:
         path = Path(source)
         base = path.parent
@@ -196,12 +217,43 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
     return raw
 
 
+def _check_finite(node: Any, path: tuple[Any, ...] = ()) -> None:
+    """ConfigError at the first NaN or infinity: JSON Schema's range checks let NaN through."""
+    if isinstance(node, Mapping):
+        for key, value in node.items():
+            _check_finite(value, (*path, key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            _check_finite(value, (*path, i))
+    elif isinstance(node, (float, np.floating)) and not math.isfinite(node):
+        raise ConfigError(
+            f"config key '{_dotted(path)}': {float(node)!r} is not allowed; expected a finite number"
+        )
+
+
+def _check_keys(node: Any, path: tuple[Any, ...] = ()) -> None:
+    """ConfigError at the first mapping key that is not a string (YAML allows ``1: ...``)."""
+    if isinstance(node, Mapping):
+        for key, value in node.items():
+            if not isinstance(key, str):
+                raise ConfigError(
+                    f"config key '{_dotted(path)}': key {key!r} is not a string; "
+                    "expected names as strings"
+                )
+            _check_keys(value, (*path, key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            _check_keys(value, (*path, i))
+
+
 def _validate(raw: dict[str, Any], base: Path | None) -> None:
     """Check ``raw`` against the schema, fill its defaults and run the semantic checks."""
+    _check_keys(raw)
     validator = jsonschema.Draft202012Validator(schema())
     errors = list(validator.iter_errors(raw))
     if errors:
         _raise_first(errors)
+    _check_finite(raw)
     _fill_defaults(raw, schema())
     errors = list(validator.iter_errors(raw))
     if errors:

@@ -177,8 +177,13 @@ def _validated_inputs(ds: xr.Dataset) -> dict[str, np.ndarray]:
             raise InputError(
                 f"samples variable '{name}': dims {ds[name].dims}, expected ('sample',)"
             )
+        raw = np.asarray(ds[name].values)
+        if raw.dtype.kind not in "iufO":  # bool, complex, strings, dates are not real numbers
+            raise InputError(
+                f"samples variable '{name}': dtype {raw.dtype} is not numeric; expected real numbers"
+            )
         try:
-            arr = np.asarray(ds[name].values, dtype=float)
+            arr = np.asarray(raw, dtype=float)
         except (TypeError, ValueError):
             raise InputError(f"samples variable '{name}': not numeric") from None
         _check_finite(name, arr)

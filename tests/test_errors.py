@@ -153,6 +153,25 @@ def test_empty_samples_are_refused():
         stochsep.evaluate(empty)
 
 
+@pytest.mark.parametrize(
+    "values",
+    [np.ones(6, bool), np.full(6, 33.0 + 1j), np.array(["33.0"] * 6)],
+    ids=["bool", "complex", "str"],
+)
+def test_non_real_sample_dtypes_are_refused(values):
+    # these used to be cast to float: True as 1 kg, 33+1j as 33 kg (a warning), "33.0" parsed
+    ds = make_samples(**{k: np.full(6, v) for k, v in GOOD.items()})
+    ds["mass"] = ("sample", values)
+    with pytest.raises(InputError, match=f"'mass': dtype {values.dtype} is not numeric"):
+        stochsep.evaluate(ds)
+
+
+@pytest.mark.parametrize("source", [[1, 2], 3, 2.5])
+def test_config_source_of_another_type(source):
+    with pytest.raises(ConfigError, match="config: expected a YAML file path, a mapping"):
+        stochsep.load_config(source)
+
+
 def test_gust_grid_coarser_than_dryden_scale():
     # low band: L_w = h / 2, so at 30 m the shortest scale is 15 m and 1/15 of it is 1 m
     cfg = {"turbulence": {"altitude": 30.0, "spacing": 1.5}}
