@@ -2,11 +2,23 @@
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
 import pytest
 import xarray as xr
+
+
+def pytest_collection_modifyitems(config, items):
+    """The ``slow`` tier is opt-in: skipped unless ``-m`` names it or STOCHSEP_SLOW=1."""
+    if "slow" in (config.option.markexpr or "") or os.environ.get("STOCHSEP_SLOW") == "1":
+        return
+    skip = pytest.mark.skip(reason="slow tier: opt in with -m slow or STOCHSEP_SLOW=1")
+    for item in items:
+        if item.get_closest_marker("slow") is not None:
+            item.add_marker(skip)
+
 
 PAPER_STORES = {"I": (33.0, 0.90, 0.30), "II": (41.5, 1.17, 0.30), "III": (57.0, 1.00, 0.40)}
 
