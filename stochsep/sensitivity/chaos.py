@@ -184,6 +184,57 @@ def _pce_sobol(coefs: np.ndarray, alphas: np.ndarray) -> tuple[np.ndarray, np.nd
     return s1, st
 
 
+def _pce_inputs(
+    design: xr.Dataset, outputs: xr.Dataset, names: Sequence[str]
+) -> tuple[xr.Dataset, xr.Dataset]:
+    """The design and outputs aligned on ``sample``; InputError for a missing parameter."""
+    missing = [n for n in names if n not in design.data_vars]
+    if missing:
+        raise InputError(
+            f"design.{missing[0]}: parameter variable missing from the design; "
+            f"variables present: {sorted(map(str, design.data_vars))}"
+        )
+    return _align(design, outputs)
+
+
+def _check_pce_size(n: int, order: int, n_parameters: int) -> int:
+    """The number of expansion terms M; ConfigError unless the N samples exceed it."""
+    m = n_pce_terms(order, n_parameters)
+    if n <= m:
+        raise ConfigError(
+            f"n_samples: got {n}; a degree-{order} expansion in {n_parameters} parameters has "
+            f"{m} terms, so more than {m} samples are needed (2-3x is typical)"
+        )
+    return m
+
+
+def _regression(
+    expansion: Any, x: np.ndarray, y: np.ndarray, m: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Least-squares coefficients (M, n_outputs), fitted values (N, n_outputs), leverages (N,)."""
+    _, coefs, psi = chaospy.fit_regression(expansion, x, y, retall=2)
+    coefs = np.asarray(coefs).reshape(m, -1)  # (M, n_outputs)
+    psi = np.asarray(psi)  # (N, M)
+    return coefs, psi @ coefs, _leverages(psi)
+
+
+def _output_indices(
+    y: np.ndarray,
+    oname: str,
+    coefs: np.ndarray,
+    fitted: np.ndarray,
+    leverage: np.ndarray,
+    alphas: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """S1, ST (D,) and the leave-one-out error of one output; NaN for a constant output."""
+    if _is_constant(y):
+        _warn_constant(oname)
+        d = alphas.shape[1]
+        return np.full(d, np.nan), np.full(d, np.nan), np.nan
+    s1, st = _pce_sobol(coefs, alphas)
+    return s1, st, _loo_error(y, fitted, leverage)
+
+
 def pce_fit(
     design: xr.Dataset,
     outputs: xr.Dataset,
@@ -243,48 +294,23 @@ def pce_fit(
     order = _check_int(order, "order", minimum=1)
     dists = _parse_parameters(parameters)
     names = list(dists)
-    outputs = _as_dataset(outputs)
-    missing = [n for n in names if n not in design.data_vars]
-    if missing:
-        raise InputError(
-            f"design.{missing[0]}: parameter variable missing from the design; "
-            f"variables present: {sorted(map(str, design.data_vars))}"
-        )
-    design, outputs = _align(design, outputs)
+    design, outputs = _pce_inputs(design, _as_dataset(outputs), names)
     n = design.sizes["sample"]
-    m = n_pce_terms(order, len(names))
-    if n <= m:
-        raise ConfigError(
-            f"n_samples: got {n}; a degree-{order} expansion in {len(names)} parameters has "
-            f"{m} terms, so more than {m} samples are needed (2-3x is typical)"
-        )
+    m = _check_pce_size(n, order, len(names))
     x = np.vstack([design[nm].values.astype(float) for nm in names])  # (D, N)
     out_names, y = _output_matrix(outputs)
     expansion = _expansion(order, _joint(dists))
     alphas = _multi_indices(expansion, len(names))
-    _, coefs, psi = chaospy.fit_regression(expansion, x, y, retall=2)
-    coefs = np.asarray(coefs).reshape(m, -1)  # (M, n_outputs)
-    psi = np.asarray(psi)  # (N, M)
-    leverage = _leverages(psi)
-    fitted = psi @ coefs
-
-    s1_all, st_all, loo_all = [], [], []
-    for i, oname in enumerate(out_names):
-        if _is_constant(y[:, i]):
-            _warn_constant(oname)
-            s1, st, loo = np.full(len(names), np.nan), np.full(len(names), np.nan), np.nan
-        else:
-            s1, st = _pce_sobol(coefs[:, i], alphas)
-            loo = _loo_error(y[:, i], fitted[:, i], leverage)
-        s1_all.append(s1)
-        st_all.append(st)
-        loo_all.append(loo)
-
+    coefs, fitted, leverage = _regression(expansion, x, y, m)
+    per_output = [
+        _output_indices(y[:, i], oname, coefs[:, i], fitted[:, i], leverage, alphas)
+        for i, oname in enumerate(out_names)
+    ]
     ds = xr.Dataset(
         {
-            "S1": (("output", "parameter"), np.stack(s1_all)),
-            "ST": (("output", "parameter"), np.stack(st_all)),
-            "loo_error": (("output",), np.asarray(loo_all, dtype=float)),
+            "S1": (("output", "parameter"), np.stack([r[0] for r in per_output])),
+            "ST": (("output", "parameter"), np.stack([r[1] for r in per_output])),
+            "loo_error": (("output",), np.asarray([r[2] for r in per_output], dtype=float)),
         },
         coords={"output": out_names, "parameter": names},
         attrs={

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import numbers
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -162,6 +162,98 @@ def _salib_indices(
     return out
 
 
+def _check_analysis_args(seed: Any, n_resamples: Any, conf_level: Any) -> tuple[int, int, float]:
+    """The checked seed, number of bootstrap resamples and confidence level."""
+    seed = _check_seed(seed)
+    n_resamples = _check_int(n_resamples, "n_resamples", minimum=2)
+    if isinstance(conf_level, bool) or not isinstance(conf_level, numbers.Real):
+        raise ConfigError(f"conf_level: got {conf_level!r}; must be a number in (0, 1)")
+    if not 0.0 < float(conf_level) < 1.0:
+        raise ConfigError(f"conf_level: got {conf_level!r}; must be in (0, 1)")
+    return seed, n_resamples, float(conf_level)
+
+
+def _sobol_layout(design: xr.Dataset) -> tuple[list[str], int, bool]:
+    """Parameter names, ``n_base`` and ``second_order`` of a :func:`sobol_design` Dataset."""
+    if design.attrs.get("design") != "sobol":
+        raise InputError(
+            f"design: attrs['design'] is {design.attrs.get('design')!r}; must be 'sobol' "
+            "(a Dataset from sobol_design)"
+        )
+    names = _design_parameter_names(design)
+    try:
+        n_base = int(design.attrs["n_base"])
+        second = bool(int(design.attrs["second_order"]))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InputError(
+            f"design: attrs n_base={design.attrs.get('n_base')!r}, "
+            f"second_order={design.attrs.get('second_order')!r}; both must be integers "
+            "as written by sobol_design"
+        ) from exc
+    return names, n_base, second
+
+
+def _check_saltelli_rows(
+    design: xr.Dataset, names: Sequence[str], n_base: int, second: bool, n_rows: int
+) -> None:
+    """InputError unless the aligned design has sample ids 0..n_rows-1 in Saltelli order."""
+    if design.sizes["sample"] != n_rows or not np.array_equal(
+        design["sample"].values, np.arange(n_rows)
+    ):
+        raise InputError(
+            f"design.sample: got {design.sizes['sample']} samples; a Sobol' design with "
+            f"n_base={n_base}, D={len(names)}, second_order={int(second)} needs sample ids "
+            f"0..{n_rows - 1}"
+        )
+    _check_saltelli_structure(np.column_stack([design[n].values for n in names]), second)
+
+
+def _index_keys(second: bool) -> list[str]:
+    return ["S1", "S1_conf", "ST", "ST_conf"] + (["S2", "S2_conf"] if second else [])
+
+
+def _output_indices(
+    col: np.ndarray,
+    oname: str,
+    names: Sequence[str],
+    second: bool,
+    n_resamples: int,
+    conf: float,
+    seed: int,
+) -> dict[str, np.ndarray]:
+    """The indices of one output column; NaN (and a warning) for a constant output."""
+    if _is_constant(col):
+        _warn_constant(oname)
+        d = len(names)
+        return {
+            k: np.full((d, d) if k.startswith("S2") else d, np.nan) for k in _index_keys(second)
+        }
+    return _salib_indices(
+        col, names, second_order=second, n_resamples=n_resamples, conf_level=conf, seed=seed
+    )
+
+
+def _sobol_dataset(
+    results: Mapping[str, Mapping[str, np.ndarray]],
+    names: Sequence[str],
+    second: bool,
+    attrs: dict[str, Any],
+) -> xr.Dataset:
+    """Stack each output's indices into the Dataset :func:`sobol_analyze` returns."""
+    data_vars: dict[str, Any] = {}
+    for k in _index_keys(second):
+        dims = (
+            ("output", "parameter", "parameter_2")
+            if k.startswith("S2")
+            else ("output", "parameter")
+        )
+        data_vars[k] = (dims, np.stack([idx[k] for idx in results.values()]))
+    coords: dict[str, Any] = {"output": list(results), "parameter": list(names)}
+    if second:
+        coords["parameter_2"] = list(names)
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
 def sobol_analyze(
     design: xr.Dataset,
     outputs: xr.Dataset,
@@ -219,88 +311,26 @@ def sobol_analyze(
     (first order; total order is Jansen's estimator given there);
     Saltelli (2002) for second order.
     """
-    seed = _check_seed(seed)
-    n_resamples = _check_int(n_resamples, "n_resamples", minimum=2)
-    if isinstance(conf_level, bool) or not isinstance(conf_level, numbers.Real):
-        raise ConfigError(f"conf_level: got {conf_level!r}; must be a number in (0, 1)")
-    if not 0.0 < float(conf_level) < 1.0:
-        raise ConfigError(f"conf_level: got {conf_level!r}; must be in (0, 1)")
+    seed, n_resamples, conf = _check_analysis_args(seed, n_resamples, conf_level)
     outputs = _as_dataset(outputs)
-    if design.attrs.get("design") != "sobol":
-        raise InputError(
-            f"design: attrs['design'] is {design.attrs.get('design')!r}; must be 'sobol' "
-            "(a Dataset from sobol_design)"
-        )
-    names = _design_parameter_names(design)
-    d_dim = len(names)
-    try:
-        n_base = int(design.attrs["n_base"])
-        second = bool(int(design.attrs["second_order"]))
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InputError(
-            f"design: attrs n_base={design.attrs.get('n_base')!r}, "
-            f"second_order={design.attrs.get('second_order')!r}; both must be integers "
-            "as written by sobol_design"
-        ) from exc
-    n_rows = n_base * ((2 * d_dim + 2) if second else (d_dim + 2))
+    names, n_base, second = _sobol_layout(design)
+    n_rows = n_base * ((2 * len(names) + 2) if second else (len(names) + 2))
     design, outputs = _align(design, outputs)
-    if design.sizes["sample"] != n_rows or not np.array_equal(
-        design["sample"].values, np.arange(n_rows)
-    ):
-        raise InputError(
-            f"design.sample: got {design.sizes['sample']} samples; a Sobol' design with "
-            f"n_base={n_base}, D={d_dim}, second_order={int(second)} needs sample ids "
-            f"0..{n_rows - 1}"
-        )
-    x = np.column_stack([design[n].values for n in names])
-    _check_saltelli_structure(x, second)
+    _check_saltelli_rows(design, names, n_base, second, n_rows)
     out_names, y = _output_matrix(outputs)
-
-    keys = ["S1", "S1_conf", "ST", "ST_conf"] + (["S2", "S2_conf"] if second else [])
-    results: dict[str, list[np.ndarray]] = {k: [] for k in keys}
-    for i, oname in enumerate(out_names):
-        col = y[:, i]
-        if _is_constant(col):
-            _warn_constant(oname)
-            idx = {
-                k: np.full((d_dim, d_dim) if k.startswith("S2") else d_dim, np.nan) for k in keys
-            }
-        else:
-            idx = _salib_indices(
-                col,
-                names,
-                second_order=second,
-                n_resamples=n_resamples,
-                conf_level=float(conf_level),
-                seed=seed,
-            )
-        for k in keys:
-            results[k].append(idx[k])
-
-    data_vars: dict[str, Any] = {}
-    for k in keys:
-        dims = (
-            ("output", "parameter", "parameter_2")
-            if k.startswith("S2")
-            else ("output", "parameter")
-        )
-        data_vars[k] = (dims, np.stack(results[k]))
-    coords: dict[str, Any] = {"output": out_names, "parameter": names}
-    if second:
-        coords["parameter_2"] = names
-    ds = xr.Dataset(
-        data_vars,
-        coords=coords,
-        attrs={
-            "method": SOBOL_METHOD,
-            "n_base": n_base,
-            "seed": seed,
-            "n_resamples": n_resamples,
-            "conf_level": float(conf_level),
-            "n_model_runs": n_rows,
-        },
-    )
-    return _index_attrs(ds)
+    results = {
+        oname: _output_indices(y[:, i], oname, names, second, n_resamples, conf, seed)
+        for i, oname in enumerate(out_names)
+    }
+    attrs = {
+        "method": SOBOL_METHOD,
+        "n_base": n_base,
+        "seed": seed,
+        "n_resamples": n_resamples,
+        "conf_level": conf,
+        "n_model_runs": n_rows,
+    }
+    return _index_attrs(_sobol_dataset(results, names, second, attrs))
 
 
 def sobol(
