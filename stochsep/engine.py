@@ -263,8 +263,8 @@ class AeroMode(IntEnum):
     See :mod:`stochsep.core.kernel`; the codes are the kernel's, only named here.
     """
 
-    #: constant coefficients of each trajectory, taken from ``P`` (attitude angle of attack
-    #: held, or the ``cfd-paper`` model either way)
+    #: constant coefficients of each trajectory, taken from ``P`` (angle of attack held, or
+    #: the ``cfd-paper`` model with either hold)
     CONSTANT = 0
     #: Hoerner's model at the instantaneous angle of attack (pitch attitude held)
     HOERNER = 1
