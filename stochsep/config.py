@@ -10,6 +10,8 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import math
+import os
 from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
@@ -17,16 +19,21 @@ from pathlib import Path
 from typing import Any
 
 import jsonschema
+import numpy as np
 import yaml
 
 from stochsep.errors import ConfigError
 
-__all__ = ["load_config", "schema", "config_sha256", "get_key", "set_key"]
+__all__ = ["load_config", "is_validated", "schema", "config_sha256", "get_key", "set_key"]
 
 #: The turbulence levels, in the order of their stream-key codes (MODEL §6).
 LEVELS = ("none", "weak", "moderate", "strong")
 
-#: Marker key set on a validated configuration (ignored by the schema check on reload).
+#: Marker key of a validated configuration. Its value is :func:`config_sha256` of the content
+#: that was validated, so the marker survives ``dict(cfg)``, ``copy.deepcopy`` and a round trip
+#: through YAML or Snakemake's ``params``, but not a change: :func:`load_config` skips the
+#: validation only where the content still hashes to the marker, and a configuration edited
+#: after loading (``cfg["aero"]["model"] = ...``, :func:`set_key`) is validated again.
 _LOADED = "_stochsep_validated"
 
 
@@ -98,7 +105,7 @@ def _raise_first(errors: list[jsonschema.ValidationError]) -> None:
     key = _dotted(err.path)
     if err.validator == "additionalProperties":
         known = set(err.schema.get("properties", {}))
-        unknown = sorted(set(err.instance) - known)
+        unknown = sorted(set(err.instance) - known, key=repr)  # keys may be of mixed types
         where = f"config key '{key}'" if err.path else "config"
         raise ConfigError(
             f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; allowed: {_allowed(err)}"
@@ -110,7 +117,20 @@ def _raise_first(errors: list[jsonschema.ValidationError]) -> None:
     )
 
 
+#: most RK4 steps one trajectory may take (integration.t_max / integration.dt): a step of
+#: 1e-9 s would otherwise run a batch for hours (and size trajectory()'s record at 40 GB)
+MAX_STEPS = 1_000_000
+
+
 def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
+    integ = cfg["integration"]
+    if integ["t_max"] / integ["dt"] > MAX_STEPS:
+        raise ConfigError(
+            f"config key 'integration.dt': {integ['dt']!r} s gives "
+            f"{integ['t_max'] / integ['dt']:.3g} steps over integration.t_max = "
+            f"{integ['t_max']!r} s; allowed: >= t_max / {MAX_STEPS:g} = "
+            f"{integ['t_max'] / MAX_STEPS:.3g} s"
+        )
     tail = cfg["aircraft"]["tail"]
     if tail.get("height") is not None:
         tail["leading_edge"] = [tail["leading_edge"][0], float(tail["height"])]
@@ -205,6 +225,9 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
     -------
     dict
         A new nested dictionary with every default filled in. Units are SI, angles degrees.
+        It carries a marker (the SHA-256 of its content): passed to ``load_config`` again,
+        unchanged or as a copy, it is returned (copied) without being validated again; once
+        edited, it is validated again in full.
 
     Raises
     ------
@@ -217,6 +240,11 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
         raw: Any = {}
     elif isinstance(source, Mapping):
         raw = copy.deepcopy(dict(source))
+    elif not isinstance(source, (str, os.PathLike)):
+        raise ConfigError(
+            "config: expected a YAML file path, a mapping of keys or None, "
+            f"got {type(source).__name__}"
+        )
     else:
         path = Path(source)
         base = path.parent
@@ -233,18 +261,71 @@ def load_config(source: str | Path | Mapping[str, Any] | None = None) -> dict[st
         raise ConfigError(
             f"config: expected a mapping of keys at the top level, got {type(raw).__name__}"
         )
+    if is_validated(raw):  # validated before, unchanged since: once per process is enough
+        return raw
     raw.pop(_LOADED, None)
+    _validate(raw, base)
+    raw[_LOADED] = config_sha256(raw)
+    return raw
+
+
+def _check_finite(node: Any, path: tuple[Any, ...] = ()) -> None:
+    """ConfigError at the first NaN or infinity: JSON Schema's range checks let NaN through."""
+    if isinstance(node, Mapping):
+        for key, value in node.items():
+            _check_finite(value, (*path, key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            _check_finite(value, (*path, i))
+    elif isinstance(node, (float, np.floating)) and not math.isfinite(node):
+        raise ConfigError(
+            f"config key '{_dotted(path)}': {float(node)!r} is not allowed; expected a finite number"
+        )
+
+
+def _check_keys(node: Any, path: tuple[Any, ...] = ()) -> None:
+    """ConfigError at the first mapping key that is not a string (YAML allows ``1: ...``)."""
+    if isinstance(node, Mapping):
+        for key, value in node.items():
+            if not isinstance(key, str):
+                raise ConfigError(
+                    f"config key '{_dotted(path)}': key {key!r} is not a string; "
+                    "expected names as strings"
+                )
+            _check_keys(value, (*path, key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            _check_keys(value, (*path, i))
+
+
+def _validate(raw: dict[str, Any], base: Path | None) -> None:
+    """Check ``raw`` against the schema, fill its defaults and run the semantic checks."""
+    _check_keys(raw)
     validator = jsonschema.Draft202012Validator(schema())
     errors = list(validator.iter_errors(raw))
     if errors:
         _raise_first(errors)
+    _check_finite(raw)
     _fill_defaults(raw, schema())
     errors = list(validator.iter_errors(raw))
     if errors:
         _raise_first(errors)
     _semantic_checks(raw, base)
-    raw[_LOADED] = True
-    return raw
+
+
+def is_validated(cfg: Mapping[str, Any]) -> bool:
+    """Whether ``cfg`` is a configuration :func:`load_config` returned, unchanged since.
+
+    True when its marker holds the SHA-256 of its current content; a copy (``dict``,
+    ``copy.deepcopy``) of a loaded configuration keeps it, any edit loses it.
+    """
+    marker = cfg.get(_LOADED)
+    if not isinstance(marker, str):
+        return False
+    try:
+        return marker == config_sha256(cfg)
+    except (TypeError, ValueError):  # content that has no canonical JSON form
+        return False
 
 
 def config_sha256(cfg: Mapping[str, Any]) -> str:

@@ -2,9 +2,23 @@
 
 from __future__ import annotations
 
+import os
+import time
+
 import numpy as np
 import pytest
 import xarray as xr
+
+
+def pytest_collection_modifyitems(config, items):
+    """The ``slow`` tier is opt-in: skipped unless ``-m`` names it or STOCHSEP_SLOW=1."""
+    if "slow" in (config.option.markexpr or "") or os.environ.get("STOCHSEP_SLOW") == "1":
+        return
+    skip = pytest.mark.skip(reason="slow tier: opt in with -m slow or STOCHSEP_SLOW=1")
+    for item in items:
+        if item.get_closest_marker("slow") is not None:
+            item.add_marker(skip)
+
 
 PAPER_STORES = {"I": (33.0, 0.90, 0.30), "II": (41.5, 1.17, 0.30), "III": (57.0, 1.00, 0.40)}
 
@@ -48,3 +62,25 @@ def envelope_grid(store: str, nv: int = 31, na: int = 91) -> xr.Dataset:
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(12345)
+
+
+@pytest.fixture(scope="session")
+def warm_kernels() -> float:
+    """Compile (or load from numba's cache) every kernel path once; returns the seconds.
+
+    A test that times a subprocess running the kernels asks for this first: a cold compile
+    (~80 s, more on a busy machine) then happens here, outside any timeout. Subprocesses of
+    this checkout's stochsep (the CLI, Snakemake jobs, Slurm jobs on this machine) share its
+    numba cache in ``stochsep/core/__pycache__``. The calls are the pipeline's compile step
+    through the public API: calm and strong ``evaluate`` and one ``trajectory``.
+    """
+    import stochsep
+
+    t0 = time.monotonic()
+    one = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
+    for level in ("none", "strong"):
+        ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in one.items()})
+        ds["turbulence"] = ("sample", np.asarray([level]))
+        stochsep.evaluate(ds)
+    stochsep.trajectory(mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
+    return time.monotonic() - t0

@@ -112,6 +112,66 @@ def test_missing_variable_and_bad_turbulence_level():
         stochsep.evaluate(ds)
 
 
+def _six(index):
+    return make_samples(**{k: np.full(6, v) for k, v in GOOD.items()}).assign_coords(sample=index)
+
+
+def test_repeated_sample_index_names_index_and_positions():
+    # two rows with one index would share one random stream: refused, not run
+    with pytest.raises(
+        InputError, match=r"'sample': index 7 is repeated \(first at positions 1 and 4\)"
+    ):
+        stochsep.evaluate(_six([3, 7, 9, 2, 7, 9]))
+    # the first position that repeats decides, whatever the sort order of the indices
+    with pytest.raises(InputError, match=r"index 9 is repeated \(first at positions 0 and 2\)"):
+        stochsep.evaluate(_six([9, 5, 9, 5, 1, 0]))
+    # unsorted unique indices are fine and kept in their order
+    out = stochsep.evaluate(_six([5, 0, 4, 1, 3, 2]))
+    assert list(out["sample"].values) == [5, 0, 4, 1, 3, 2]
+
+
+@pytest.mark.parametrize(
+    "index",
+    [np.arange(6, dtype=float), np.array(list("abcdef")), np.array([1, 0, 1, 0, 1, 0], bool)],
+    ids=["float", "str", "bool"],
+)
+def test_non_integer_sample_index(index):
+    with pytest.raises(InputError, match="'sample': must be integer sample indices"):
+        stochsep.evaluate(_six(index))
+
+
+@pytest.mark.parametrize("index", [[0, 1, 2, 3, 4, -1], [0, 1, 2**32, 3, 4, 5]])
+def test_sample_index_outside_32_bits(index):
+    with pytest.raises(InputError, match=r"'sample': .* is outside \[0, 2\*\*32\)"):
+        stochsep.evaluate(_six(np.array(index, dtype=np.int64)))
+
+
+def test_empty_samples_are_refused():
+    empty = make_samples(**GOOD).isel(sample=slice(0, 0))
+    assert empty.sizes["sample"] == 0
+    with pytest.raises(InputError, match="samples: no rows"):
+        stochsep.evaluate(empty)
+
+
+@pytest.mark.parametrize(
+    "values",
+    [np.ones(6, bool), np.full(6, 33.0 + 1j), np.array(["33.0"] * 6)],
+    ids=["bool", "complex", "str"],
+)
+def test_non_real_sample_dtypes_are_refused(values):
+    # these used to be cast to float: True as 1 kg, 33+1j as 33 kg (a warning), "33.0" parsed
+    ds = make_samples(**{k: np.full(6, v) for k, v in GOOD.items()})
+    ds["mass"] = ("sample", values)
+    with pytest.raises(InputError, match=f"'mass': dtype {values.dtype} is not numeric"):
+        stochsep.evaluate(ds)
+
+
+@pytest.mark.parametrize("source", [[1, 2], 3, 2.5])
+def test_config_source_of_another_type(source):
+    with pytest.raises(ConfigError, match="config: expected a YAML file path, a mapping"):
+        stochsep.load_config(source)
+
+
 def test_gust_grid_coarser_than_dryden_scale():
     # low band: L_w = h / 2, so at 30 m the shortest scale is 15 m and 1/15 of it is 1 m
     cfg = {"turbulence": {"altitude": 30.0, "spacing": 1.5}}
@@ -132,9 +192,17 @@ def test_alpha_outside_aero_table(tmp_path):
 
 
 # ---------------------------------------------------------------- CLI
+#: a CLI call's limit: enough for a cold numba compile (~80 s, more on a busy machine) should a
+#: test that runs the kernel not have warmed the cache first (``warm_kernels``)
+CLI_TIMEOUT = 360
+
+
 def _cli(*args: str) -> tuple[int, str]:
     proc = subprocess.run(
-        [sys.executable, "-m", "stochsep.cli", *args], capture_output=True, text=True, timeout=120
+        [sys.executable, "-m", "stochsep.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=CLI_TIMEOUT,
     )
     return proc.returncode, proc.stderr
 
@@ -197,7 +265,7 @@ STORE_ARGS = (
 )
 
 
-def test_cli_trajectory_plot_and_errors(tmp_path):
+def test_cli_trajectory_plot_and_errors(tmp_path, warm_kernels):
     png = tmp_path / "p.png"
     nc = tmp_path / "t.nc"
     code, err = _cli(

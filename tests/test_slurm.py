@@ -37,10 +37,14 @@ except ImportError:  # tests/ became a package
 REPO = Path(__file__).resolve().parents[1]
 SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
 
-#: Hard limits per snakemake call. Each allows for a cold numba compile in its first job
-#: (up to several minutes on a loaded 2-core machine) and 16 one-at-a-time Slurm jobs.
-LOCAL_TIMEOUT = 900
-SLURM_TIMEOUT = 900
+#: Seconds a cold numba compile of the kernels may take (~80 s alone, over twice that on a
+#: busy 2-core machine). The ``warm_kernels`` fixture (conftest.py) pays it once before any
+#: timed run, the workflow's jobs sharing this checkout's numba cache; the limits below still
+#: allow for it, in case a run cannot use the warmed cache.
+COLD_COMPILE = 240
+#: Hard limits per snakemake call (16 evaluate jobs one at a time on the one-node cluster).
+LOCAL_TIMEOUT = 300 + COLD_COMPILE
+SLURM_TIMEOUT = 400 + COLD_COMPILE
 
 
 @dataclasses.dataclass(frozen=True)
@@ -251,7 +255,9 @@ def _slurm_jobs(prefix: str = "stochsep_") -> list[tuple[str, str, str]]:
 
 @pytest.mark.slurm
 @pytest.mark.parametrize("workflow", WORKFLOWS, ids=[w.name for w in WORKFLOWS])
-def test_slurm_matches_local(slurm: SlurmCluster, workflow: Workflow, tmp_path: Path):
+def test_slurm_matches_local(
+    slurm: SlurmCluster, warm_kernels: float, workflow: Workflow, tmp_path: Path
+):
     before = {r[0] for r in _slurm_jobs()}
     local = run_workflow(
         workflow.snakefile,
@@ -272,7 +278,8 @@ def test_slurm_matches_local(slurm: SlurmCluster, workflow: Workflow, tmp_path: 
         env={"STOCHSEP_SLURM_PARTITION": slurm.partition, "STOCHSEP_SLURM_ACCOUNT": ""},
     )
     print(
-        f"slurm setup {slurm.setup_seconds:.1f} s, local run {local.elapsed:.1f} s, "
+        f"slurm setup {slurm.setup_seconds:.1f} s, kernel warm-up {warm_kernels:.1f} s, "
+        f"local run {local.elapsed:.1f} s, "
         f"slurm run {remote.elapsed:.1f} s"
     )
 
