@@ -154,6 +154,12 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
             f"width {h['width']!r} m"
         )
     _check_variants(cfg)
+    for i, ex in enumerate(cfg["figures"]["examples"]):
+        if ex["store"] not in cfg["stores"]:
+            raise ConfigError(
+                f"config key 'figures.examples[{i}].store': {ex['store']!r} is not one of the "
+                f"stores {list(cfg['stores'])}"
+            )
     aero = cfg["aero"]
     if aero["model"] == "tabulated":
         if not aero.get("table"):
@@ -178,6 +184,8 @@ VARIANT_SECTIONS = ("aircraft", "atmosphere", "aero", "release", "integration", 
 
 def _check_variants(cfg: dict[str, Any]) -> None:
     """Fill the default variant (the Figure 5 run) and check each variant's selection."""
+    if cfg.get("variants") is None and cfg["cfd_paper"]["store"] not in cfg["stores"]:
+        cfg["variants"] = {}  # a study of other stores: no Figure 5 run unless declared
     if cfg.get("variants") is None:
         cp = cfg["cfd_paper"]
         cfg["variants"] = {

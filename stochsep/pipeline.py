@@ -380,7 +380,7 @@ def step_calibrate(
 
 def step_summary(
     table_csv: str,
-    calibration_json: str,
+    calibration_json: str | None,
     output: str,
     sensitivity: str | None = None,
     statistics: str | None = None,
@@ -396,7 +396,7 @@ def step_summary(
         effect = turbulence_effect_from_statistics(open_dataset(statistics, what="statistics"))
     text = study_summary(
         pd.read_csv(table_csv),
-        json.loads(Path(calibration_json).read_text()),
+        json.loads(Path(calibration_json).read_text()) if calibration_json else None,
         effect=effect,
         sensitivity=Path(sensitivity).read_text() if sensitivity else None,
         main_run=MAIN_RUN,

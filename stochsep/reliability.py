@@ -73,7 +73,7 @@ import scipy.stats
 import xarray as xr
 
 from stochsep.errors import ConfigError, InputError
-from stochsep.sensitivity import _parse_parameters
+from stochsep.sensitivity.distributions import _parse_parameters
 
 __all__ = [
     "CE_METHOD",

@@ -552,7 +552,7 @@ def curvature_section(effect: Any, table: Any, curvature: Mapping[str, float]) -
 
 def study_summary(
     table: Any,
-    calibration: Mapping[str, Any],
+    calibration: Mapping[str, Any] | None,
     *,
     effect: Any = None,
     sensitivity: str | None = None,
@@ -565,8 +565,8 @@ def study_summary(
     ----------
     table : pandas.DataFrame
         The study's ``tables/impact_probability.csv`` (all runs).
-    calibration : Mapping
-        The calibration JSON.
+    calibration : Mapping or None
+        The calibration JSON (None: the study ran no calibration).
     effect : pandas.DataFrame, optional
         :func:`stochsep.fields.turbulence_effect_from_statistics` of the main run.
     sensitivity : str, optional
@@ -604,33 +604,9 @@ def study_summary(
             f"- {r['run']} (aero model `{r['aero_model']}`), store {r['store']}, "
             f"{r['turbulence']}: {r['impact_percent']:.2f} % {err}{pp}"
         )
-    cal = calibration
-    lines += [
-        "",
-        "## Calibration",
-        "",
-        f"- `{cal['key']}` fitted to {cal['fitted_value']:.4f} {cal['units']} so that store "
-        f"{cal['store']} ({cal['level']}) gives {100 * cal['fitted_probability']:.2f} % "
-        f"(target {100 * cal['target']:.2f} %, grid {cal['grid']}, trapezoid rule); the config has "
-        f"{cal['configured_value']:.4f} {cal['units']} (difference {cal['difference']:+.4f}, "
-        f"{'within' if cal['agrees_with_config'] else 'OUTSIDE'} the {cal['agreement_tolerance']} tolerance).",
-    ]
-    if "branch" in cal:
-        lo, hi = cal["bracket"]
-        lines.append(
-            f"- Branch: P is {cal['branch']} in {cal['key']} over the whole bracket "
-            f"[{lo:g}, {hi:g}] (scanned before bisecting), so the root inside it is unique; "
-            "P is not monotone over all heights, and other roots may lie outside the bracket."
-        )
-    res = [
-        f"{r['store']}/{r['turbulence']} {r['difference_points']:+.2f}"
-        for _, r in main.iterrows()
-        if _finite(r["difference_points"])
-        and not (r["store"] == cal["store"] and r["turbulence"] == cal["level"])
-    ]
-    lines.append(
-        "- Residuals of the other Table 2 cells (ours − paper, points): " + ", ".join(res) + "."
-    )
+    cal: Mapping[str, Any] = calibration or {}
+    if cal:
+        lines += _calibration_lines(cal, main)
     if effect is not None and len(effect):
         lines += [
             "",
@@ -663,3 +639,35 @@ def study_summary(
     if sensitivity:
         lines += ["", sensitivity.strip()]
     return "\n".join(lines) + "\n"
+
+
+def _calibration_lines(cal: Mapping[str, Any], main: Any) -> list[str]:
+    """Markdown lines of the calibration: fitted value, branch, residuals."""
+    lines: list[str] = []
+    lines += [
+        "",
+        "## Calibration",
+        "",
+        f"- `{cal['key']}` fitted to {cal['fitted_value']:.4f} {cal['units']} so that store "
+        f"{cal['store']} ({cal['level']}) gives {100 * cal['fitted_probability']:.2f} % "
+        f"(target {100 * cal['target']:.2f} %, grid {cal['grid']}, trapezoid rule); the config has "
+        f"{cal['configured_value']:.4f} {cal['units']} (difference {cal['difference']:+.4f}, "
+        f"{'within' if cal['agrees_with_config'] else 'OUTSIDE'} the {cal['agreement_tolerance']} tolerance).",
+    ]
+    if "branch" in cal:
+        lo, hi = cal["bracket"]
+        lines.append(
+            f"- Branch: P is {cal['branch']} in {cal['key']} over the whole bracket "
+            f"[{lo:g}, {hi:g}] (scanned before bisecting), so the root inside it is unique; "
+            "P is not monotone over all heights, and other roots may lie outside the bracket."
+        )
+    res = [
+        f"{r['store']}/{r['turbulence']} {r['difference_points']:+.2f}"
+        for _, r in main.iterrows()
+        if _finite(r["difference_points"])
+        and not (r["store"] == cal["store"] and r["turbulence"] == cal["level"])
+    ]
+    lines.append(
+        "- Residuals of the other Table 2 cells (ours − paper, points): " + ", ".join(res) + "."
+    )
+    return lines

@@ -245,6 +245,7 @@ properties:
     default: {}
     additionalProperties: false
     properties:
+      enabled: {type: boolean, default: true, description: "run the calibrate rule (fit key to the paper's target); off for a study of your own aircraft"}
       key: {type: string, default: aircraft.tail.height, description: "numeric config key to fit; aircraft.tail.height moves both chord ends"}
       target: {type: number, minimum: 0, maximum: 1, default: 0.1943}
       store: {type: string, default: I}

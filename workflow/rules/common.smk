@@ -27,6 +27,7 @@ STUDY = STUDY_CONFIG["study"]
 # Every output of a study lives under results/<study>/: two studies share a working directory.
 R = f"results/{STUDY}"
 SENSITIVITY = STUDY_CONFIG["sensitivity"]["enabled"]
+CALIBRATE = STUDY_CONFIG["calibrate"]["enabled"]
 # Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
 KERNELS = f"{R}/logs/compile_kernels.txt"
 # Runs whose per-trajectory records are kept (config section `records`).
@@ -84,9 +85,10 @@ def final_outputs():
         f"{R}/figures/figure3_impact_field.svg",
         f"{R}/figures/example_trajectories.png",
         f"{R}/figures/example_trajectories.svg",
-        f"{R}/calibration/calibration.json",
         f"{R}/summary.md",
     ]
+    if CALIBRATE:
+        out.append(f"{R}/calibration/calibration.json")
     for fig in FIGURE_OF_VARIANT:
         out += [f"{R}/figures/{fig}.png", f"{R}/figures/{fig}.svg"]
     if SENSITIVITY:
@@ -130,9 +132,10 @@ def attempt_scaled(base):
 def summary_inputs(wildcards):
     inputs = {
         "table": f"{R}/tables/impact_probability.csv",
-        "calibration": f"{R}/calibration/calibration.json",
         "statistics": f"{R}/statistics/{MAIN_RUN}.nc",
     }
+    if CALIBRATE:
+        inputs["calibration"] = f"{R}/calibration/calibration.json"
     if SENSITIVITY:
         inputs["sensitivity"] = f"{R}/sensitivity/summary.md"
     return inputs

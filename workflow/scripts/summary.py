@@ -7,7 +7,7 @@ from stochsep.pipeline import step_summary
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_summary(
     snakemake.input.table,
-    snakemake.input.calibration,
+    snakemake.input.get("calibration"),
     snakemake.output[0],
     sensitivity=snakemake.input.get("sensitivity"),
     statistics=snakemake.input.statistics,
