@@ -190,7 +190,7 @@ def _column(samples: xr.Dataset, name: str) -> np.ndarray:
     bad = np.flatnonzero(~np.isfinite(values))
     if bad.size:
         raise InputError(
-            f"samples.{name}: non-finite value {values[bad[0]]!r} at sample index {bad[0]}; "
+            f"samples.{name}: non-finite value {float(values[bad[0]])!r} at sample index {bad[0]}; "
             "inputs must be finite"
         )
     return values
@@ -244,7 +244,7 @@ def _binary(values: np.ndarray, field: str) -> np.ndarray:
     bad = np.flatnonzero(~((v == 0.0) | (v == 1.0)))
     if bad.size:
         raise InputError(
-            f"{field}: value {v[bad[0]]!r} at sample index {bad[0]} is not binary; "
+            f"{field}: value {float(v[bad[0]])!r} at sample index {bad[0]} is not binary; "
             "the indicator must be boolean or 0/1 (threshold a continuous output first)"
         )
     return v == 1.0
@@ -260,7 +260,7 @@ def _finite(values: np.ndarray, field: str) -> np.ndarray:
     bad = np.flatnonzero(~np.isfinite(v))
     if bad.size:
         raise InputError(
-            f"{field}: non-finite value {v[bad[0]]!r} at sample index {bad[0]}; must be finite"
+            f"{field}: non-finite value {float(v[bad[0]])!r} at sample index {bad[0]}; must be finite"
         )
     return v
 
