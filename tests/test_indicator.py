@@ -179,7 +179,9 @@ def test_pawn_continuous_output_ranks(study) -> None:
     res = ind.pawn(samples, clearance.values, S=10)
     med = res["pawn_median"].to_series()
     assert list(med.sort_values(ascending=False).index) == ["x1", "x2", "x3"]
-    assert med["x1"] > 0.3 > med["x2"] > med["x3"]
+    # Conditioning x2 on a slice shifts y by at most A against a U(0,1) x1 (density
+    # 1), so the population KS of every x2 slice is <= A; add the sampling bound.
+    assert med["x2"] <= A + dkw_eps(N // 10, 11) + dkw_eps(N, 11)
 
 
 def test_pawn_leaves_global_random_state_alone(study) -> None:
