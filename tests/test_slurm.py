@@ -42,7 +42,10 @@ SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
 #: timed run, the workflow's jobs sharing this checkout's numba cache; the limits below still
 #: allow for it, in case a run cannot use the warmed cache.
 COLD_COMPILE = 240
-#: Hard limits per snakemake call; warm, the whole test stays under ~3 minutes.
+#: Hard limits per snakemake call; warm, on an idle machine, the whole test stays under ~3
+#: minutes. From a fresh clone on the shared 2-core machine with another test suite running it
+#: took 9 min: slurm setup 28 s, warm-up (cold compile) 200 s, local 55 s, Slurm 263 s (the
+#: jobs' compile step loaded the warmed cache in 1.5 s).
 LOCAL_TIMEOUT = 60 + COLD_COMPILE
 SLURM_TIMEOUT = 110 + COLD_COMPILE
 
