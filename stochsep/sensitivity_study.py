@@ -164,8 +164,14 @@ def envelope_metrics(
         _envelope_metrics_block(samples.isel(sample=slice(i, i + rows)), cfg, threads)
         for i in range(0, n, rows)
     ]
-    if not parts:
-        parts = [_envelope_metrics_block(samples, cfg, threads)]
+    if not parts:  # an empty chunk (more chunks than samples): nothing to evaluate
+        idx = np.asarray(samples["sample"].values) if "sample" in samples.coords else np.arange(0)
+        parts = [
+            xr.Dataset(
+                {k: ("sample", np.zeros(0), dict(a)) for k, a in OUTPUT_ATTRS.items()},
+                coords={"sample": idx},
+            )
+        ]
     out = concat(parts, "sample") if len(parts) > 1 else parts[0]
     out.attrs["inner_grid"] = f"{sg['airspeed']} x {sg['alpha']}"
     return out

@@ -51,7 +51,7 @@ def snakemake(workdir: Path, *args: str, timeout: int = 900) -> subprocess.Compl
 
 
 @pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory) -> Path:
+def tiny_run(tmp_path_factory, warm_kernels) -> Path:
     work = tmp_path_factory.mktemp("tiny")
     snakemake(work, "--cores", "2")
     return work
@@ -207,7 +207,7 @@ def test_no_partial_files_left(tiny_run):
     assert not list((tiny_run / "results").rglob("*.part"))
 
 
-def test_chunk_counts_1_3_7_give_identical_outputs(tmp_path, tiny_run):
+def test_chunk_counts_1_3_7_give_identical_outputs(tmp_path, tiny_run, warm_kernels):
     targets = [
         f"{R}/statistics/envelope.nc",
         f"{R}/fields/impact_field.nc",

@@ -42,7 +42,9 @@ SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
 #: timed run, the workflow's jobs sharing this checkout's numba cache; the limits below still
 #: allow for it, in case a run cannot use the warmed cache.
 COLD_COMPILE = 240
-#: Hard limits per snakemake call (16 evaluate jobs one at a time on the one-node cluster).
+#: Hard limits per snakemake call: the streamed run has 16 evaluate jobs, one at a time on
+#: the one-node cluster, each a fresh process (a few seconds of start-up). The warmed cache
+#: keeps the compile out of them; the limits still allow for it.
 LOCAL_TIMEOUT = 300 + COLD_COMPILE
 SLURM_TIMEOUT = 400 + COLD_COMPILE
 
