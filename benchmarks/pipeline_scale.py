@@ -103,10 +103,9 @@ def main() -> None:
     ap.add_argument("--keep", action="store_true", help="keep the working directories")
     args = ap.parse_args()
 
+    import stochsep
     from stochsep.pipeline import run_trajectories, step_compile
     from stochsep.study import runs
-
-    import stochsep
 
     t0 = time.perf_counter()
     step_compile(str(Path(tempfile.mkdtemp()) / "compile.txt"))

@@ -18,14 +18,14 @@ from stochsep.engine import evaluate
 from stochsep.errors import ConfigError
 
 __all__ = [
-    "envelope_grid_samples",
-    "impact_probability",
-    "grid_weights",
-    "curvature",
-    "calibrate",
-    "second_derivative",
-    "N_SCAN",
     "FD_OFFSETS",
+    "N_SCAN",
+    "calibrate",
+    "curvature",
+    "envelope_grid_samples",
+    "grid_weights",
+    "impact_probability",
+    "second_derivative",
 ]
 
 _UNITS = {

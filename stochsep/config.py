@@ -24,7 +24,7 @@ import yaml
 
 from stochsep.errors import ConfigError
 
-__all__ = ["load_config", "is_validated", "schema", "config_sha256", "get_key", "set_key"]
+__all__ = ["config_sha256", "get_key", "is_validated", "load_config", "schema", "set_key"]
 
 #: The turbulence levels, in the order of their stream-key codes (MODEL §6).
 LEVELS = ("none", "weak", "moderate", "strong")

@@ -26,15 +26,15 @@ from stochsep.errors import ConfigError, InputError
 from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
 
 __all__ = [
-    "evaluate",
-    "trajectory",
-    "aircraft_pitch",
-    "tail_segment",
-    "stream_key",
-    "AeroMode",
-    "aero_mode",
     "OUTPUT_ATTRS",
     "SAMPLE_ATTRS",
+    "AeroMode",
+    "aero_mode",
+    "aircraft_pitch",
+    "evaluate",
+    "stream_key",
+    "tail_segment",
+    "trajectory",
 ]
 
 REQUIRED = ("mass", "length", "diameter", "airspeed", "alpha")
@@ -222,7 +222,8 @@ def _coefficients(
     alpha: np.ndarray, aero: Mapping[str, Any], table: Any
 ) -> tuple[np.ndarray, np.ndarray]:
     """Constant C_L, C_D of the ``cfd-paper`` and ``tabulated`` models (Hoerner's are
-    computed by :func:`stochsep.core.kernel.fill_params`)."""
+    computed by :func:`stochsep.core.kernel.fill_params`).
+    """
     if aero["model"] == "cfd-paper":
         cl, cd = aero_mod.cfd_paper_coefficients(alpha)
     else:

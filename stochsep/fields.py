@@ -18,16 +18,16 @@ from stochsep.config import LEVELS, config_sha256, load_config
 from stochsep.errors import InputError
 
 __all__ = [
-    "binomial_interval",
     "bin_edges",
+    "binomial_interval",
+    "gather",
     "impact_field",
     "impact_field_from_statistics",
     "impact_table",
     "impact_table_from_statistics",
+    "provenance",
     "turbulence_effect",
     "turbulence_effect_from_statistics",
-    "provenance",
-    "gather",
 ]
 
 
@@ -120,7 +120,8 @@ def provenance(cfg: Mapping[str, Any], what: str) -> dict[str, Any]:
 
 def concat(parts: Sequence[xr.Dataset], dim: str) -> xr.Dataset:
     """``xarray.concat`` along ``dim`` with every variable stacked, shared coordinates and
-    attributes checked for equality, and conflicting attributes dropped."""
+    attributes checked for equality, and conflicting attributes dropped.
+    """
     return xr.concat(
         parts,
         dim=dim,

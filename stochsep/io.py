@@ -19,7 +19,7 @@ import xarray as xr
 
 from stochsep.errors import InputError
 
-__all__ = ["open_dataset", "write_netcdf", "atomic_path", "current_umask", "cf_layout"]
+__all__ = ["atomic_path", "cf_layout", "current_umask", "open_dataset", "write_netcdf"]
 
 _MAGIC = (b"CDF\x01", b"CDF\x02", b"CDF\x05", b"\x89HDF\r\n\x1a\n")
 
@@ -45,7 +45,7 @@ def open_dataset(path: str | os.PathLike[str], *, what: str = "input") -> xr.Dat
     try:
         with xr.open_dataset(p) as ds:
             return _decode_labels(ds.load())
-    except Exception as exc:  # noqa: BLE001 - any decoder failure is a bad input file
+    except Exception as exc:  # any decoder failure is a bad input file
         raise InputError(
             f"{what} file '{p}': not a readable NetCDF file ({type(exc).__name__})"
         ) from None

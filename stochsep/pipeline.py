@@ -45,23 +45,23 @@ from stochsep.study import combine_partials, evaluate_range, point_statistics
 
 __all__ = [
     "RULE_SECTIONS",
+    "chunk_bounds",
+    "config_from_params",
     "rule_keys",
     "rule_params",
-    "config_from_params",
     "run_config",
     "run_trajectories",
-    "chunk_bounds",
-    "step_sample",
-    "step_evaluate",
-    "step_gather_statistics",
-    "step_gather",
-    "step_field",
-    "step_tables",
-    "step_field_figure",
-    "step_examples",
     "step_calibrate",
-    "step_summary",
     "step_compile",
+    "step_evaluate",
+    "step_examples",
+    "step_field",
+    "step_field_figure",
+    "step_gather",
+    "step_gather_statistics",
+    "step_sample",
+    "step_summary",
+    "step_tables",
 ]
 
 
@@ -386,7 +386,8 @@ def step_summary(
     statistics: str | None = None,
 ) -> None:
     """``results/<study>/summary.md``: headline numbers beside the paper's
-    (:func:`stochsep.reports.study_summary`)."""
+    (:func:`stochsep.reports.study_summary`).
+    """
     import pandas as pd
 
     from stochsep.reports import study_summary

@@ -562,7 +562,7 @@ def subset_simulation(
             b = 0.5 * (g_sorted[n_seeds - 1] + g_sorted[n_seeds])
             if not math.isfinite(b):
                 b = float(g_sorted[n_seeds - 1])
-            if thresholds and not b < thresholds[-1] or np.all(g_flat <= b):
+            if (thresholds and not b < thresholds[-1]) or np.all(g_flat <= b):
                 raise InputError(
                     f"limit_state: g is constant ({b!r}) on {int(np.sum(g_flat <= b))} of the "
                     f"{n} samples of level {level}, so no threshold between the failure domain "

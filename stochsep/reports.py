@@ -31,14 +31,14 @@ import xarray as xr
 from stochsep import paper
 
 __all__ = [
-    "IndexFinding",
     "POOR_LOO",
+    "IndexFinding",
+    "curvature_section",
     "index_finding",
     "ranking_text",
     "sensitivity_summary",
     "study_summary",
     "table2_section",
-    "curvature_section",
 ]
 
 #: A PCE leave-one-out error above this is reported as a poor surrogate whose ranking carries

@@ -14,18 +14,18 @@ from stochsep.config import VARIANT_SECTIONS, load_config
 from stochsep.errors import ConfigError
 
 __all__ = [
+    "MAIN_RUN",
     "PHYSICS",
     "RULE_SECTIONS",
+    "config_from_params",
+    "field_name",
+    "records_plan",
     "rule_keys",
     "rule_params",
-    "config_from_params",
-    "MAIN_RUN",
-    "runs",
     "run_config",
     "run_selection",
     "run_trajectories",
-    "field_name",
-    "records_plan",
+    "runs",
 ]
 
 #: Name of a study's main evaluation run; the other runs are its declared ``variants``.
@@ -213,7 +213,8 @@ def rule_params(config: Mapping[str, Any], rule: str, run: str = MAIN_RUN) -> li
 
 def config_from_params(params: Sequence[str]) -> dict[str, Any]:
     """The configuration a rule received (:func:`rule_params`), validated; keys it did not
-    receive take their defaults, and ``run`` (the run's selection) is kept beside them."""
+    receive take their defaults, and ``run`` (the run's selection) is kept beside them.
+    """
     raw: dict[str, Any] = {}
     for item in params:
         key, _, text = str(item).partition("=")

@@ -19,14 +19,14 @@ from stochsep.engine import SAMPLE_ATTRS
 from stochsep.errors import ConfigError, InputError
 
 __all__ = [
-    "unit_design",
-    "envelope_points",
+    "DESIGNS",
     "design_points",
-    "samples_of",
+    "envelope_design",
+    "envelope_points",
     "n_trajectories",
     "point_of",
-    "envelope_design",
-    "DESIGNS",
+    "samples_of",
+    "unit_design",
 ]
 
 DESIGNS = ("grid", "lhs", "sobol", "halton", "random")

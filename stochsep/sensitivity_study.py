@@ -23,19 +23,19 @@ from stochsep.fields import concat
 from stochsep.reports import sensitivity_summary
 
 __all__ = [
-    "expand_designs",
-    "envelope_metrics",
-    "fraction_below_zero",
-    "sensitivity_summary",
     "OUTPUT_ATTRS",
     "design_seed",
-    "step_sens_sample",
-    "step_sens_evaluate",
-    "step_sens_gather",
-    "step_sobol",
+    "envelope_metrics",
+    "expand_designs",
+    "fraction_below_zero",
+    "sensitivity_summary",
     "step_pce",
+    "step_sens_evaluate",
     "step_sens_figure",
+    "step_sens_gather",
+    "step_sens_sample",
     "step_sens_summary",
+    "step_sobol",
 ]
 
 OUTPUT_ATTRS = {
@@ -248,7 +248,8 @@ def step_sens_evaluate(
     samples: str, params: Sequence[str], scatteritem: str, output: str, threads: int = 1
 ) -> None:
     """Evaluate one chunk of a sensitivity design (a whole envelope per sample), reduced to
-    the sample's outputs inside the job: no per-trajectory file is written."""
+    the sample's outputs inside the job: no per-trajectory file is written.
+    """
     import time
 
     from stochsep.io import open_dataset, write_netcdf

@@ -37,21 +37,21 @@ from stochsep.runs import (
 )
 
 __all__ = [
+    "BLOCK",
+    "CLEARANCE_QUANTUM",
     "MAIN_RUN",
-    "runs",
-    "run_trajectories",
+    "clearance_moments",
+    "combine_partials",
+    "evaluate_range",
+    "field_name",
+    "histogram_edges",
+    "record_mask",
+    "records_plan",
+    "reduce_block",
     "run_config",
     "run_selection",
-    "field_name",
-    "CLEARANCE_QUANTUM",
-    "BLOCK",
-    "histogram_edges",
-    "reduce_block",
-    "evaluate_range",
-    "combine_partials",
-    "clearance_moments",
-    "records_plan",
-    "record_mask",
+    "run_trajectories",
+    "runs",
 ]
 
 #: Fixed-point unit of the clearance sums: sums of ``min_clearance`` are integers times this

@@ -38,7 +38,7 @@ def make_samples(mass, length, diameter, airspeed, alpha, **extra) -> xr.Dataset
 
 
 def random_paper_samples(n: int, seed: int, levels: tuple[str, ...] = ("none",)) -> xr.Dataset:
-    """n random releases of the paper's stores over the envelope, levels drawn from ``levels``."""
+    """Draw n random releases of the paper's stores over the envelope, levels from ``levels``."""
     rng = np.random.default_rng(seed)
     names = rng.choice(list(PAPER_STORES), n)
     mld = np.array([PAPER_STORES[s] for s in names])

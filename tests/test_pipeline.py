@@ -86,7 +86,8 @@ def test_gathered_records_equal_a_direct_evaluation(tiny_run):
 
 def test_streamed_field_equals_the_field_of_the_records(tiny_run):
     """The impact field binned from per-point statistics equals, bit for bit, the field
-    binned from every trajectory's record."""
+    binned from every trajectory's record.
+    """
     cfg = stochsep.load_config(TINY)
     f = open_dataset(tiny_run / f"{R}/fields/impact_field.nc")
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
@@ -139,7 +140,8 @@ def test_statistics_equal_the_records_point_by_point(tiny_run):
 
 def test_table_is_the_trapezoid_integral_of_the_records(tiny_run):
     """Table 2 cells are integrals over the envelope: recomputed here from the records by
-    numpy's trapezoid rule on the 7 x 19 grid (a second implementation)."""
+    numpy's trapezoid rule on the 7 x 19 grid (a second implementation).
+    """
     t = pd.read_csv(tiny_run / f"{R}/tables/impact_probability.csv")
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
     direct = impact_table(ev)

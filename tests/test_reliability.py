@@ -129,12 +129,12 @@ LIN_DIM, LIN_BETA = 10, 4.0
 
 
 def linear_10d(ds: xr.Dataset) -> np.ndarray:
-    """g = beta sqrt(n) - sum u_i (Au & Beck 2001, Ex. 1; Papaioannou et al. 2015, Ex. 6.1)."""
+    """Limit state g = beta sqrt(n) - sum u_i (Au & Beck 2001, Ex. 1; Papaioannou et al. 2015, Ex. 6.1)."""
     return LIN_BETA * math.sqrt(LIN_DIM) - _u(ds, LIN_DIM).sum(axis=1)
 
 
 def linear_reference() -> float:
-    """sum u_i / sqrt(n) is standard normal, so P = Phi(-beta)."""
+    """Reference: sum u_i / sqrt(n) is standard normal, so P = Phi(-beta)."""
     return float(scipy.stats.norm.cdf(-LIN_BETA))
 
 
@@ -173,7 +173,7 @@ SPHERE_DIM, SPHERE_C = 10, 36.0
 
 
 def hypersphere_10d(ds: xr.Dataset) -> np.ndarray:
-    """g = c - |u|^2 in n = 10: failure outside a hypersphere (Katafygiotis & Zuev 2008)."""
+    """Limit state g = c - |u|^2 in n = 10: failure outside a hypersphere (Katafygiotis & Zuev 2008)."""
     return SPHERE_C - np.sum(_u(ds, SPHERE_DIM) ** 2, axis=1)
 
 

@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 
 try:
-    from slurm_cluster import SNAKEMAKE_SLURM_ARGS, SlurmCluster, slurm_fixture  # noqa: F401
+    from slurm_cluster import SNAKEMAKE_SLURM_ARGS, SlurmCluster, slurm_fixture
 except ImportError:  # tests/ became a package
     from .slurm_cluster import SNAKEMAKE_SLURM_ARGS, SlurmCluster, slurm_fixture  # noqa: F401
 

@@ -490,7 +490,8 @@ def test_column_block_generator_equals_the_per_stream_generator() -> None:
     """gust_cols_fill (SIMD across up to COLS streams, each column to its own number of
     points) and gust_col_extend (one column) give each column bit for bit the points, stream
     state and gust state of gust_start_uw + gust_fill_uw on that column's stream, and leave
-    the points beyond a column's count alone; columns without turbulence get exact zeros."""
+    the points beyond a column's count alone; columns without turbulence get exact zeros.
+    """
     from stochsep.core.gusts import (
         GC_NF,
         GC_NU,

@@ -137,7 +137,8 @@ def _second_order_step(params, off, gstate, i0, z1, z2):
 @njit(cache=True, inline="always")
 def _three_local(s0, s1, s2, s3):
     """The next three deviates ``(z_u, z_w1, z_w2)`` of the u/w generator's stream, with the
-    xoshiro state in locals. Returns ``(z0, z1, z2, s0, s1, s2, s3)``."""
+    xoshiro state in locals. Returns ``(z0, z1, z2, s0, s1, s2, s3)``.
+    """
     z0, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
     z1, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
     z2, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
@@ -193,7 +194,8 @@ def gust_next_uw(params, rng, gstate):
 def _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2):
     """One grid step of u (AR(1)) and of the w filter state, the parameters in locals: the
     operations of :func:`gust_next_uw` (and :func:`_so_step`) in their order. Returns the new
-    (u_g, w state 1, w state 2)."""
+    (u_g, w state 1, w state 2).
+    """
     n1 = p0 * w1 + p1 * w2 + q0 * z_w1
     n2 = p2 * w1 + p3 * w2 + q2 * z_w1 + q3 * z_w2
     return phi * u + bu * z_u, n1, n2
@@ -386,7 +388,8 @@ def _cols_point(Fv, U, gk, n, first):
     outputs (SIMD; the old state kept in rows 4-7), the ziggurat's fast path (SIMD, its table
     look-ups as gathers), a redo of the rare columns with a rejected fast draw (scalar: their
     three deviates from the old state with the full ziggurat), the filter (SIMD). A column
-    that is not live advances its stream too (harmless: it never draws a deviate that counts)."""
+    that is not live advances its stream too (harmless: it never draws a deviate that counts).
+    """
     for j in range(n):
         s0 = U[j]
         s1 = U[COLS + j]
@@ -488,7 +491,8 @@ def gust_cols_fill(Fv, U, cg, kcol, n, k0, k1):
 @njit(cache=True, error_model="numpy")
 def gust_col_extend(Fv, U, cg, j, k0, k1):
     """Grid points ``k0 .. k1 - 1`` (``k0 >= 1``) of column j alone, scalar: the same draws and
-    arithmetic as :func:`gust_cols_fill` (and :func:`gust_fill_uw`), continuing its state."""
+    arithmetic as :func:`gust_cols_fill` (and :func:`gust_fill_uw`), continuing its state.
+    """
     if Fv[GC_LIVE * COLS + j] == 0.0:
         for k in range(k0, k1):
             cg[2 * (k * COLS + j)] = 0.0

@@ -34,23 +34,23 @@ from stochsep.errors import InputError
 __all__ = [
     "COLS",
     "POOL_SIZE",
-    "streams_into_cols",
+    "ZIGGURAT_R",
+    "ZIGGURAT_V",
     "finish_stream_into",
     "init_stream",
     "init_stream_into",
     "mix_prefix_into",
-    "ZIGGURAT_R",
-    "ZIGGURAT_V",
     "next_double",
     "next_normal",
     "next_uint64",
     "normal_step",
-    "ziggurat_tables",
     "seed_words",
     "seedsequence_state",
+    "streams_into_cols",
     "xoshiro_state_from_words",
     "xoshiro_step",
     "zig_fast",
+    "ziggurat_tables",
 ]
 
 #: Number of uint32 words in numpy's SeedSequence entropy pool (its default ``pool_size``).
@@ -134,9 +134,10 @@ def seed_words(seed: int) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def _hashmix_at(value, xc, mc):
-    """numpy's ``hashmix`` with its two hash constants given: xc before and mc after the
+    """NumPy's ``hashmix`` with its two hash constants given: xc before and mc after the
     constant's update. They depend on the call's position only, not on the data, which is
-    what lets :func:`streams_into_cols` hoist them out of its loop over the streams."""
+    what lets :func:`streams_into_cols` hoist them out of its loop over the streams.
+    """
     value = (value ^ xc) & _M32
     value = (value * mc) & _M32
     return value ^ (value >> _XSHIFT)
@@ -144,7 +145,7 @@ def _hashmix_at(value, xc, mc):
 
 @njit(cache=True)
 def _hashmix(value, hash_const):
-    """numpy's ``hashmix``: returns (mixed value, updated hash constant), both < 2**32."""
+    """NumPy's ``hashmix``: returns (mixed value, updated hash constant), both < 2**32."""
     mc = (hash_const * _MULT_A) & _M32
     return _hashmix_at(value, hash_const, mc), mc
 
@@ -152,7 +153,8 @@ def _hashmix(value, hash_const):
 @njit(cache=True, inline="always")
 def _state_word(a, b, hb):
     """Two generate_state words from pool words a, b (hash constant hb) as one uint64, low
-    word first; returns it and the updated hash constant."""
+    word first; returns it and the updated hash constant.
+    """
     m = (hb * _MULT_B) & _M32
     lo = _hashmix_at(a, hb, m)
     hb = m
@@ -163,7 +165,7 @@ def _state_word(a, b, hb):
 
 @njit(cache=True, inline="always")
 def _mix(x, y):
-    """numpy's ``mix``: ``(MIX_MULT_L*x - MIX_MULT_R*y) mod 2**32`` then xorshift."""
+    """NumPy's ``mix``: ``(MIX_MULT_L*x - MIX_MULT_R*y) mod 2**32`` then xorshift."""
     result = ((_MIX_MULT_L * x) - (_MIX_MULT_R * y)) & _M32  # uint64 wraps mod 2**64
     result ^= result >> _XSHIFT
     return result
@@ -379,7 +381,8 @@ def zig_fast(o):
     """The ziggurat's fast path on one xoshiro output o: ``(x, accepted)``, ``x = ±m w[i]``
     (layer ``i = o & 0xFF``, sign bit 8, magnitude ``m = o >> 12``), accepted when
     ``m < k[i]``; otherwise :func:`_normal_slow` decides from x. Branch-free, so that a loop
-    over many streams' outputs vectorises (:func:`stochsep.core.gusts.gust_cols_fill`)."""
+    over many streams' outputs vectorises (:func:`stochsep.core.gusts.gust_cols_fill`).
+    """
     i = np.intp(o & _U8BITS)
     m = o >> _U12
     # the sign as an integer factor, not a branch (a random branch mispredicts half the time:
@@ -391,7 +394,8 @@ def zig_fast(o):
 @njit(cache=True)
 def _normal_slow(x, i, neg, s0, s1, s2, s3):
     """The ziggurat's rare branch for a rejected fast draw ``x`` in layer ``i`` (out of line:
-    scalar arguments only, so the call is cheap). Returns ``(z, s0, s1, s2, s3)``."""
+    scalar arguments only, so the call is cheap). Returns ``(z, s0, s1, s2, s3)``.
+    """
     while True:
         if i == 0:
             # tail beyond r: x = r + e1 / r with e1, e2 ~ Exp(1), accepted when 2 e2 > (e1 / r)²
@@ -439,7 +443,8 @@ def _assembled_word(entropy_words, spawn_words, n_run, i):
 @njit(cache=True, inline="always")
 def _n_run(entropy_words, spawn_words):
     """Length of the run entropy in the assembled entropy (padded to the pool size when a
-    spawn key is present)."""
+    spawn key is present).
+    """
     n_ent = entropy_words.shape[0]
     if spawn_words.shape[0] > 0 and n_ent < POOL_SIZE:
         return POOL_SIZE
@@ -448,7 +453,7 @@ def _n_run(entropy_words, spawn_words):
 
 @njit(cache=True, inline="always")
 def mix_prefix_into(entropy_words, spawn_words, n_prefix, pool):
-    """numpy's ``SeedSequence.mix_entropy`` up to and including spawn word ``n_prefix - 1``.
+    """NumPy's ``SeedSequence.mix_entropy`` up to and including spawn word ``n_prefix - 1``.
 
     Hashes the run entropy and the first ``n_prefix`` spawn words into ``pool[0:4]`` and
     returns the running hash constant; :func:`finish_stream_into` continues from there. Words
@@ -485,7 +490,7 @@ def _mix_words_into(entropy_words, spawn_words, lo, hi, pool, hash_const):
 
 @njit(cache=True, inline="always")
 def _mix_entropy_into(entropy_words, spawn_words, pool):
-    """numpy's ``SeedSequence.mix_entropy``: hash the assembled entropy into ``pool[0:4]``.
+    """NumPy's ``SeedSequence.mix_entropy``: hash the assembled entropy into ``pool[0:4]``.
 
     The assembled entropy is the run entropy (zero-padded to the pool size when a spawn key is
     present) followed by the spawn words; nothing is allocated.
@@ -496,7 +501,8 @@ def _mix_entropy_into(entropy_words, spawn_words, pool):
 @njit(cache=True, inline="always")
 def _state_from_pool_into(pool, state):
     """SeedSequence ``generate_state(8, uint32)`` from the mixed pool, as a xoshiro256** state
-    (little-endian word pairs), with :func:`init_stream`'s all-zero guard."""
+    (little-endian word pairs), with :func:`init_stream`'s all-zero guard.
+    """
     hash_b = _INIT_B
     any_nonzero = False
     for j in range(4):
@@ -514,7 +520,8 @@ def finish_stream_into(entropy_words, spawn_words, n_prefix, pool, hash_const, s
     """Complete :func:`init_stream_into` from a pool and hash constant that
     :func:`mix_prefix_into` returned for the same run entropy and the same first ``n_prefix``
     spawn words: hash the remaining spawn words into ``pool`` (overwritten) and write the
-    stream's xoshiro256** state into ``state``. Bit-identical to ``init_stream_into``."""
+    stream's xoshiro256** state into ``state``. Bit-identical to ``init_stream_into``.
+    """
     n_run = _n_run(entropy_words, spawn_words)
     _mix_words_into(
         entropy_words, spawn_words, n_run + n_prefix, n_run + spawn_words.shape[0], pool, hash_const
