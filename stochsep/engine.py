@@ -416,19 +416,19 @@ def _int_columns(
 ) -> np.ndarray:
     """The kernel's integer columns I (NI, n): aero mode, gust row, random-stream key words."""
     codes = v["codes"]
-    I = np.zeros((kernel.NI, codes.size), dtype=np.int64)
-    I[0] = aero_mode(cfg["aero"])
-    I[1] = row_of_code[codes]
-    I[2] = _study_key(cfg["study"])
+    ints = np.zeros((kernel.NI, codes.size), dtype=np.int64)
+    ints[0] = aero_mode(cfg["aero"])
+    ints[1] = row_of_code[codes]
+    ints[2] = _study_key(cfg["study"])
     stores = v["stores"]
     if stores is not None and stores.size and bool(np.all(stores == stores[0])):
-        I[3] = _study_key(str(stores[0]))  # one store (a study's blocks): no sort of n strings
+        ints[3] = _study_key(str(stores[0]))  # one store (a study's blocks): no sort of n strings
     elif stores is not None:
         uniq, inv = np.unique(stores, return_inverse=True)
-        I[3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
-    I[4] = codes
-    I[5] = v["index"]
-    return I
+        ints[3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
+    ints[4] = codes
+    ints[5] = v["index"]
+    return ints
 
 
 def _check_gust_buffer(P: np.ndarray, cfg: Mapping[str, Any], turbulent: bool) -> None:
@@ -469,7 +469,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
     P = _param_columns(v, cfg, rho, alpha, pitch, table)
     gust_table, row_of_code = _gust_rows(v["codes"], cfg)
-    I = _int_columns(v, cfg, row_of_code)
+    ints = _int_columns(v, cfg, row_of_code)
     _check_gust_buffer(P, cfg, turbulent=bool(np.any(row_of_code >= 0)))
     if table is not None:
         tb, tcl, tcd = aero_mod.pchip_pieces(table)
@@ -477,7 +477,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
         tb, tcl, tcd = np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))
     return {
         "P": P,
-        "I": I,
+        "I": ints,
         "G": _globals(cfg),
         "tb": tb,
         "tcl": tcl,
@@ -502,8 +502,8 @@ _KernelInputs = tuple[_Arr, _Arr, _Arr, _Arr, _Arr, _Arr, _Arr, _Arr]
 
 def _kernel_inputs(arrays: Mapping[str, Any]) -> _KernelInputs:
     """The kernel's leading arguments (see :mod:`stochsep.core.kernel`) from :func:`_build`."""
-    P, I, G, tb, tcl, tcd, gust_table, seed_words_ = (arrays[k] for k in _KERNEL_INPUTS)
-    return P, I, G, tb, tcl, tcd, gust_table, seed_words_
+    P, ints, G, tb, tcl, tcd, gust_table, seed_words_ = (arrays[k] for k in _KERNEL_INPUTS)
+    return P, ints, G, tb, tcl, tcd, gust_table, seed_words_
 
 
 def _run(
@@ -671,7 +671,7 @@ def trajectory(
     if store is not None:
         ds["store"] = ("sample", np.asarray([store]))
     arrays = _build(ds, cfg)
-    nrec = int(math.ceil(cfg["integration"]["t_max"] / cfg["integration"]["dt"])) + 2
+    nrec = math.ceil(cfg["integration"]["t_max"] / cfg["integration"]["dt"]) + 2
     rec = np.full((nrec, 8), np.nan)
     out = np.zeros(kernel.NOUT)
     inputs = _kernel_inputs(arrays)

@@ -58,6 +58,7 @@ from SALib.analyze import pawn as _salib_pawn
 
 from stochsep import sensitivity as _sensitivity
 from stochsep.errors import ConfigError, InputError
+from stochsep.sensitivity.checks import _design_parameter_names
 
 __all__ = [
     "INDICATOR_VARIABLES",
@@ -529,7 +530,7 @@ def indicator_sobol(
             "design: has no 'sample' coordinate; pass the Dataset from sobol_design intact"
         )
     exclude = indicator if isinstance(indicator, str) else None
-    names = [n for n in _sensitivity._design_parameter_names(design) if n != exclude]
+    names = [n for n in _design_parameter_names(design) if n != exclude]
     outputs = xr.Dataset(
         {"indicator": ("sample", impact.astype(float))},
         coords={"sample": design["sample"].values},
@@ -670,7 +671,7 @@ def indicator_measures(
     counts = {k: np.zeros(len(resolved), dtype=np.int64) for k in ("n_impacts", "n_clear")}
     n_sobol = np.zeros(len(resolved), dtype=np.int64)
     for i, (dname, case) in enumerate(resolved.items()):
-        label, raw = _values(case.samples, case.indicator, f"cases[{dname!r}].indicator")
+        _label, raw = _values(case.samples, case.indicator, f"cases[{dname!r}].indicator")
         impact = _binary(raw, f"cases[{dname!r}].indicator")
         counts["n_impacts"][i] = int(impact.sum())
         counts["n_clear"][i] = int(impact.size - impact.sum())

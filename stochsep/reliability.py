@@ -699,7 +699,7 @@ def _fit_mixture(
     density) or, with ``start=None``, from k-means++ means; components that lose
     their weight are dropped.
     """
-    n, dim = u.shape
+    _n, dim = u.shape
     eye = np.eye(dim)
     if start is None:
         means = _kmeanspp_means(u, w, n_components, rng)

@@ -20,6 +20,7 @@ Conventions of :func:`sensitivity_summary`
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
@@ -152,7 +153,7 @@ def index_finding(
     overl = tuple(q for q in order[1:] if _overlap(st[lead], conf[lead], st[q], conf[q]))
     ties: list[tuple[str, ...]] = []
     run: list[str] = []
-    for a, b in zip(order[1:], order[2:], strict=False):
+    for a, b in itertools.pairwise(order[1:]):
         if _overlap(st[a], conf[a], st[b], conf[b]):
             run = run or [a]
             run.append(b)

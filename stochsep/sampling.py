@@ -166,12 +166,12 @@ def design_points(
             )
         }
     )
-    for k, v in data.items():
-        if k in ("store", "turbulence"):
+    for name, v in data.items():
+        if name in ("store", "turbulence"):
             v = np.asarray(v, dtype=str)
-        elif k in ("envelope_point", "realizations"):
+        elif name in ("envelope_point", "realizations"):
             v = np.asarray(v, dtype=np.int64)
-        ds[k] = ("point", v, dict(SAMPLE_ATTRS.get(k, DESIGN_ATTRS.get(k, {}))))
+        ds[name] = ("point", v, dict(SAMPLE_ATTRS.get(name, DESIGN_ATTRS.get(name, {}))))
     ds["first_sample"] = ("point", first, dict(DESIGN_ATTRS["first_sample"]))
     ds.attrs.update(
         {

@@ -232,13 +232,13 @@ def step_sens_sample(params: Sequence[str], design: str, kind: str, output: str)
 
     cfg = config_from_params(params)
     s = cfg["sensitivity"]
-    params = expand_designs(cfg)[design]
+    specs = expand_designs(cfg)[design]
     seed = design_seed(cfg, design, kind)
     if kind == "sobol":
-        ds = sobol_design(params, n_base=s["n_base"], seed=seed)
+        ds = sobol_design(specs, n_base=s["n_base"], seed=seed)
     else:
-        n = s["pce_samples"] or 3 * n_pce_terms(s["pce_order"], len(params))
-        ds = pce_design(params, n_samples=n, seed=seed)
+        n = s["pce_samples"] or 3 * n_pce_terms(s["pce_order"], len(specs))
+        ds = pce_design(specs, n_samples=n, seed=seed)
     ds.attrs.update({"study": cfg["study"], "sensitivity_design": design, "kind": kind})
     write_netcdf(ds, output)
     log(f"sensitivity {design}/{kind}: {ds.sizes['sample']} samples -> {output}")

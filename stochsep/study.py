@@ -92,7 +92,7 @@ def histogram_edges(stats_cfg: Mapping[str, Any]) -> np.ndarray:
     (-inf, lower), [lower, lower + width), ..., [upper - width, upper), [upper, inf).
     """
     h = stats_cfg["histogram"]
-    n = int(round((h["upper"] - h["lower"]) / h["width"]))
+    n = round((h["upper"] - h["lower"]) / h["width"])
     return h["lower"] + h["width"] * np.arange(n + 1)
 
 

@@ -469,7 +469,7 @@ def frozen_gusts(
     words = seed_words(seed)
     p = dryden_parameters(altitude, level, paper_literal=paper_literal)
     params = gust_parameters(altitude, level, dx, paper_literal=paper_literal)
-    n_x = int(math.floor(ln / dx * (1.0 + 1e-12))) + 1
+    n_x = math.floor(ln / dx * (1.0 + 1e-12)) + 1
     u = np.empty((n_real, n_x))
     w = np.empty((n_real, n_x))
     v = np.empty((n_real, n_x))

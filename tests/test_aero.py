@@ -72,7 +72,7 @@ def test_hoerner_is_a_normal_force_decomposition() -> None:
 
 
 def test_hoerner_parameters_and_nan() -> None:
-    cl, cd = hoerner_coefficients(math.pi / 2, k=1.2, cd0=0.0, delta_cd0=0.0)
+    _cl, cd = hoerner_coefficients(math.pi / 2, k=1.2, cd0=0.0, delta_cd0=0.0)
     assert cd == pytest.approx(1.2)
     with pytest.raises(InputError, match=r"alpha at index \(1,\) is nan"):
         hoerner_coefficients([0.1, np.nan])

@@ -33,7 +33,7 @@ def test_bisection_hits_the_target_within_the_grid_resolution():
 
 
 def test_bracket_that_misses_the_target_is_a_config_error():
-    with pytest.raises(stochsep.ConfigError, match="calibrate.bracket"):
+    with pytest.raises(stochsep.ConfigError, match=r"calibrate\.bracket"):
         calibrate(stochsep.load_config(SMALL), bracket=(0.5, 1.0))
 
 

@@ -69,10 +69,10 @@ def test_edited_config_with_a_bad_value_is_refused(key, value):
 
 
 def test_a_stale_or_forged_marker_does_not_skip_validation(validations):
-    with pytest.raises(ConfigError, match="'aircraft.mass'"):
+    with pytest.raises(ConfigError, match=r"'aircraft\.mass'"):
         stochsep.load_config({"aircraft": {"mass": -1}, _LOADED: True})
     bad = {"aircraft": {"mass": -1}}
-    with pytest.raises(ConfigError, match="'aircraft.mass'"):
+    with pytest.raises(ConfigError, match=r"'aircraft\.mass'"):
         stochsep.load_config({**bad, _LOADED: config_sha256(stochsep.load_config())})
     assert len(validations) == 3
 

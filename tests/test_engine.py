@@ -43,7 +43,7 @@ def run_kernel(
     ip = np.zeros(kernel.NI, dtype=np.int64)
     ip[1] = -1
     Gv = np.array([dt, t_max, g, 1.1, 0.26])
-    n = int(math.ceil(t_max / dt)) + 2
+    n = math.ceil(t_max / dt) + 2
     rec = np.full((n, 8), np.nan)
     out = np.zeros(kernel.NOUT)
     flags = kernel.run_one(

@@ -187,7 +187,7 @@ def test_alpha_outside_aero_table(tmp_path):
     table = tmp_path / "t.csv"
     table.write_text("alpha_deg,cl,cd\n0,0,0.3\n30,0.2,0.5\n")
     cfg = {"aero": {"model": "tabulated", "table": str(table)}}
-    with pytest.raises(InputError, match="'alpha'.*sample index 1"):
+    with pytest.raises(InputError, match=r"'alpha'.*sample index 1"):
         stochsep.evaluate(make_samples(33, 0.9, 0.3, 60, [10.0, 45.0]), cfg)
 
 

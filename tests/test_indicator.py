@@ -350,7 +350,7 @@ def test_non_binary_indicator(study, saltelli) -> None:
     samples, impact = study
     soft = impact.astype(float)
     soft[17] = 0.5
-    with pytest.raises(InputError, match="value 0.5 at sample index 17 is not binary"):
+    with pytest.raises(InputError, match=r"value 0\.5 at sample index 17 is not binary"):
         ind.mc_filtering(samples, soft)
     soft[17] = np.nan
     with pytest.raises(InputError, match="sample index 17 is not binary"):
@@ -372,7 +372,7 @@ def test_bad_settings(study) -> None:
     y[3] = np.inf
     with pytest.raises(InputError, match="output: non-finite value inf at sample index 3"):
         ind.pawn(samples, y)
-    with pytest.raises(ConfigError, match="alpha: got 1.5"):
+    with pytest.raises(ConfigError, match=r"alpha: got 1\.5"):
         ind.indicator_summary(_made_up(), alpha=1.5)
     with pytest.raises(InputError, match="ds: missing"):
         ind.indicator_summary(_made_up().drop_vars("pawn_median"))

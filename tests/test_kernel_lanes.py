@@ -255,24 +255,24 @@ def test_gust_plan_layout_and_points_hint():
     from scipy.integrate import solve_ivp
 
     args = _arrays(("none", "strong"), "angle_of_attack", seed=41, n=200)
-    P, I, G, gust_table = args[0], args[1], args[2], args[6]
+    P, ints, G, gust_table = args[0], args[1], args[2], args[6]
     lo, hi = 40, 40 + kernel.COLS
-    cap = kernel._gust_cap(P, I, gust_table, lo, hi, G[1], kernel._SLACK)
+    cap = kernel._gust_cap(P, ints, gust_table, lo, hi, G[1], kernel._SLACK)
     kcol = np.zeros(kernel.COLS, np.int64)
     cols = np.zeros(kernel.COLS, np.int64)
     colof = np.zeros(kernel.COLS, np.int64)
-    kernel._gust_plan(P, I, gust_table, lo, hi, G[1], cap, kcol, cols, colof)
+    kernel._gust_plan(P, ints, gust_table, lo, hi, G[1], cap, kcol, cols, colof)
     assert np.all(np.diff(kcol) <= 0)
     assert sorted(cols) == list(range(lo, hi))
     np.testing.assert_array_equal(colof[cols - lo], np.arange(kernel.COLS))
-    calm = I[1, cols] < 0
+    calm = ints[1, cols] < 0
     assert calm.any() and (~calm).any()
     assert np.all(kcol[calm] == kernel._WIN)
     assert np.all(kcol[~calm] > kernel._WIN)
     assert np.all(kcol <= cap - kernel._STEP_AHEAD - kernel._WIN - 1)
     for i in cols[~calm][:12]:
         b, V, d = P[1, i] * P[3, i], P[0, i], P[14, i] - P[13, i]
-        dx = gust_table[I[1, i], 0]
+        dx = gust_table[ints[1, i], 0]
 
         def drift(_t, y, b=b, V=V, d=d):
             return V * _t - y[0] - d

@@ -78,7 +78,7 @@ def test_gathered_records_equal_a_direct_evaluation(tiny_run):
     cfg = stochsep.load_config(TINY)
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
     direct = stochsep.evaluate(envelope_design(cfg), run_config(cfg, "envelope"))
-    for name in OUTPUTS + ("store", "turbulence"):
+    for name in (*OUTPUTS, "store", "turbulence"):
         np.testing.assert_array_equal(ev[name].values, direct[name].values, err_msg=name)
     assert set(np.unique(ev["store"].values)) == {"I", "II", "III"}
     assert ev.attrs["records"] == "all"
@@ -331,7 +331,7 @@ def test_gather_keeps_order_and_string_widths():
     g = gather([a, b], expected=3)
     assert list(g["store"].values) == ["III", "II", "I"]
     np.testing.assert_array_equal(g["sample"].values, [0, 1, 2])
-    with pytest.raises(stochsep.InputError, match="expected 0..3"):
+    with pytest.raises(stochsep.InputError, match=r"expected 0\.\.3"):
         gather([a, b], expected=4)
     with pytest.raises(stochsep.InputError, match="duplicated"):
         gather([a, a])

@@ -447,7 +447,7 @@ def test_wrong_shape(bad) -> None:  # type: ignore[no-untyped-def]
 def test_other_bad_arguments() -> None:
     with pytest.raises(ConfigError, match="limit_state"):
         subset_simulation(3.0, _params(2))  # type: ignore[arg-type]
-    with pytest.raises(ConfigError, match="parameters.u0"):
+    with pytest.raises(ConfigError, match=r"parameters\.u0"):
         subset_simulation(four_branch, {"u0": {"distribution": "normal", "mean": 0.0}})
     with pytest.raises(ConfigError, match="max_levels"):
         subset_simulation(four_branch, _params(2), max_levels=0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -33,7 +34,7 @@ SPAWNS = [(), (0,), (1,), (7,), (2**32 - 1,), (0, 0), (3, 9), (1, 2, 3), (5, 0, 
 # ---------------------------------------------------------------- seed words / SeedSequence
 
 
-@pytest.mark.parametrize("seed", ENTROPIES + [2**200 + 12345])
+@pytest.mark.parametrize("seed", [*ENTROPIES, 2**200 + 12345])
 def test_seed_words_little_endian_and_numpy(seed: int) -> None:
     words = seed_words(seed)
     assert words.dtype == np.uint32
@@ -260,7 +261,7 @@ def test_normal_distribution_against_the_exact_cdf() -> None:
     # bin counts in |z|: narrow bins near 0 (the top, wedge-only layer), a middle band, the
     # edge of the base layer and the tail
     edges = [0.0, 0.05, 0.2152, 1.0, 2.0, 3.0, 3.5, ZIGGURAT_R, 4.0, 4.5, np.inf]
-    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+    for lo, hi in itertools.pairwise(edges):
         p = math.erfc(lo / math.sqrt(2)) - (math.erfc(hi / math.sqrt(2)) if hi < np.inf else 0.0)
         c = np.count_nonzero((np.abs(z) >= lo) & (np.abs(z) < hi))
         se = math.sqrt(n * p * (1 - p))

@@ -336,7 +336,7 @@ def test_multi_indices_follow_chaospy_ordering():
 
 
 def test_pce_too_few_samples():
-    with pytest.raises(ConfigError, match="n_samples.*10 terms"):
+    with pytest.raises(ConfigError, match=r"n_samples.*10 terms"):
         sa.pce(ishigami, ISHIGAMI_PARAMS, order=2, n_samples=10, seed=0)
 
 
@@ -405,5 +405,5 @@ def test_parse_distribution_values():
 
 def test_shared_chaospy_object_rejected():
     u = chaospy.Uniform(0, 1)
-    with pytest.raises(ConfigError, match="parameters.b"):
+    with pytest.raises(ConfigError, match=r"parameters\.b"):
         sa.sobol_design({"a": u, "b": u}, n_base=8, seed=0)

@@ -247,7 +247,7 @@ def _slurm_jobs(prefix: str = "stochsep_") -> list[tuple[str, str, str]]:
     ).stdout
     rows = []
     for line in out.splitlines():
-        jobid, name, state = (line.split("|", 2) + ["", ""])[:3]
+        jobid, name, state = [*line.split("|", 2), "", ""][:3]
         if name.startswith(prefix):
             rows.append((jobid, name, state))
     return rows

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -59,8 +61,7 @@ def test_partials_combine_exactly_under_any_split(cuts):
     whole = reduce_block(point, impact, c, EDGES)
     bounds = [0, *cuts, point.size]
     parts = [
-        reduce_block(point[a:b], impact[a:b], c[a:b], EDGES)
-        for a, b in zip(bounds, bounds[1:], strict=False)
+        reduce_block(point[a:b], impact[a:b], c[a:b], EDGES) for a, b in itertools.pairwise(bounds)
     ]
     xr.testing.assert_identical(combine_partials(parts[::-1]).drop_attrs(), whole.drop_attrs())
 
@@ -158,5 +159,5 @@ def test_variants_are_declared_runs():
     assert runs(d) == ["envelope", "cfd-paper"]
     assert run_config(d, "cfd-paper")["aero"]["model"] == "cfd-paper"
     assert run_selection(d, "cfd-paper") == (["II"], ["strong"])
-    with pytest.raises(stochsep.ConfigError, match="variants.bad"):
+    with pytest.raises(stochsep.ConfigError, match=r"variants\.bad"):
         run_config(stochsep.load_config({"variants": {"bad": {"aero": {"k": -1}}}}), "bad")

@@ -184,7 +184,9 @@ def test_bad_spectrum_and_generator_arguments() -> None:
 @pytest.mark.parametrize("comp", ["u", "v", "w"])
 def test_spectrum_integrates_to_variance(h: float, level: str, comp: str) -> None:
     sigma2 = model_params(h, level)[f"sigma_{comp}"] ** 2
-    val, err = scipy.integrate.quad(lambda om: spectrum(comp, om, h, level), 0.0, np.inf, limit=500)
+    val, _err = scipy.integrate.quad(
+        lambda om: spectrum(comp, om, h, level), 0.0, np.inf, limit=500
+    )
     assert val == pytest.approx(sigma2, rel=1e-8, abs=1e-12)
 
 
@@ -466,7 +468,7 @@ def test_u_autocorrelation(long_field) -> None:
     p = model_params(H_STAT, LEVEL_STAT)
     L, s2 = p["L_u"], p["sigma_u"] ** 2
     for frac in (0.0, 0.25, 0.5, 1.0, 2.0, 3.0):
-        k = int(round(frac * L / DX_STAT))
+        k = round(frac * L / DX_STAT)
         xi = k * DX_STAT
         r_hat = np.mean(u[:, : u.shape[1] - k] * u[:, k:])
         # Bartlett: var = σ⁴ [L + (L + 2ξ) e^{-2ξ/L}] / T
@@ -480,7 +482,7 @@ def test_w_autocorrelation(long_field) -> None:
     lp, s2 = 2 * p["L_w"], p["sigma_w"] ** 2
     se = _second_moment_se("w", R_STAT * LENGTH_STAT)
     for frac in (0.5, 1.0, 2.0, 4.0):
-        k = int(round(frac * lp / DX_STAT))
+        k = round(frac * lp / DX_STAT)
         xi = k * DX_STAT
         r_hat = np.mean(w[:, : w.shape[1] - k] * w[:, k:])
         assert abs(r_hat - s2 * (1 - xi / (2 * lp)) * math.exp(-xi / lp)) < 4 * se, frac

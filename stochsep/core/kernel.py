@@ -251,8 +251,8 @@ def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
     """
     lo = 0.0
     hi = 1.0
-    dlo, glo, _ = _slope2(0.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
-    dhi, ghi, _ = _slope2(1.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+    _dlo, glo, _ = _slope2(0.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+    _dhi, ghi, _ = _slope2(1.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
     sm = 0.5
     if glo < 0.0 and ghi > 0.0:
         sm = (lo * ghi - hi * glo) / (ghi - glo)
@@ -273,8 +273,8 @@ def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
                 sm = sn  # quadratic convergence: this point is within ~1e-15 of the root
                 break
             sm = sn
-    x, z, dx, dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
-    dm, nmx, nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    x, z, _dx, _dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
+    dm, _nmx, _nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
     return dm, sm, x, z
 
 
@@ -295,8 +295,8 @@ def _refine_sequential(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, 
         else:
             hi = mid
     sm = 0.5 * (lo + hi)
-    x, z, dx, dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
-    dm, nmx, nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    x, z, _dx, _dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
+    dm, _nmx, _nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
     return dm, sm, x, z
 
 
