@@ -171,8 +171,10 @@ def _run_child(args: list[str], env: dict[str, str] | None = None) -> dict:
 
 # ------------------------------------------------------------------ scipy reference loop
 def scipy_loop(n: int, seed: int = 3) -> float:
-    """Plain solve_ivp (RK45, rtol = atol = 1e-8) per case until the store leaves the tail
-    region (aircraft-frame x below trailing-edge x - R - 1 m) or t_max; returns cases/s.
+    """Plain solve_ivp (RK45, rtol = atol = 1e-8) per case; returns cases/s.
+
+    Each case runs until the store leaves the tail region (aircraft-frame x below trailing-edge
+    x - R - 1 m) or t_max.
     """
     from scipy.integrate import solve_ivp
 

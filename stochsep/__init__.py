@@ -13,8 +13,9 @@ from stochsep.errors import ConfigError, InputError, StochsepError
 
 
 def __getattr__(name: str) -> Any:
-    """``evaluate`` and ``trajectory`` on first use: importing the package stays light
-    (the numba engine is loaded only by the code that runs trajectories).
+    """``evaluate`` and ``trajectory`` on first use: importing the package stays light.
+
+    The numba engine is loaded only by the code that runs trajectories.
     """
     if name in ("evaluate", "trajectory"):
         from stochsep import engine

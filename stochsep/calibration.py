@@ -125,8 +125,10 @@ def curvature(
     level: str = "none",
     threads: int | None = None,
 ) -> float:
-    """P''(value): the second derivative of a store's envelope impact probability with
-    respect to a config key, by :func:`second_derivative` on the calibration grid.
+    """P''(value): the second derivative of a store's envelope impact probability.
+
+    It is taken with respect to a config key, by :func:`second_derivative` on the calibration
+    grid.
 
     Parameters
     ----------

@@ -221,8 +221,9 @@ def _level_codes(ds: xr.Dataset, cfg: Mapping[str, Any], n: int) -> np.ndarray:
 def _coefficients(
     alpha: np.ndarray, aero: Mapping[str, Any], table: Any
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Constant C_L, C_D of the ``cfd-paper`` and ``tabulated`` models (Hoerner's are
-    computed by :func:`stochsep.core.kernel.fill_params`).
+    """Constant C_L, C_D of the ``cfd-paper`` and ``tabulated`` models.
+
+    Hoerner's are computed by :func:`stochsep.core.kernel.fill_params`.
     """
     if aero["model"] == "cfd-paper":
         cl, cd = aero_mod.cfd_paper_coefficients(alpha)

@@ -119,8 +119,10 @@ def provenance(cfg: Mapping[str, Any], what: str) -> dict[str, Any]:
 
 
 def concat(parts: Sequence[xr.Dataset], dim: str) -> xr.Dataset:
-    """``xarray.concat`` along ``dim`` with every variable stacked, shared coordinates and
-    attributes checked for equality, and conflicting attributes dropped.
+    """``xarray.concat`` along ``dim`` with every variable stacked.
+
+    Shared coordinates and attributes are checked for equality, and conflicting attributes
+    dropped.
     """
     return xr.concat(
         parts,
@@ -321,8 +323,10 @@ def impact_table(
 def impact_table_from_statistics(
     statistics: xr.Dataset, *, confidence: float = 0.95, method: str = "wilson"
 ) -> pd.DataFrame:
-    """The Table 2 analogue from per-design-point statistics: envelope probabilities as
-    integrals (:func:`stochsep.quadrature.envelope_estimates`), each interval labelled.
+    """The Table 2 analogue from per-design-point statistics.
+
+    Envelope probabilities as integrals (:func:`stochsep.quadrature.envelope_estimates`), each
+    interval labelled.
 
     Returns
     -------

@@ -44,8 +44,10 @@ def paper_percent(store: str, level: str) -> float | None:
 
 
 def reference_percent(store: str, level: str, aero_model: str = "hoerner") -> float | None:
-    """The paper's figure for a Table 2 cell: Figure 5's for the ``cfd-paper`` model (its one
-    case), Table 2's for every other model; None where the paper gives none.
+    """The paper's figure for a Table 2 cell.
+
+    Figure 5's for the ``cfd-paper`` model (its one case), Table 2's for every other model; None
+    where the paper gives none.
     """
     if aero_model == "cfd-paper":
         return FIGURE5_PERCENT if (store, level) == (FIGURE5_STORE, FIGURE5_LEVEL) else None

@@ -385,8 +385,9 @@ def step_summary(
     sensitivity: str | None = None,
     statistics: str | None = None,
 ) -> None:
-    """``results/<study>/summary.md``: headline numbers beside the paper's
-    (:func:`stochsep.reports.study_summary`).
+    """``results/<study>/summary.md``: headline numbers beside the paper's.
+
+    See :func:`stochsep.reports.study_summary`.
     """
     import pandas as pd
 

@@ -93,8 +93,10 @@ def point_weights(ds: xr.Dataset, envelope_point: np.ndarray | None = None) -> n
 
 
 def _coarse_weights(shape: tuple[int, int]) -> np.ndarray | None:
-    """Trapezoid weights on every other node (step 2h), zero elsewhere; None if the grid
-    cannot be halved (an even number of intervals is needed in each axis of size > 1).
+    """Trapezoid weights on every other node (step 2h), zero elsewhere.
+
+    None if the grid cannot be halved (an even number of intervals is needed in each axis of
+    size > 1).
     """
     nv, na = shape
     if any(n > 1 and (n - 1) % 2 for n in shape) or (nv < 3 and na < 3):

@@ -212,8 +212,10 @@ def rule_params(config: Mapping[str, Any], rule: str, run: str = MAIN_RUN) -> li
 
 
 def config_from_params(params: Sequence[str]) -> dict[str, Any]:
-    """The configuration a rule received (:func:`rule_params`), validated; keys it did not
-    receive take their defaults, and ``run`` (the run's selection) is kept beside them.
+    """The configuration a rule received (:func:`rule_params`), validated.
+
+    Keys it did not receive take their defaults, and ``run`` (the run's selection) is kept
+    beside them.
     """
     raw: dict[str, Any] = {}
     for item in params:

@@ -247,8 +247,10 @@ def step_sens_sample(params: Sequence[str], design: str, kind: str, output: str)
 def step_sens_evaluate(
     samples: str, params: Sequence[str], scatteritem: str, output: str, threads: int = 1
 ) -> None:
-    """Evaluate one chunk of a sensitivity design (a whole envelope per sample), reduced to
-    the sample's outputs inside the job: no per-trajectory file is written.
+    """Evaluate one chunk of a sensitivity design (a whole envelope per sample).
+
+    The chunk is reduced to the sample's outputs inside the job: no per-trajectory file is
+    written.
     """
     import time
 

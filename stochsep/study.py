@@ -1,5 +1,7 @@
-"""Studies at any scale: a small materialised design, an implicit set of trajectories, and
-per-point statistics reduced where the trajectories are computed (MODEL §8, §10).
+"""Studies at any scale (MODEL §8, §10).
+
+A small materialised design, an implicit set of trajectories, and per-point statistics reduced
+where the trajectories are computed.
 
 A study is its *design points* (store × turbulence level × envelope point) times their
 *realisations*. Only the points are written (:func:`design_points`). Trajectory ``t`` of a run

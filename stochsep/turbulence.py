@@ -352,8 +352,10 @@ def gust_parameters(
 
 @functools.lru_cache(maxsize=64)
 def _gust_parameters(altitude: float, level: str, dx: float, paper_literal: bool) -> np.ndarray:
-    """:func:`gust_parameters` for validated arguments, cached (every evaluate call needs the
-    vectors of its levels: four matrix exponentials and Cholesky factors each).
+    """:func:`gust_parameters` for validated arguments, cached.
+
+    Every evaluate call needs the vectors of its levels: four matrix exponentials and Cholesky
+    factors each.
     """
     p = dryden_parameters(altitude, level, paper_literal=paper_literal)
     out = np.zeros(N_PARAMS, dtype=np.float64)

@@ -130,8 +130,9 @@ def test_run_chunk_arbitrary_ranges_and_lane_counts():
 
 
 def _turb_blocks(args, out, fl, slack):
-    """The turbulent lane variant over all rows, block by block; the largest step count at
-    which a block gave up (0: none did).
+    """The turbulent lane variant over all rows, block by block.
+
+    Returns the largest step count at which a block gave up (0: none did).
     """
     n = args[0].shape[1]
     return max(
@@ -141,7 +142,9 @@ def _turb_blocks(args, out, fl, slack):
 
 
 def test_turbulent_path_overrun_falls_back_to_the_general_path():
-    """The turbulent lane path generates each step's gust points up to a bound on the step's
+    """The turbulent lane path gives up on a stage outside its gust points or window.
+
+    The turbulent lane path generates each step's gust points up to a bound on the step's
     advance and reads them from an 8-point window; a stage outside either makes it give up
     (returning the step it reached), and run_chunk then runs the rows on the general path.
     """
@@ -248,9 +251,11 @@ def test_refinement_agrees_with_bisection(h):
 
 
 def test_gust_plan_layout_and_points_hint():
-    """The turbulent path's column layout: rows with more estimated points first, cols and
-    colof inverse permutations, rows without turbulence at _WIN points; and _points_hint, the
-    drag-only estimate, against a numerical solution of the same drag-only drift.
+    """The turbulent path's column layout, and _points_hint against a numerical solution.
+
+    Rows with more estimated points first, cols and colof inverse permutations, rows without
+    turbulence at _WIN points; and _points_hint, the drag-only estimate, against a numerical
+    solution of the same drag-only drift.
     """
     from scipy.integrate import solve_ivp
 

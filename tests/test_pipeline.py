@@ -85,8 +85,9 @@ def test_gathered_records_equal_a_direct_evaluation(tiny_run):
 
 
 def test_streamed_field_equals_the_field_of_the_records(tiny_run):
-    """The impact field binned from per-point statistics equals, bit for bit, the field
-    binned from every trajectory's record.
+    """The impact field binned from per-point statistics equals the one from the records.
+
+    It equals, bit for bit, the field binned from every trajectory's record.
     """
     cfg = stochsep.load_config(TINY)
     f = open_dataset(tiny_run / f"{R}/fields/impact_field.nc")
@@ -139,8 +140,10 @@ def test_statistics_equal_the_records_point_by_point(tiny_run):
 
 
 def test_table_is_the_trapezoid_integral_of_the_records(tiny_run):
-    """Table 2 cells are integrals over the envelope: recomputed here from the records by
-    numpy's trapezoid rule on the 7 x 19 grid (a second implementation).
+    """Table 2 cells are integrals over the envelope.
+
+    They are recomputed here from the records by numpy's trapezoid rule on the 7 x 19 grid (a
+    second implementation).
     """
     t = pd.read_csv(tiny_run / f"{R}/tables/impact_probability.csv")
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")

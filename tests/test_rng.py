@@ -139,8 +139,10 @@ def test_next_double_is_53_bit_top_of_uint64() -> None:
 
 
 def test_ziggurat_tables_cut_equal_areas() -> None:
-    """Every layer has area v and so has the base (rectangle plus tail); the layers stack up
-    to f(0) = 1: the tables cover the area under exp(-x²/2), x >= 0, in 256 equal pieces.
+    """The ziggurat tables cover the area under exp(-x²/2), x >= 0, in 256 equal pieces.
+
+    Every layer has area v and so has the base (rectangle plus tail); the layers stack up to
+    f(0) = 1.
     """
     k, w, f = ziggurat_tables()
     m = 2.0**52
@@ -178,8 +180,9 @@ def _normal_and_outputs(state, n):
 
 
 def test_ziggurat_fast_path_is_one_output_per_deviate() -> None:
-    """Fast draws are ±(o >> 12) w[o & 255], sign from bit 8, one uint64 each; a rejected draw
-    consumes more (checked by where the streams part).
+    """Fast draws are ±(o >> 12) w[o & 255], sign from bit 8, one uint64 each.
+
+    A rejected draw consumes more (checked by where the streams part).
     """
     k, w, _f = ziggurat_tables()
     for r in range(20):
@@ -249,8 +252,10 @@ def test_normal_moments() -> None:
 
 
 def test_normal_distribution_against_the_exact_cdf() -> None:
-    """Kolmogorov-Smirnov over 2e6 deviates, bin probabilities in the wedges, the base layer
-    and the tail (beyond r = 3.654) against Phi: a wrong table or branch shows up here.
+    """Kolmogorov-Smirnov and bin probabilities of 2e6 deviates against Phi.
+
+    Kolmogorov-Smirnov over 2e6 deviates, bin probabilities in the wedges, the base layer and
+    the tail (beyond r = 3.654) against Phi: a wrong table or branch shows up here.
     """
     n = 2_000_000
     z = _draw_normal(init_stream(seed_words(78), np.array([1], dtype=np.uint32)), n)
@@ -292,8 +297,9 @@ def test_prefix_then_finish_equals_init_stream(entropy, spawn):
 
 
 def test_streams_into_cols_equals_init_stream_per_column():
-    """The column-block keying (SIMD across columns, the entropy hashed once) gives every
-    column the stream that init_stream gives its spawn key, for any block range.
+    """The column-block keying gives every column the stream that init_stream gives its spawn key.
+
+    The keying is SIMD across columns, the entropy hashed once; this holds for any block range.
     """
     from stochsep.core.rng import COLS, streams_into_cols
 

@@ -489,10 +489,12 @@ def test_w_autocorrelation(long_field) -> None:
 
 
 def test_column_block_generator_equals_the_per_stream_generator() -> None:
-    """gust_cols_fill (SIMD across up to COLS streams, each column to its own number of
-    points) and gust_col_extend (one column) give each column bit for bit the points, stream
-    state and gust state of gust_start_uw + gust_fill_uw on that column's stream, and leave
-    the points beyond a column's count alone; columns without turbulence get exact zeros.
+    """gust_cols_fill and gust_col_extend match gust_start_uw + gust_fill_uw bit for bit.
+
+    gust_cols_fill (SIMD across up to COLS streams, each column to its own number of points) and
+    gust_col_extend (one column) give each column bit for bit the points, stream state and gust
+    state of gust_start_uw + gust_fill_uw on that column's stream, and leave the points beyond a
+    column's count alone; columns without turbulence get exact zeros.
     """
     from stochsep.core.gusts import (
         GC_NF,

@@ -136,8 +136,9 @@ def _second_order_step(params, off, gstate, i0, z1, z2):
 
 @njit(cache=True, inline="always")
 def _three_local(s0, s1, s2, s3):
-    """The next three deviates ``(z_u, z_w1, z_w2)`` of the u/w generator's stream, with the
-    xoshiro state in locals. Returns ``(z0, z1, z2, s0, s1, s2, s3)``.
+    """The next three deviates ``(z_u, z_w1, z_w2)`` of the u/w generator's stream.
+
+    The xoshiro state is in locals. Returns ``(z0, z1, z2, s0, s1, s2, s3)``.
     """
     z0, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
     z1, s0, s1, s2, s3 = normal_step(s0, s1, s2, s3)
@@ -192,9 +193,10 @@ def gust_next_uw(params, rng, gstate):
 
 @njit(cache=True, inline="always")
 def _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2):
-    """One grid step of u (AR(1)) and of the w filter state, the parameters in locals: the
-    operations of :func:`gust_next_uw` (and :func:`_so_step`) in their order. Returns the new
-    (u_g, w state 1, w state 2).
+    """One grid step of u (AR(1)) and of the w filter state, the parameters in locals.
+
+    The operations of :func:`gust_next_uw` (and :func:`_so_step`) in their order. Returns the
+    new (u_g, w state 1, w state 2).
     """
     n1 = p0 * w1 + p1 * w2 + q0 * z_w1
     n2 = p2 * w1 + p3 * w2 + q2 * z_w1 + q3 * z_w2
@@ -203,8 +205,9 @@ def _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2):
 
 @njit(cache=True, inline="always")
 def gust_fill_uw(table, row, rngs, gstates, bufs, l, k0, k1, mask):
-    """:func:`gust_next_uw` for grid points k0 + 1 .. k1 in a row, of generator l, written to
-    ``bufs[l, k & mask]``.
+    """:func:`gust_next_uw` for grid points k0 + 1 .. k1 in a row, of generator l.
+
+    The points are written to ``bufs[l, k & mask]``.
 
     Generator l's parameters are ``table[row]``, its xoshiro state ``rngs[l]`` and its gust
     state ``gstates[l]``; all are indexed in place (no array views: each view costs two
@@ -326,8 +329,9 @@ GC_NF = 23
 
 @njit(cache=True, error_model="numpy")
 def gust_cols_params(table, rows, cols, n, Fv):
-    """Parameter rows of a column block: column ``c`` gets ``table[rows[cols[c]]]``
-    (``rows[...] < 0``: no turbulence, the column's gusts are 0 and it draws nothing).
+    """Parameter rows of a column block: column ``c`` gets ``table[rows[cols[c]]]``.
+
+    ``rows[...] < 0``: no turbulence, the column's gusts are 0 and it draws nothing.
 
     Parameters
     ----------
@@ -383,11 +387,12 @@ def _col_commit(Fv, gk, j, u, n1, n2):
 
 @njit(cache=True, error_model="numpy")
 def _cols_point(Fv, U, gk, n, first):
-    """Grid point of columns 0..n-1 into gk (cg's two rows of the point): the start
-    (gust_start_uw) when ``first``, else one step (gust_fill_uw). Four passes: the xoshiro
-    outputs (SIMD; the old state kept in rows 4-7), the ziggurat's fast path (SIMD, its table
-    look-ups as gathers), a redo of the rare columns with a rejected fast draw (scalar: their
-    three deviates from the old state with the full ziggurat), the filter (SIMD). A column
+    """Grid point of columns 0..n-1 into gk (cg's two rows of the point).
+
+    The start (gust_start_uw) when ``first``, else one step (gust_fill_uw). Four passes: the
+    xoshiro outputs (SIMD; the old state kept in rows 4-7), the ziggurat's fast path (SIMD, its
+    table look-ups as gathers), a redo of the rare columns with a rejected fast draw (scalar:
+    their three deviates from the old state with the full ziggurat), the filter (SIMD). A column
     that is not live advances its stream too (harmless: it never draws a deviate that counts).
     """
     for j in range(n):
@@ -457,7 +462,8 @@ def _cols_point(Fv, U, gk, n, first):
 
 @njit(cache=True, error_model="numpy")
 def gust_cols_fill(Fv, U, cg, kcol, n, k0, k1):
-    """Grid points ``k0 .. min(k1, kcol[c]) - 1`` of each column ``c < n`` of a column block,
+    """Grid points ``k0 .. min(k1, kcol[c]) - 1`` of each column ``c < n`` of a column block.
+
     SIMD across the columns (about 6 ns a point, against 8.6-17 ns stream by stream).
 
     Point 0 is the stream's start (:func:`gust_start_uw`), every later one a step
@@ -490,8 +496,10 @@ def gust_cols_fill(Fv, U, cg, kcol, n, k0, k1):
 
 @njit(cache=True, error_model="numpy")
 def gust_col_extend(Fv, U, cg, j, k0, k1):
-    """Grid points ``k0 .. k1 - 1`` (``k0 >= 1``) of column j alone, scalar: the same draws and
-    arithmetic as :func:`gust_cols_fill` (and :func:`gust_fill_uw`), continuing its state.
+    """Grid points ``k0 .. k1 - 1`` (``k0 >= 1``) of column j alone, scalar.
+
+    The same draws and arithmetic as :func:`gust_cols_fill` (and :func:`gust_fill_uw`),
+    continuing its state.
     """
     if Fv[GC_LIVE * COLS + j] == 0.0:
         for k in range(k0, k1):

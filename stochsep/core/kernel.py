@@ -80,8 +80,10 @@ _GUST_MASK = _GUST_BUF - 1
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _seg_d2(px, pz, ax, az, ex, ez, iee):
-    """Squared distance from point p to segment a + [0, 1] e, and the (unnormalised) vector
-    from the segment's nearest point to p (zero when the distance is zero).
+    """Squared distance from point p to segment a + [0, 1] e, and a vector from it to p.
+
+    The vector is the (unnormalised) one from the segment's nearest point to p (zero when the
+    distance is zero).
 
     ``iee`` is 1 / |e|^2. Only the sign of the vector's dot products is used (the direction in
     which the distance changes), so it needs no normalisation, and minima of the squared distance
@@ -118,8 +120,10 @@ def _pchip_eval(x, breaks, coef):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _hoerner(sa, ca, k, cd0):
-    """Hoerner's crossflow C_L, C_D (Eq. 4) from sin and cos of the angle of attack; k and
-    cd0 = C_D0 + dC_D0 (1). :func:`stochsep.aero.hoerner_coefficients` is the numpy form.
+    """Hoerner's crossflow C_L, C_D (Eq. 4) from sin and cos of the angle of attack.
+
+    Takes k and cd0 = C_D0 + dC_D0 (1). :func:`stochsep.aero.hoerner_coefficients` is the numpy
+    form.
     """
     a = abs(sa)
     return k * sa * a * ca, k * (a * a * a) + cd0
@@ -159,8 +163,9 @@ _GUST_AHEAD = 7
 
 @njit(cache=True, error_model="numpy")
 def _gust_fill(bufs, nbuf, j, kmax, gust_table, row, rngs, gst):
-    """Generate gust grid points of generator j up to index kmax into its ring buffer
-    ``bufs[j]`` (out of line: rare); see :func:`stochsep.core.gusts.gust_fill_uw`.
+    """Generate gust grid points of generator j up to index kmax into its ring buffer ``bufs[j]``.
+
+    Out of line: rare; see :func:`stochsep.core.gusts.gust_fill_uw`.
     """
     if nbuf[j] <= kmax:
         gust_fill_uw(gust_table, row, rngs, gst, bufs, j, nbuf[j] - 1, kmax, _GUST_MASK)
@@ -545,9 +550,10 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
 
 @njit(cache=True, error_model="numpy")
 def workspace():
-    """Scratch arrays for :func:`run_one`: gust ring buffer, counter, gust state, RNG pool,
-    RNG state and spawn key; and one parameter, integer and output column for
-    :func:`run_column`.
+    """Scratch arrays for :func:`run_one` and :func:`run_column`.
+
+    For :func:`run_one`: gust ring buffer, counter, gust state, RNG pool, RNG state and spawn
+    key; and one parameter, integer and output column for :func:`run_column`.
     """
     return (
         np.empty((1, _GUST_BUF, 2)),
@@ -564,8 +570,9 @@ def workspace():
 
 @njit(cache=True, error_model="numpy")
 def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
-    """:func:`run_one` on column i of P (NP, n) and I (NI, n), writing column i of out
-    (NOUT, n); returns the flags. The column goes through ``ws``'s contiguous scratch rows.
+    """:func:`run_one` on column i of P (NP, n) and I (NI, n), writing column i of out (NOUT, n).
+
+    Returns the flags. The column goes through ``ws``'s contiguous scratch rows.
     """
     prow = ws[6]
     irow = ws[7]
@@ -754,8 +761,9 @@ _K_MARGIN = 5
 
 @njit(cache=True, error_model="numpy")
 def _points_hint(P, i, dx, t_max):
-    """A cheap estimate of the gust grid points that row i (constant coefficients) reads:
-    the earth x at which a drag-only store has drifted from its release point back to the
+    """A cheap estimate of the gust grid points that row i (constant coefficients) reads.
+
+    The earth x at which a drag-only store has drifted from its release point back to the
     termination limit, over the spacing dx (m), plus 2.
 
     Drag only, from the airspeed: v = V / (1 + b V t), b = k_k C_D (1/m), so the door-relative
@@ -781,11 +789,13 @@ def _points_hint(P, i, dx, t_max):
 
 @njit(cache=True, error_model="numpy")
 def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof):
-    """The turbulent path's column block layout: each row's initial grid points (its
-    :func:`_points_hint` + _K_MARGIN, at least _WIN; _WIN zero points for a row without
-    turbulence, which reads cells 0 .. _WIN - 1) and the column order, rows with more points
-    first (a counting sort), so that :func:`gust_cols_fill` loops over fewer columns at each
-    later point. Writes kcol[c] (points of column c), cols[c] (its row) and colof[i - lo].
+    """The turbulent path's column block layout: initial grid points per row and column order.
+
+    Each row's initial grid points are its :func:`_points_hint` + _K_MARGIN, at least _WIN; _WIN
+    zero points for a row without turbulence, which reads cells 0 .. _WIN - 1. The column order
+    puts rows with more points first (a counting sort), so that :func:`gust_cols_fill` loops
+    over fewer columns at each later point. Writes kcol[c] (points of column c), cols[c] (its
+    row) and colof[i - lo].
     """
     n = hi - lo
     kmax = cap - _STEP_AHEAD - _WIN - 1
@@ -814,8 +824,10 @@ def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof):
 
 @njit(cache=True, error_model="numpy")
 def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
-    """Key the random streams of rows cols[0 .. n - 1] and generate their gust grid points
-    0 .. kcol[c] - 1 into a column block (row cols[c] in column c), SIMD across the rows.
+    """Key the random streams of rows cols[0 .. n - 1] and generate their gust grid points.
+
+    Points 0 .. kcol[c] - 1 go into a column block (row cols[c] in column c), SIMD across the
+    rows.
 
     One call per chunk: :func:`stochsep.core.rng.streams_into_cols` gives each row's stream
     (bit-identical to run_one's :func:`init_stream_into`), :func:`gust_cols_fill` its first
@@ -838,10 +850,11 @@ def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, colof, rngs, gst, gbuf, nbuf):
-    """The gust side of loading trajectory i into lane l on the general path: take its stream
-    state and grid point 0 from its column of :func:`_chunk_block`'s block (one point a
-    column), or, without turbulence, point the lane at the zero buffer row with a grid that
-    never runs out.
+    """The gust side of loading trajectory i into lane l on the general path.
+
+    Take its stream state and grid point 0 from its column of :func:`_chunk_block`'s block (one
+    point a column), or, without turbulence, point the lane at the zero buffer row with a grid
+    that never runs out.
     """
     if I[1, i] >= 0:
         L[_GROW * LANES + l] = l
@@ -863,8 +876,10 @@ def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, colof, rngs, gst,
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _lane_cols_load(F, L, l, i, lo, I, gust_table, ncol, colof):
-    """The gust side of loading trajectory i into lane l on the turbulent path: the lane reads
-    its row's column of the chunk's block; without turbulence, cell 0 of it (zeros) always.
+    """The gust side of loading trajectory i into lane l on the turbulent path.
+
+    The lane reads its row's column of the chunk's block; without turbulence, cell 0 of it
+    (zeros) always.
     """
     j = colof[i - lo]
     L[_GROW * LANES + l] = j
@@ -879,8 +894,10 @@ def _lane_cols_load(F, L, l, i, lo, I, gust_table, ncol, colof):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _lane_idle(F, L, l):
-    """Mark lane l idle (no trajectory): it still steps with the others, so its gust grid is
-    made one that never runs out (no point is generated for it, no bound check fails).
+    """Mark lane l idle (no trajectory).
+
+    It still steps with the others, so its gust grid is made one that never runs out (no point
+    is generated for it, no bound check fails).
     """
     L[_ACTIVE * LANES + l] = 0
     L[_TURB * LANES + l] = 0
@@ -891,8 +908,9 @@ def _lane_idle(F, L, l):
 
 @njit(cache=True, error_model="numpy")
 def _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs):
-    """Generate the gust grid points that the turbulent lanes' cells (F[_GK]) need (out of
-    line: one call per RK stage at most, and only when some lane needs points).
+    """Generate the gust grid points that the turbulent lanes' cells (F[_GK]) need.
+
+    Out of line: one call per RK stage at most, and only when some lane needs points.
     """
     for l in range(LANES):
         if L[_TURB * LANES + l] != 0:
@@ -905,9 +923,11 @@ def _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs):
 
 @njit(cache=True, error_model="numpy")
 def _lanes_extend(F, L, Fv, U, cg, ncol):
-    """Generate, for every turbulent lane whose row's points end at or before the bound F[_GK],
-    the points of its column up to F[_GK] + _STEP_AHEAD (out of line: rare, most trajectories
-    end within the points that :func:`_chunk_block` generated).
+    """Generate points for the turbulent lanes whose row's points end at or before F[_GK].
+
+    For every turbulent lane whose row's points end at or before the bound F[_GK], the points of
+    its column up to F[_GK] + _STEP_AHEAD (out of line: rare, most trajectories end within the
+    points that :func:`_chunk_block` generated).
     """
     for l in range(LANES):
         if L[_TURB * LANES + l] != 0:
@@ -922,9 +942,11 @@ def _lanes_extend(F, L, Fv, U, cg, ncol):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _sel8(j, a0, a1, a2, a3, a4, a5, a6, a7):
-    """a_j for j (a float) in 0..7 (a0 otherwise) by a chain of selects: no indexed load and
-    no float-to-integer conversion, so that the lane loop around it vectorises (LLVM does not
-    vectorise a loop with gathers here, and AVX2 has no packed double-to-int64 conversion).
+    """a_j for j (a float) in 0..7 (a0 otherwise) by a chain of selects.
+
+    No indexed load and no float-to-integer conversion, so that the lane loop around it
+    vectorises (LLVM does not vectorise a loop with gathers here, and AVX2 has no packed
+    double-to-int64 conversion).
     """
     v = a0
     v = a1 if j == 1.0 else v
@@ -939,8 +961,10 @@ def _sel8(j, a0, a1, a2, a3, a4, a5, a6, a7):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _gust_pos_f(xe, dxg):
-    """:func:`_gust_pos` with the cell as a float: ``floor(s)`` is ``int(s)`` exactly for
-    0 <= s < 2**53, so ``s - floor(s)`` is run_one's fraction bit for bit.
+    """:func:`_gust_pos` with the cell as a float.
+
+    ``floor(s)`` is ``int(s)`` exactly for 0 <= s < 2**53, so ``s - floor(s)`` is run_one's
+    fraction bit for bit.
     """
     if xe < 0.0:
         xe = 0.0
@@ -951,8 +975,9 @@ def _gust_pos_f(xe, dxg):
 
 @njit(cache=True, error_model="numpy")
 def _win_gust(xe, dxg, kb, u0, u1, u2, u3, u4, u5, u6, u7, w0, w1, w2, w3, w4, w5, w6, w7):
-    """Window offset j (a float) of earth x's grid cell and the gust (u_g, w_g) there,
-    interpolated as run_one does from the window (grid points kb .. kb + 7, kb a float) of the
+    """Window offset j (a float) of earth x's grid cell and the gust (u_g, w_g) there.
+
+    Interpolated as run_one does from the window (grid points kb .. kb + 7, kb a float) of the
     lane; valid when 0 <= j <= 6 (the caller checks).
     """
     kf, f = _gust_pos_f(xe, dxg)
@@ -1032,8 +1057,9 @@ def _lane_close_step(
     t_max,
     dt,
 ):
-    """RK4 combination, end-point clearance, the refinement / termination tests of a step, and
-    the size of the lane's next step (as :func:`_lane_h`).
+    """RK4 combination, end-point clearance and the refinement / termination tests of a step.
+
+    Also the size of the lane's next step (as :func:`_lane_h`).
     """
     p1x = px + h6 * (k1px + 2.0 * k2px + 2.0 * k3px + k4px)
     p1z = pz + h6 * (k1pz + 2.0 * k2pz + 2.0 * k3pz + k4pz)
@@ -1087,10 +1113,12 @@ def _lane_close_step(
 
 @njit(cache=True, error_model="numpy")
 def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
-    """Grid points per row of the turbulent path's column block: the points that the step
-    bounds can ask for in t_max at the chunk's largest release speed (with room for a store
-    that speeds up, 1.5 V + 30 m/s) and the finest spacing, with room for the window. A row
-    that needs more makes the path give up (the general path has no such limit).
+    """Grid points per row of the turbulent path's column block.
+
+    The points that the step bounds can ask for in t_max at the chunk's largest release speed
+    (with room for a store that speeds up, 1.5 V + 30 m/s) and the finest spacing, with room for
+    the window. A row that needs more makes the path give up (the general path has no such
+    limit).
     """
     vmax = 0.0
     x0 = 0.0
@@ -1637,8 +1665,9 @@ _lanes_general = _lanes_variant(False, True)
 
 @njit(cache=True, error_model="numpy")
 def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) on the lane kernel (serially), in blocks of at most COLS rows (the
-    column blocks of the random streams and gust points hold COLS rows).
+    """Rows [lo, hi) on the lane kernel (serially), in blocks of at most COLS rows.
+
+    The column blocks of the random streams and gust points hold COLS rows.
     """
     for b in range(lo, hi, COLS):
         _run_block(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, min(hi, b + COLS))
@@ -1646,8 +1675,9 @@ def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
 
 @njit(cache=True, error_model="numpy")
 def _run_block(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) (hi - lo <= COLS) on the lane kernel, picking the plain, turbulent or
-    general variant (the turbulent one hands the rows to the general one when it gives up).
+    """Rows [lo, hi) (hi - lo <= COLS) on the lane kernel: the plain, turbulent or general variant.
+
+    The turbulent one hands the rows to the general one when it gives up.
     """
     # The lane count reaches the lane loops as a value LLVM cannot fold to the constant LANES:
     # with a constant trip count of 8 it unrolls them fully and leaves scalar code; with a

@@ -134,9 +134,11 @@ def seed_words(seed: int) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def _hashmix_at(value, xc, mc):
-    """NumPy's ``hashmix`` with its two hash constants given: xc before and mc after the
-    constant's update. They depend on the call's position only, not on the data, which is
-    what lets :func:`streams_into_cols` hoist them out of its loop over the streams.
+    """NumPy's ``hashmix`` with its two hash constants given.
+
+    The constants are xc before and mc after the constant's update. They depend on the call's
+    position only, not on the data, which is what lets :func:`streams_into_cols` hoist them out
+    of its loop over the streams.
     """
     value = (value ^ xc) & _M32
     value = (value * mc) & _M32
@@ -152,8 +154,9 @@ def _hashmix(value, hash_const):
 
 @njit(cache=True, inline="always")
 def _state_word(a, b, hb):
-    """Two generate_state words from pool words a, b (hash constant hb) as one uint64, low
-    word first; returns it and the updated hash constant.
+    """Two generate_state words from pool words a, b (hash constant hb) as one uint64.
+
+    Low word first; returns it and the updated hash constant.
     """
     m = (hb * _MULT_B) & _M32
     lo = _hashmix_at(a, hb, m)
@@ -360,8 +363,9 @@ _ZIG_RINV = 1.0 / ZIGGURAT_R
 
 @njit(cache=True, inline="always")
 def normal_step(s0, s1, s2, s3):
-    """One standard normal deviate by the ziggurat, on a xoshiro256** state in four uint64
-    locals (see :func:`xoshiro_step`): returns ``(z, s0, s1, s2, s3)``.
+    """One standard normal deviate by the ziggurat, on a xoshiro256** state in four uint64 locals.
+
+    See :func:`xoshiro_step`. Returns ``(z, s0, s1, s2, s3)``.
 
     One output ``o`` gives the layer ``i = o & 0xFF``, the sign (bit 8) and a 52-bit magnitude
     ``m = o >> 12``; ``z = ±m w[i]`` is returned at once when ``m < k[i]`` (98.8 % of draws, one
@@ -378,10 +382,11 @@ def normal_step(s0, s1, s2, s3):
 
 @njit(cache=True, inline="always")
 def zig_fast(o):
-    """The ziggurat's fast path on one xoshiro output o: ``(x, accepted)``, ``x = ±m w[i]``
-    (layer ``i = o & 0xFF``, sign bit 8, magnitude ``m = o >> 12``), accepted when
-    ``m < k[i]``; otherwise :func:`_normal_slow` decides from x. Branch-free, so that a loop
-    over many streams' outputs vectorises (:func:`stochsep.core.gusts.gust_cols_fill`).
+    """The ziggurat's fast path on one xoshiro output o: ``(x, accepted)``.
+
+    ``x = ±m w[i]`` (layer ``i = o & 0xFF``, sign bit 8, magnitude ``m = o >> 12``), accepted
+    when ``m < k[i]``; otherwise :func:`_normal_slow` decides from x. Branch-free, so that a
+    loop over many streams' outputs vectorises (:func:`stochsep.core.gusts.gust_cols_fill`).
     """
     i = np.intp(o & _U8BITS)
     m = o >> _U12
@@ -393,8 +398,9 @@ def zig_fast(o):
 
 @njit(cache=True)
 def _normal_slow(x, i, neg, s0, s1, s2, s3):
-    """The ziggurat's rare branch for a rejected fast draw ``x`` in layer ``i`` (out of line:
-    scalar arguments only, so the call is cheap). Returns ``(z, s0, s1, s2, s3)``.
+    """The ziggurat's rare branch for a rejected fast draw ``x`` in layer ``i``.
+
+    Out of line: scalar arguments only, so the call is cheap. Returns ``(z, s0, s1, s2, s3)``.
     """
     while True:
         if i == 0:
@@ -442,8 +448,9 @@ def _assembled_word(entropy_words, spawn_words, n_run, i):
 
 @njit(cache=True, inline="always")
 def _n_run(entropy_words, spawn_words):
-    """Length of the run entropy in the assembled entropy (padded to the pool size when a
-    spawn key is present).
+    """Length of the run entropy in the assembled entropy.
+
+    Padded to the pool size when a spawn key is present.
     """
     n_ent = entropy_words.shape[0]
     if spawn_words.shape[0] > 0 and n_ent < POOL_SIZE:
@@ -500,8 +507,9 @@ def _mix_entropy_into(entropy_words, spawn_words, pool):
 
 @njit(cache=True, inline="always")
 def _state_from_pool_into(pool, state):
-    """SeedSequence ``generate_state(8, uint32)`` from the mixed pool, as a xoshiro256** state
-    (little-endian word pairs), with :func:`init_stream`'s all-zero guard.
+    """SeedSequence ``generate_state(8, uint32)`` from the mixed pool, as a xoshiro256** state.
+
+    Little-endian word pairs, with :func:`init_stream`'s all-zero guard.
     """
     hash_b = _INIT_B
     any_nonzero = False
@@ -517,10 +525,12 @@ def _state_from_pool_into(pool, state):
 
 @njit(cache=True, inline="always")
 def finish_stream_into(entropy_words, spawn_words, n_prefix, pool, hash_const, state):
-    """Complete :func:`init_stream_into` from a pool and hash constant that
-    :func:`mix_prefix_into` returned for the same run entropy and the same first ``n_prefix``
-    spawn words: hash the remaining spawn words into ``pool`` (overwritten) and write the
-    stream's xoshiro256** state into ``state``. Bit-identical to ``init_stream_into``.
+    """Complete :func:`init_stream_into` from a pool and hash constant of :func:`mix_prefix_into`.
+
+    The pool and hash constant are those that :func:`mix_prefix_into` returned for the same run
+    entropy and the same first ``n_prefix`` spawn words: hash the remaining spawn words into
+    ``pool`` (overwritten) and write the stream's xoshiro256** state into ``state``.
+    Bit-identical to ``init_stream_into``.
     """
     n_run = _n_run(entropy_words, spawn_words)
     _mix_words_into(
@@ -606,9 +616,10 @@ def _streams_cols_finish(U, n, p0, p1, p2, p3, hc0):
 
 @njit(cache=True, error_model="numpy")
 def streams_into_cols(entropy_words, keys, cols, n, U):
-    """The xoshiro256** states of the streams keyed by the 4-word spawn keys
-    ``keys[:, cols[c]]``, ``c`` in ``[0, n)``, in column c of a block of at most :data:`COLS`
-    columns, SIMD across them.
+    """The xoshiro256** states of the streams keyed by the 4-word spawn keys ``keys[:, cols[c]]``.
+
+    For ``c`` in ``[0, n)``, in column c of a block of at most :data:`COLS` columns, SIMD across
+    them.
 
     Bit-identical to :func:`init_stream_into` of ``(entropy_words, keys[:, cols[c]])`` for
     every column. The run entropy is hashed once; the four spawn words and generate_state are done in
