@@ -68,6 +68,7 @@ def _best(reps: int, f, *args) -> float:
 
 
 def load() -> str:
+    """The 1, 5 and 15 minute load averages as text (``n/a`` where the OS has none)."""
     try:
         a, b, c = os.getloadavg()
         return f"load average {a:.2f} {b:.2f} {c:.2f}"
@@ -76,6 +77,7 @@ def load() -> str:
 
 
 def cpu_model() -> str:
+    """The CPU model name from ``/proc/cpuinfo``, else :func:`platform.processor`."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
@@ -131,7 +133,7 @@ def _child_memory(n: int, threads: int | None, turbulence: str | None) -> None:
 
 
 def _peak_now(resource) -> int:
-    """This process's peak RSS (KiB): VmHWM, the high-water mark of its own address space.
+    """Peak RSS of this process (KiB): VmHWM, the high-water mark of its own address space.
 
     Not ``ru_maxrss``: Linux carries the RSS high-water mark of the address space a process
     leaves at exec into it, and a child that Python's subprocess starts by vfork + exec leaves
@@ -224,6 +226,7 @@ def scipy_loop(n: int, seed: int = 3) -> float:
 
 # ------------------------------------------------------------------ main
 def main() -> None:
+    """Run the engine benchmarks (or, with ``--child``, one measurement in a subprocess)."""
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )

@@ -51,6 +51,7 @@ def merged(base: dict, over: dict) -> dict:
 
 
 def disk_usage(path: Path) -> int:
+    """Total size (bytes) of the files under ``path``."""
     return sum(p.stat().st_size for p in path.rglob("*") if p.is_file())
 
 
@@ -70,6 +71,10 @@ def rule_peaks(results: Path) -> dict[str, float]:
 
 
 def run(cfg_path: Path, work: Path, cores: int) -> float:
+    """Wall-clock time (s) of the workflow's ``all`` target for ``cfg_path`` in ``work``.
+
+    Exits with the end of Snakemake's output if the run fails.
+    """
     cmd = [
         sys.executable,
         "-m",
@@ -95,6 +100,7 @@ def run(cfg_path: Path, work: Path, cores: int) -> float:
 
 
 def main() -> None:
+    """Run the pipeline at each of ``--sizes`` (or the ``--config`` study) and report."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", nargs="*", type=float, default=[1e7, 1e8])
     ap.add_argument("--config", type=Path, help="run this config instead of --sizes")

@@ -29,6 +29,7 @@ PAIRS = [(0.02, 1.0), (0.05, 2.0), (0.2, 2.0), (0.2, 3.0), (0.2, 5.0)]
 
 
 def main() -> None:
+    """Evaluate the reference and each (dt, spacing) pair of :data:`PAIRS`; print the table."""
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--n", type=int, default=400_000, help="samples per pair")
     a = ap.parse_args()

@@ -173,6 +173,13 @@ class AeroTable:
     _cd_interp: PchipInterpolator = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        """Validate the columns, freeze them as read-only float arrays and build the interpolants.
+
+        Raises
+        ------
+        ConfigError
+            If the table is invalid (see the class docstring).
+        """
         arrays = {}
         for name in ("alpha_deg", "cl", "cd"):
             try:

@@ -90,10 +90,12 @@ class IndexFinding:
 
     @property
     def leader(self) -> str:
+        """The parameter with the largest ST."""
         return self.order[0]
 
     @property
     def interactions_significant(self) -> bool:
+        """ΣST − 1 significantly above zero (its interval lies wholly above zero)."""
         return self.interactions - self.interactions_conf > 0
 
     @property
@@ -102,6 +104,7 @@ class IndexFinding:
         return self.interactions + self.interactions_conf < 0
 
     def overlap(self, a: str, b: str) -> bool:
+        """Whether the ST intervals of parameters ``a`` and ``b`` overlap."""
         return _overlap(self.st[a], self.conf[a], self.st[b], self.conf[b])
 
 

@@ -1,0 +1,1 @@
+"""The stochsep test suite."""

@@ -95,7 +95,7 @@ SYSTEM_CONF = Path("/etc/slurm/slurm.conf")
 
 
 class SlurmUnavailable(RuntimeError):
-    """This machine cannot host the test cluster (reason in the message)."""
+    """The machine cannot host the test cluster (reason in the message)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -254,7 +254,7 @@ def stop_stale_daemons() -> list[int]:
 
 
 def _our_link(target_dir: Path | None) -> bool:
-    """Is SYSTEM_CONF a symlink made by this harness (for ``target_dir``, or any)?"""
+    """Whether SYSTEM_CONF is a symlink made by this harness (for ``target_dir``, or any)."""
     if not SYSTEM_CONF.is_symlink():
         return False
     target = os.readlink(SYSTEM_CONF)

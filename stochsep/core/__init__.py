@@ -1,0 +1,1 @@
+"""The compiled numba core: the trajectory kernel, the gust generator and the random streams."""
