@@ -23,8 +23,10 @@ run: $(STAMP)
 	$(SNAKE) --cores 1 --report results/$(STUDY)/report.html
 	@echo "results: results/$(STUDY)/summary.md, results/$(STUDY)/report.html"
 
+# The lint gate runs first: `make test` fails on any lint finding.
 # In CI (CI=true) the Slurm test must not skip: a broken cluster setup is a failure.
 test: $(STAMP)
+	$(MAKE) lint
 	STOCHSEP_REQUIRE_SLURM="$${STOCHSEP_REQUIRE_SLURM:-$${CI:+1}}" $(BIN)/pytest
 
 lint: $(STAMP)
