@@ -18,14 +18,14 @@ from stochsep.engine import evaluate
 from stochsep.errors import ConfigError
 
 __all__ = [
-    "envelope_grid_samples",
-    "impact_probability",
-    "grid_weights",
-    "curvature",
-    "calibrate",
-    "second_derivative",
-    "N_SCAN",
     "FD_OFFSETS",
+    "N_SCAN",
+    "calibrate",
+    "curvature",
+    "envelope_grid_samples",
+    "grid_weights",
+    "impact_probability",
+    "second_derivative",
 ]
 
 _UNITS = {
@@ -125,8 +125,10 @@ def curvature(
     level: str = "none",
     threads: int | None = None,
 ) -> float:
-    """P''(value): the second derivative of a store's envelope impact probability with
-    respect to a config key, by :func:`second_derivative` on the calibration grid.
+    """P''(value): the second derivative of a store's envelope impact probability.
+
+    It is taken with respect to a config key, by :func:`second_derivative` on the calibration
+    grid.
 
     Parameters
     ----------

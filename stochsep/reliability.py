@@ -562,7 +562,7 @@ def subset_simulation(
             b = 0.5 * (g_sorted[n_seeds - 1] + g_sorted[n_seeds])
             if not math.isfinite(b):
                 b = float(g_sorted[n_seeds - 1])
-            if thresholds and not b < thresholds[-1] or np.all(g_flat <= b):
+            if (thresholds and not b < thresholds[-1]) or np.all(g_flat <= b):
                 raise InputError(
                     f"limit_state: g is constant ({b!r}) on {int(np.sum(g_flat <= b))} of the "
                     f"{n} samples of level {level}, so no threshold between the failure domain "
@@ -699,7 +699,7 @@ def _fit_mixture(
     density) or, with ``start=None``, from k-means++ means; components that lose
     their weight are dropped.
     """
-    n, dim = u.shape
+    _n, dim = u.shape
     eye = np.eye(dim)
     if start is None:
         means = _kmeanspp_means(u, w, n_components, rng)

@@ -20,6 +20,7 @@ Conventions of :func:`sensitivity_summary`
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
@@ -31,14 +32,14 @@ import xarray as xr
 from stochsep import paper
 
 __all__ = [
-    "IndexFinding",
     "POOR_LOO",
+    "IndexFinding",
+    "curvature_section",
     "index_finding",
     "ranking_text",
     "sensitivity_summary",
     "study_summary",
     "table2_section",
-    "curvature_section",
 ]
 
 #: A PCE leave-one-out error above this is reported as a poor surrogate whose ranking carries
@@ -89,10 +90,12 @@ class IndexFinding:
 
     @property
     def leader(self) -> str:
+        """The parameter with the largest ST."""
         return self.order[0]
 
     @property
     def interactions_significant(self) -> bool:
+        """ΣST − 1 significantly above zero (its interval lies wholly above zero)."""
         return self.interactions - self.interactions_conf > 0
 
     @property
@@ -101,6 +104,7 @@ class IndexFinding:
         return self.interactions + self.interactions_conf < 0
 
     def overlap(self, a: str, b: str) -> bool:
+        """Whether the ST intervals of parameters ``a`` and ``b`` overlap."""
         return _overlap(self.st[a], self.conf[a], self.st[b], self.conf[b])
 
 
@@ -152,7 +156,7 @@ def index_finding(
     overl = tuple(q for q in order[1:] if _overlap(st[lead], conf[lead], st[q], conf[q]))
     ties: list[tuple[str, ...]] = []
     run: list[str] = []
-    for a, b in zip(order[1:], order[2:], strict=False):
+    for a, b in itertools.pairwise(order[1:]):
         if _overlap(st[a], conf[a], st[b], conf[b]):
             run = run or [a]
             run.append(b)

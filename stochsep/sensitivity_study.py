@@ -23,19 +23,19 @@ from stochsep.fields import concat
 from stochsep.reports import sensitivity_summary
 
 __all__ = [
-    "expand_designs",
-    "envelope_metrics",
-    "fraction_below_zero",
-    "sensitivity_summary",
     "OUTPUT_ATTRS",
     "design_seed",
-    "step_sens_sample",
-    "step_sens_evaluate",
-    "step_sens_gather",
-    "step_sobol",
+    "envelope_metrics",
+    "expand_designs",
+    "fraction_below_zero",
+    "sensitivity_summary",
     "step_pce",
+    "step_sens_evaluate",
     "step_sens_figure",
+    "step_sens_gather",
+    "step_sens_sample",
     "step_sens_summary",
+    "step_sobol",
 ]
 
 OUTPUT_ATTRS = {
@@ -238,13 +238,13 @@ def step_sens_sample(params: Sequence[str], design: str, kind: str, output: str)
 
     cfg = config_from_params(params)
     s = cfg["sensitivity"]
-    params = expand_designs(cfg)[design]
+    specs = expand_designs(cfg)[design]
     seed = design_seed(cfg, design, kind)
     if kind == "sobol":
-        ds = sobol_design(params, n_base=s["n_base"], seed=seed)
+        ds = sobol_design(specs, n_base=s["n_base"], seed=seed)
     else:
-        n = s["pce_samples"] or 3 * n_pce_terms(s["pce_order"], len(params))
-        ds = pce_design(params, n_samples=n, seed=seed)
+        n = s["pce_samples"] or 3 * n_pce_terms(s["pce_order"], len(specs))
+        ds = pce_design(specs, n_samples=n, seed=seed)
     ds.attrs.update({"study": cfg["study"], "sensitivity_design": design, "kind": kind})
     write_netcdf(ds, output)
     log(f"sensitivity {design}/{kind}: {ds.sizes['sample']} samples -> {output}")
@@ -253,8 +253,11 @@ def step_sens_sample(params: Sequence[str], design: str, kind: str, output: str)
 def step_sens_evaluate(
     samples: str, params: Sequence[str], scatteritem: str, output: str, threads: int = 1
 ) -> None:
-    """Evaluate one chunk of a sensitivity design (a whole envelope per sample), reduced to
-    the sample's outputs inside the job: no per-trajectory file is written."""
+    """Evaluate one chunk of a sensitivity design (a whole envelope per sample).
+
+    The chunk is reduced to the sample's outputs inside the job: no per-trajectory file is
+    written.
+    """
     import time
 
     from stochsep.io import open_dataset, write_netcdf

@@ -1,5 +1,7 @@
-"""Studies at any scale: a small materialised design, an implicit set of trajectories, and
-per-point statistics reduced where the trajectories are computed (MODEL §8, §10).
+"""Studies at any scale (MODEL §8, §10).
+
+A small materialised design, an implicit set of trajectories, and per-point statistics reduced
+where the trajectories are computed.
 
 A study is its *design points* (store × turbulence level × envelope point) times their
 *realisations*. Only the points are written (:func:`design_points`). Trajectory ``t`` of a run
@@ -37,21 +39,21 @@ from stochsep.runs import (
 )
 
 __all__ = [
+    "BLOCK",
+    "CLEARANCE_QUANTUM",
     "MAIN_RUN",
-    "runs",
-    "run_trajectories",
+    "clearance_moments",
+    "combine_partials",
+    "evaluate_range",
+    "field_name",
+    "histogram_edges",
+    "record_mask",
+    "records_plan",
+    "reduce_block",
     "run_config",
     "run_selection",
-    "field_name",
-    "CLEARANCE_QUANTUM",
-    "BLOCK",
-    "histogram_edges",
-    "reduce_block",
-    "evaluate_range",
-    "combine_partials",
-    "clearance_moments",
-    "records_plan",
-    "record_mask",
+    "run_trajectories",
+    "runs",
 ]
 
 #: Fixed-point unit of the clearance sums: sums of ``min_clearance`` are integers times this
@@ -92,7 +94,7 @@ def histogram_edges(stats_cfg: Mapping[str, Any]) -> np.ndarray:
     (-inf, lower), [lower, lower + width), ..., [upper - width, upper), [upper, inf).
     """
     h = stats_cfg["histogram"]
-    n = int(round((h["upper"] - h["lower"]) / h["width"]))
+    n = round((h["upper"] - h["lower"]) / h["width"])
     return h["lower"] + h["width"] * np.arange(n + 1)
 
 

@@ -352,8 +352,11 @@ def gust_parameters(
 
 @functools.lru_cache(maxsize=64)
 def _gust_parameters(altitude: float, level: str, dx: float, paper_literal: bool) -> np.ndarray:
-    """:func:`gust_parameters` for validated arguments, cached (every evaluate call needs the
-    vectors of its levels: four matrix exponentials and Cholesky factors each)."""
+    """:func:`gust_parameters` for validated arguments, cached.
+
+    Every evaluate call needs the vectors of its levels: four matrix exponentials and Cholesky
+    factors each.
+    """
     p = dryden_parameters(altitude, level, paper_literal=paper_literal)
     out = np.zeros(N_PARAMS, dtype=np.float64)
     out[P_SPACING] = dx
@@ -468,7 +471,7 @@ def frozen_gusts(
     words = seed_words(seed)
     p = dryden_parameters(altitude, level, paper_literal=paper_literal)
     params = gust_parameters(altitude, level, dx, paper_literal=paper_literal)
-    n_x = int(math.floor(ln / dx * (1.0 + 1e-12))) + 1
+    n_x = math.floor(ln / dx * (1.0 + 1e-12)) + 1
     u = np.empty((n_real, n_x))
     w = np.empty((n_real, n_x))
     v = np.empty((n_real, n_x))

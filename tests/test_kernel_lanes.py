@@ -130,8 +130,10 @@ def test_run_chunk_arbitrary_ranges_and_lane_counts():
 
 
 def _turb_blocks(args, out, fl, slack):
-    """The turbulent lane variant over all rows, block by block; the largest step count at
-    which a block gave up (0: none did)."""
+    """The turbulent lane variant over all rows, block by block.
+
+    Returns the largest step count at which a block gave up (0: none did).
+    """
     n = args[0].shape[1]
     return max(
         kernel._lanes_turb(*args, out, fl, b, min(n, b + kernel.COLS), kernel.LANES, slack)
@@ -140,9 +142,12 @@ def _turb_blocks(args, out, fl, slack):
 
 
 def test_turbulent_path_overrun_falls_back_to_the_general_path():
-    """The turbulent lane path generates each step's gust points up to a bound on the step's
+    """The turbulent lane path gives up on a stage outside its gust points or window.
+
+    The turbulent lane path generates each step's gust points up to a bound on the step's
     advance and reads them from an 8-point window; a stage outside either makes it give up
-    (returning the step it reached), and run_chunk then runs the rows on the general path."""
+    (returning the step it reached), and run_chunk then runs the rows on the general path.
+    """
     args = _arrays(("weak", "strong"), "angle_of_attack", seed=31, n=300)
     ref = _reference(args)
     n = 300
@@ -246,30 +251,33 @@ def test_refinement_agrees_with_bisection(h):
 
 
 def test_gust_plan_layout_and_points_hint():
-    """The turbulent path's column layout: rows with more estimated points first, cols and
-    colof inverse permutations, rows without turbulence at _WIN points; and _points_hint, the
-    drag-only estimate, against a numerical solution of the same drag-only drift."""
+    """The turbulent path's column layout, and _points_hint against a numerical solution.
+
+    Rows with more estimated points first, cols and colof inverse permutations, rows without
+    turbulence at _WIN points; and _points_hint, the drag-only estimate, against a numerical
+    solution of the same drag-only drift.
+    """
     from scipy.integrate import solve_ivp
 
     args = _arrays(("none", "strong"), "angle_of_attack", seed=41, n=200)
-    P, I, G, gust_table = args[0], args[1], args[2], args[6]
+    P, ints, G, gust_table = args[0], args[1], args[2], args[6]
     lo, hi = 40, 40 + kernel.COLS
-    cap = kernel._gust_cap(P, I, gust_table, lo, hi, G[1], kernel._SLACK)
+    cap = kernel._gust_cap(P, ints, gust_table, lo, hi, G[1], kernel._SLACK)
     kcol = np.zeros(kernel.COLS, np.int64)
     cols = np.zeros(kernel.COLS, np.int64)
     colof = np.zeros(kernel.COLS, np.int64)
-    kernel._gust_plan(P, I, gust_table, lo, hi, G[1], cap, kcol, cols, colof)
+    kernel._gust_plan(P, ints, gust_table, lo, hi, G[1], cap, kcol, cols, colof)
     assert np.all(np.diff(kcol) <= 0)
     assert sorted(cols) == list(range(lo, hi))
     np.testing.assert_array_equal(colof[cols - lo], np.arange(kernel.COLS))
-    calm = I[1, cols] < 0
+    calm = ints[1, cols] < 0
     assert calm.any() and (~calm).any()
     assert np.all(kcol[calm] == kernel._WIN)
     assert np.all(kcol[~calm] > kernel._WIN)
     assert np.all(kcol <= cap - kernel._STEP_AHEAD - kernel._WIN - 1)
     for i in cols[~calm][:12]:
         b, V, d = P[1, i] * P[3, i], P[0, i], P[14, i] - P[13, i]
-        dx = gust_table[I[1, i], 0]
+        dx = gust_table[ints[1, i], 0]
 
         def drift(_t, y, b=b, V=V, d=d):
             return V * _t - y[0] - d

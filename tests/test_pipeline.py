@@ -78,15 +78,17 @@ def test_gathered_records_equal_a_direct_evaluation(tiny_run):
     cfg = stochsep.load_config(TINY)
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
     direct = stochsep.evaluate(envelope_design(cfg), run_config(cfg, "envelope"))
-    for name in OUTPUTS + ("store", "turbulence"):
+    for name in (*OUTPUTS, "store", "turbulence"):
         np.testing.assert_array_equal(ev[name].values, direct[name].values, err_msg=name)
     assert set(np.unique(ev["store"].values)) == {"I", "II", "III"}
     assert ev.attrs["records"] == "all"
 
 
 def test_streamed_field_equals_the_field_of_the_records(tiny_run):
-    """The impact field binned from per-point statistics equals, bit for bit, the field
-    binned from every trajectory's record."""
+    """The impact field binned from per-point statistics equals the one from the records.
+
+    It equals, bit for bit, the field binned from every trajectory's record.
+    """
     cfg = stochsep.load_config(TINY)
     f = open_dataset(tiny_run / f"{R}/fields/impact_field.nc")
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
@@ -138,8 +140,11 @@ def test_statistics_equal_the_records_point_by_point(tiny_run):
 
 
 def test_table_is_the_trapezoid_integral_of_the_records(tiny_run):
-    """Table 2 cells are integrals over the envelope: recomputed here from the records by
-    numpy's trapezoid rule on the 7 x 19 grid (a second implementation)."""
+    """Table 2 cells are integrals over the envelope.
+
+    They are recomputed here from the records by numpy's trapezoid rule on the 7 x 19 grid (a
+    second implementation).
+    """
     t = pd.read_csv(tiny_run / f"{R}/tables/impact_probability.csv")
     ev = open_dataset(tiny_run / f"{R}/evaluations/envelope.nc")
     direct = impact_table(ev)
@@ -329,7 +334,7 @@ def test_gather_keeps_order_and_string_widths():
     g = gather([a, b], expected=3)
     assert list(g["store"].values) == ["III", "II", "I"]
     np.testing.assert_array_equal(g["sample"].values, [0, 1, 2])
-    with pytest.raises(stochsep.InputError, match="expected 0..3"):
+    with pytest.raises(stochsep.InputError, match=r"expected 0\.\.3"):
         gather([a, b], expected=4)
     with pytest.raises(stochsep.InputError, match="duplicated"):
         gather([a, a])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -33,7 +34,7 @@ SPAWNS = [(), (0,), (1,), (7,), (2**32 - 1,), (0, 0), (3, 9), (1, 2, 3), (5, 0, 
 # ---------------------------------------------------------------- seed words / SeedSequence
 
 
-@pytest.mark.parametrize("seed", ENTROPIES + [2**200 + 12345])
+@pytest.mark.parametrize("seed", [*ENTROPIES, 2**200 + 12345])
 def test_seed_words_little_endian_and_numpy(seed: int) -> None:
     words = seed_words(seed)
     assert words.dtype == np.uint32
@@ -138,8 +139,11 @@ def test_next_double_is_53_bit_top_of_uint64() -> None:
 
 
 def test_ziggurat_tables_cut_equal_areas() -> None:
-    """Every layer has area v and so has the base (rectangle plus tail); the layers stack up
-    to f(0) = 1: the tables cover the area under exp(-x²/2), x >= 0, in 256 equal pieces."""
+    """The ziggurat tables cover the area under exp(-x²/2), x >= 0, in 256 equal pieces.
+
+    Every layer has area v and so has the base (rectangle plus tail); the layers stack up to
+    f(0) = 1.
+    """
     k, w, f = ziggurat_tables()
     m = 2.0**52
     x = w * m  # x_i = right edge of layer i (x_0 is the base's pseudo-width v / f(r))
@@ -164,7 +168,7 @@ def test_ziggurat_tables_cut_equal_areas() -> None:
 
 @njit
 def _normal_and_outputs(state, n):
-    """n deviates; and the uint64 outputs of a copy of the stream, for the consumption check."""
+    """Draw n deviates; and the uint64 outputs of a stream copy, for the consumption check."""
     copy = state.copy()
     z = np.empty(n)
     for i in range(n):
@@ -176,8 +180,10 @@ def _normal_and_outputs(state, n):
 
 
 def test_ziggurat_fast_path_is_one_output_per_deviate() -> None:
-    """Fast draws are ±(o >> 12) w[o & 255], sign from bit 8, one uint64 each; a rejected draw
-    consumes more (checked by where the streams part)."""
+    """Fast draws are ±(o >> 12) w[o & 255], sign from bit 8, one uint64 each.
+
+    A rejected draw consumes more (checked by where the streams part).
+    """
     k, w, _f = ziggurat_tables()
     for r in range(20):
         s = init_stream(seed_words(3), np.array([r], dtype=np.uint32))
@@ -246,8 +252,11 @@ def test_normal_moments() -> None:
 
 
 def test_normal_distribution_against_the_exact_cdf() -> None:
-    """Kolmogorov-Smirnov over 2e6 deviates, bin probabilities in the wedges, the base layer
-    and the tail (beyond r = 3.654) against Phi: a wrong table or branch shows up here."""
+    """Kolmogorov-Smirnov and bin probabilities of 2e6 deviates against Phi.
+
+    Kolmogorov-Smirnov over 2e6 deviates, bin probabilities in the wedges, the base layer and
+    the tail (beyond r = 3.654) against Phi: a wrong table or branch shows up here.
+    """
     n = 2_000_000
     z = _draw_normal(init_stream(seed_words(78), np.array([1], dtype=np.uint32)), n)
     zs = np.sort(z)
@@ -257,7 +266,7 @@ def test_normal_distribution_against_the_exact_cdf() -> None:
     # bin counts in |z|: narrow bins near 0 (the top, wedge-only layer), a middle band, the
     # edge of the base layer and the tail
     edges = [0.0, 0.05, 0.2152, 1.0, 2.0, 3.0, 3.5, ZIGGURAT_R, 4.0, 4.5, np.inf]
-    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+    for lo, hi in itertools.pairwise(edges):
         p = math.erfc(lo / math.sqrt(2)) - (math.erfc(hi / math.sqrt(2)) if hi < np.inf else 0.0)
         c = np.count_nonzero((np.abs(z) >= lo) & (np.abs(z) < hi))
         se = math.sqrt(n * p * (1 - p))
@@ -288,8 +297,10 @@ def test_prefix_then_finish_equals_init_stream(entropy, spawn):
 
 
 def test_streams_into_cols_equals_init_stream_per_column():
-    """The column-block keying (SIMD across columns, the entropy hashed once) gives every
-    column the stream that init_stream gives its spawn key, for any block range."""
+    """The column-block keying gives every column the stream that init_stream gives its spawn key.
+
+    The keying is SIMD across columns, the entropy hashed once; this holds for any block range.
+    """
     from stochsep.core.rng import COLS, streams_into_cols
 
     rng = np.random.default_rng(5)

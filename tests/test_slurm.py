@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 
 try:
-    from slurm_cluster import SNAKEMAKE_SLURM_ARGS, SlurmCluster, slurm_fixture  # noqa: F401
+    from slurm_cluster import SNAKEMAKE_SLURM_ARGS, SlurmCluster, slurm_fixture
 except ImportError:  # tests/ became a package
     from .slurm_cluster import SNAKEMAKE_SLURM_ARGS, SlurmCluster, slurm_fixture  # noqa: F401
 
@@ -249,7 +249,7 @@ def _slurm_jobs(prefix: str = "stochsep_") -> list[tuple[str, str, str]]:
     ).stdout
     rows = []
     for line in out.splitlines():
-        jobid, name, state = (line.split("|", 2) + ["", ""])[:3]
+        jobid, name, state = [*line.split("|", 2), "", ""][:3]
         if name.startswith(prefix):
             rows.append((jobid, name, state))
     return rows
