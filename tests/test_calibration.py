@@ -7,7 +7,7 @@ import pytest
 
 import stochsep
 from stochsep import paper
-from stochsep.calibration import calibrate, envelope_grid_samples, impact_probability
+from stochsep.calibration import calibrate, envelope_grid_samples
 from stochsep.config import set_key
 
 SMALL = {"envelope": {"grid": {"airspeed": 7, "alpha": 19}}, "calibrate": {"tolerance": 0.002}}
@@ -21,11 +21,12 @@ def test_bisection_hits_the_target_within_the_grid_resolution():
     # an independent evaluation at the fitted value reproduces the reported probability
     samples = envelope_grid_samples(cfg, "I", "none", 7, 19)
     fitted_cfg = stochsep.load_config(set_key(cfg, "aircraft.tail.height", a["fitted_value"]))
-    assert impact_probability(fitted_cfg, samples) == pytest.approx(a["fitted_probability"])
-    # a 7 x 19 grid resolves the probability in steps of 1/133; the bisection ends within
-    # one or two steps of the target (the probability is a step function of the height)
+    assert _trapezoid(fitted_cfg, samples) == pytest.approx(a["fitted_probability"])
+    # a 7 x 19 grid resolves the probability in steps of one interior node's trapezoid weight
+    # (1/108); the bisection ends within one or two steps of the target (the probability is a
+    # step function of the height)
     target = paper.TABLE2["I"]["none"] / 100.0
-    assert abs(a["fitted_probability"] - target) <= 2.0 / 133
+    assert abs(a["fitted_probability"] - target) <= 2.0 / 108
     # the iterates bracket the target: some above, some below
     p = ds["impact_probability"].values
     assert (p > target).any() and (p < target).any()
@@ -37,10 +38,22 @@ def test_bracket_that_misses_the_target_is_a_config_error():
         calibrate(stochsep.load_config(SMALL), bracket=(0.5, 1.0))
 
 
+def _trapezoid(cfg, samples):
+    """Recompute the envelope probability independently by numpy's trapezoid rule.
+
+    The grid is that of ``envelope_grid_samples`` (airspeed-major); the result is normalised
+    by the envelope's area.
+    """
+    grid = cfg["calibrate"]["grid"] or cfg["envelope"]["grid"]
+    (v0, v1), (a0, a1) = cfg["envelope"]["airspeed"], cfg["envelope"]["alpha"]
+    v = np.linspace(v0, v1, grid["airspeed"])
+    a = np.linspace(a0, a1, grid["alpha"])
+    hit = stochsep.evaluate(samples, cfg)["impact"].values.astype(float).reshape(v.size, a.size)
+    return float(np.trapezoid(np.trapezoid(hit, a, axis=1), v) / ((v1 - v0) * (a1 - a0)))
+
+
 def _p(cfg, samples, h):
-    return impact_probability(
-        stochsep.load_config(set_key(cfg, "aircraft.tail.height", h)), samples
-    )
+    return _trapezoid(stochsep.load_config(set_key(cfg, "aircraft.tail.height", h)), samples)
 
 
 def test_monotone_bracket_is_scanned_and_the_output_says_so():

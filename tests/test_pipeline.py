@@ -156,11 +156,11 @@ def test_table_is_the_trapezoid_integral_of_the_records(tiny_run):
         m = (ev["store"].values == row["store"]) & (ev["turbulence"].values == row["turbulence"])
         hit = ev["impact"].values[m].astype(float).reshape(7, 19, -1).mean(axis=2)
         p = np.trapezoid(np.trapezoid(hit, a, axis=1), v) / (30 * 90)
-        assert row["impact_percent"] == pytest.approx(100 * p, abs=1e-9)
+        assert row["impact_percent"] == pytest.approx(100 * p, abs=5e-5)  # CSV: 4 decimals
         if row["turbulence"] == "none":
             assert row["interval_kind"].startswith("discretisation") and row["mc_se_percent"] == 0
             coarse = np.trapezoid(np.trapezoid(hit[::2, ::2], a[::2], axis=1), v[::2]) / 2700
-            assert row["discretisation_percent"] == pytest.approx(100 * abs(p - coarse), abs=1e-9)
+            assert row["discretisation_percent"] == pytest.approx(100 * abs(p - coarse), abs=5e-5)
         else:
             assert row["interval_kind"].startswith("Monte Carlo") and row["mc_se_percent"] > 0
     row = main[(main.store == "I") & (main.turbulence == "none")].iloc[0]

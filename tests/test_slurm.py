@@ -46,7 +46,7 @@ COLD_COMPILE = 240
 #: the one-node cluster, each a fresh process (a few seconds of start-up). The warmed cache
 #: keeps the compile out of them; the limits still allow for it.
 LOCAL_TIMEOUT = 300 + COLD_COMPILE
-SLURM_TIMEOUT = 400 + COLD_COMPILE
+SLURM_TIMEOUT = 600 + COLD_COMPILE
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,9 +68,12 @@ WORKFLOWS = [
         "pipeline",
         snakefile=REPO / "Snakefile",
         configfile=REPO / "tests" / "data" / "tiny_streamed.yaml",
+        # one thread per evaluate job: the one-node cluster's 2 CPUs run two chunks at a time
         extra_args=(
             "results/tiny-streamed/fields/impact_field.nc",
             "results/tiny-streamed/statistics/envelope.nc",
+            "--set-threads",
+            "evaluate=1",
         ),
         ignore=("*/logs/*", "*/benchmarks/*"),
     ),
