@@ -106,11 +106,6 @@ def test_pce_indices_are_cf_clean(tmp_path):
     assert_cf_clean(_write(ds, tmp_path, "pce"))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="sensitivity.sobol_design/pce_design give the parameter variables no long_name "
-    "(CF §3.3); remove this mark when they do",
-)
 @pytest.mark.parametrize("kind", ["sobol", "pce"])
 def test_sensitivity_designs_are_cf_clean(kind, tmp_path):
     if kind == "sobol":

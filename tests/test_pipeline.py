@@ -16,7 +16,15 @@ import stochsep
 from stochsep import paper
 from stochsep.fields import gather, impact_field, impact_table
 from stochsep.io import open_dataset, write_netcdf
-from stochsep.pipeline import chunk_bounds, run_config
+from stochsep.pipeline import (
+    chunk_bounds,
+    rule_params,
+    run_config,
+    step_evaluate,
+    step_field,
+    step_gather,
+    step_gather_statistics,
+)
 from stochsep.sampling import design_points, envelope_design, n_trajectories, point_of, samples_of
 from stochsep.study import CLEARANCE_QUANTUM, clearance_moments
 
@@ -213,18 +221,41 @@ def test_no_partial_files_left(tiny_run):
 
 
 def test_chunk_counts_1_3_7_give_identical_outputs(tmp_path, tiny_run, warm_kernels):
+    """3 chunks (the fixture's run), 7 chunks through Snakemake, 1 chunk through the steps."""
     targets = [
         f"{R}/statistics/envelope.nc",
         f"{R}/fields/impact_field.nc",
         f"{R}/evaluations/envelope.nc",
     ]
-    snakemake(tmp_path / "a", *targets, "--cores", "1", "--set-scatter", "evaluate=1")
     snakemake(tmp_path / "b", *targets, "--cores", "2", "--set-scatter", "evaluate=7")
     assert len(list((tmp_path / f"b/{R}/partials/envelope").glob("chunk-*.nc"))) == 7
+    cfg = stochsep.load_config(TINY)
+    one = tmp_path / "a"
+    design = str(tiny_run / f"{R}/design/envelope.nc")
+    step_evaluate(
+        design,
+        rule_params(cfg, "evaluate"),
+        "1-of-1",
+        str(one / "partial.nc"),
+        str(one / "records.nc"),
+        threads=2,
+    )
+    step_gather_statistics([str(one / "partial.nc")], design, str(one / targets[0]))
+    step_field(str(one / targets[0]), rule_params(cfg, "impact_field"), str(one / targets[1]))
+    step_gather([str(one / "records.nc")], design, str(one / targets[2]))
     for t in targets:
-        ref = open_dataset(tiny_run / t)  # 3 chunks
+        ref = open_dataset(tiny_run / t)
         for run in ("a", "b"):
             _data_equal(open_dataset(tmp_path / run / t), ref)
+
+
+def test_every_netcdf_output_is_cf_clean(tiny_run):
+    from tests.cf_check import assert_cf_clean
+
+    files = sorted((tiny_run / R).rglob("*.nc"))
+    assert len(files) > 20
+    for f in files:
+        assert_cf_clean(f)
 
 
 # ---------------------------------------------------------------- incremental reruns

@@ -31,7 +31,12 @@ from stochsep.sensitivity.checks import (
     _select_outputs,
     _warn_constant,
 )
-from stochsep.sensitivity.distributions import ParameterSpecs, _inverse_cdf, _parse_parameters
+from stochsep.sensitivity.distributions import (
+    ParameterSpecs,
+    _inverse_cdf,
+    _parse_parameters,
+    parameter_attrs,
+)
 
 #: Sampling rules accepted by :func:`pce_design`.
 PCE_RULES: tuple[str, ...] = ("sobol", "halton", "latin_hypercube", "random")
@@ -147,8 +152,10 @@ def pce_design(
     rng = np.random.default_rng(seed)
     values = _inverse_cdf(_unit_points(rule, n_samples, len(dists), rng), dists)
     return xr.Dataset(
-        {name: ("sample", v) for name, v in values.items()},
-        coords={"sample": np.arange(n_samples, dtype=np.int64)},
+        {name: ("sample", v, parameter_attrs(name)) for name, v in values.items()},
+        coords={
+            "sample": ("sample", np.arange(n_samples, dtype=np.int64), {"long_name": "design row"})
+        },
         attrs={
             "design": "pce",
             "rule": rule,

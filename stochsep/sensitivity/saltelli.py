@@ -33,7 +33,12 @@ from stochsep.sensitivity.checks import (
     _select_outputs,
     _warn_constant,
 )
-from stochsep.sensitivity.distributions import ParameterSpecs, _inverse_cdf, _parse_parameters
+from stochsep.sensitivity.distributions import (
+    ParameterSpecs,
+    _inverse_cdf,
+    _parse_parameters,
+    parameter_attrs,
+)
 
 SOBOL_METHOD = "sobol (Saltelli 2010 / Jansen, SALib)"
 
@@ -103,8 +108,10 @@ def sobol_design(
     values = _inverse_cdf(unit, dists)
     n_rows = unit.shape[0]
     return xr.Dataset(
-        {name: ("sample", values[name]) for name in names},
-        coords={"sample": np.arange(n_rows, dtype=np.int64)},
+        {name: ("sample", values[name], parameter_attrs(name)) for name in names},
+        coords={
+            "sample": ("sample", np.arange(n_rows, dtype=np.int64), {"long_name": "design row"})
+        },
         attrs={
             "design": "sobol",
             "n_base": n_base,
