@@ -140,20 +140,22 @@ def _stats_dataset(
     for name, attrs in STAT_ATTRS.items():
         ds[name].attrs.update(attrs)
     if edges is not None:
-        lo = np.concatenate([[-np.inf], edges])
-        hi = np.concatenate([edges, [np.inf]])
-        ds["clearance_bin_lower"] = (
-            "clearance_bin",
-            lo,
-            {"units": "m", "long_name": "lower edge of the min_clearance bin"},
-        )
-        ds["clearance_bin_upper"] = (
-            "clearance_bin",
-            hi,
-            {"units": "m", "long_name": "upper edge of the min_clearance bin"},
-        )
+        _with_bin_edges(ds, edges)
     ds.attrs["clearance_quantum"] = CLEARANCE_QUANTUM
     return ds
+
+
+def _with_bin_edges(ds: xr.Dataset, edges: np.ndarray) -> None:
+    """Add the histogram's bin edges (m; the outer bins open) to ``ds`` in place."""
+    for name, values, which in (
+        ("clearance_bin_lower", np.concatenate([[-np.inf], edges]), "lower"),
+        ("clearance_bin_upper", np.concatenate([edges, [np.inf]]), "upper"),
+    ):
+        ds[name] = (
+            "clearance_bin",
+            values,
+            {"units": "m", "long_name": f"{which} edge of the min_clearance bin"},
+        )
 
 
 def reduce_block(
@@ -330,18 +332,7 @@ def evaluate_range(
         partial = combine_partials(parts)
     else:
         partial = _empty_stats(np.zeros(0, dtype=np.int64), edges.size + 1)
-    lo_e = np.concatenate([[-np.inf], edges])
-    hi_e = np.concatenate([edges, [np.inf]])
-    partial["clearance_bin_lower"] = (
-        "clearance_bin",
-        lo_e,
-        {"units": "m", "long_name": "lower edge of the min_clearance bin"},
-    )
-    partial["clearance_bin_upper"] = (
-        "clearance_bin",
-        hi_e,
-        {"units": "m", "long_name": "upper edge of the min_clearance bin"},
-    )
+    _with_bin_edges(partial, edges)
     partial.attrs.update({"trajectory_range": f"{lo}:{hi}"})
     rec = None
     if kept:

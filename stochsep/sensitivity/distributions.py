@@ -200,16 +200,11 @@ def _inverse_cdf(
     }
 
 
-#: CF attributes of the parameters a store-separation design usually names.
-_KNOWN_PARAMETERS: dict[str, dict[str, str]] = {
-    "mass": {"units": "kg", "long_name": "store mass"},
-    "length": {"units": "m", "long_name": "store length"},
-    "diameter": {"units": "m", "long_name": "store diameter"},
-    "airspeed": {"units": "m s-1", "long_name": "aircraft true airspeed at release"},
-    "alpha": {"units": "degree", "long_name": "store angle of attack (alpha_B)"},
-}
-
-
 def parameter_attrs(name: str) -> dict[str, str]:
-    """CF ``long_name`` (and ``units`` where known) of a design's parameter variable."""
-    return dict(_KNOWN_PARAMETERS.get(name, {"long_name": f"uncertain parameter {name}"}))
+    """CF ``long_name`` (and ``units`` where known) of a design's parameter variable.
+
+    Sample variables of the engine (``mass``, ``length``, ...) take the engine's attributes.
+    """
+    from stochsep.engine import SAMPLE_ATTRS
+
+    return dict(SAMPLE_ATTRS.get(name, {"long_name": f"uncertain parameter {name}"}))
