@@ -274,14 +274,29 @@ def step_examples(params: Sequence[str], outputs: Sequence[str], netcdf: str) ->
         save_figure(
             plot_trajectories(trajs, title="example releases, relative to the aircraft"), out
         )
+    # each release has its own time axis: store them over (example, step), time a variable
+    steps = []
+    for t in trajs:
+        d = (
+            t.drop_attrs(deep=False)
+            .drop_indexes("time")
+            .rename_dims(time="step")
+            .reset_coords("time")
+        )
+        steps.append(
+            d.assign_coords(
+                step=("step", np.arange(d.sizes["step"]), {"long_name": "integration step"})
+            )
+        )
     combined = xr.concat(
-        [t.drop_attrs() if hasattr(t, "drop_attrs") else t for t in trajs],
+        steps,
         dim="example",
         data_vars="all",
         coords="different",
         compat="equals",
         join="outer",
     )
+    combined["example"] = ("example", np.arange(len(trajs)), {"long_name": "example release"})
     combined["example_label"] = (
         "example",
         [
