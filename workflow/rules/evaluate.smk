@@ -21,7 +21,9 @@ rule evaluate:
         kernels=KERNELS,
     output:
         partial=f"{R}/partials/{{run}}/chunk-{{scatteritem}}.nc",
-        records=f"{R}/records/{{run}}/chunk-{{scatteritem}}.nc",
+        # per-trajectory records of the chunk (empty unless `records` keeps some), removed
+        # once gather_evaluations has them in the run's evaluations file
+        records=temp(f"{R}/records/{{run}}/chunk-{{scatteritem}}.nc"),
     log:
         f"{R}/logs/evaluate/{{run}}/{{scatteritem}}.log",
     benchmark:
