@@ -52,3 +52,9 @@ def reference_percent(store: str, level: str, aero_model: str = "hoerner") -> fl
     if aero_model == "cfd-paper":
         return FIGURE5_PERCENT if (store, level) == (FIGURE5_STORE, FIGURE5_LEVEL) else None
     return paper_percent(store, level)
+
+
+def turbulence_effect_range() -> tuple[float, float]:
+    """Smallest and largest Table 2 turbulence effect (turbulent − calm, points) of the paper."""
+    effects = [v - row["none"] for row in TABLE2.values() for lv, v in row.items() if lv != "none"]
+    return min(effects), max(effects)

@@ -489,14 +489,16 @@ def table2_section(table: Any) -> list[str]:
                 + _and([f"{r['store']}/{r['turbulence']}" for _, r in down.iterrows()])
             )
         rng = (float(eff["effect_points"].min()), float(eff["effect_points"].max()))
+        lo, hi = paper.turbulence_effect_range()
+        size = max(abs(rng[0]), abs(rng[1]))
         lines += [
             "",
             "; ".join(parts)
             + f". The effects range from {rng[0]:+.2f} to {rng[1]:+.2f} points"
             + (
-                ", all smaller than the paper's +1.1 to +2.6."
-                if max(abs(rng[0]), abs(rng[1])) < 1.1
-                else "."
+                f", all smaller than the paper's {lo:+.1f} to {hi:+.1f}."
+                if size < lo
+                else f"; the paper's range from {lo:+.1f} to {hi:+.1f}."
             ),
         ]
     return lines

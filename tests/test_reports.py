@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from stochsep import paper
 from stochsep.reports import index_finding, ranking_text, sensitivity_summary
 
 PARAMS = ("mass", "length", "diameter")
@@ -152,3 +153,67 @@ def test_constant_output_gives_no_finding():
     text = sensitivity_summary(sobol, pce)
     assert "**relative-II, c**: no finite indices" in text
     assert "length leads clearly" in text
+
+
+def _table2(effects):
+    """Made-up Table 2 rows: store I calm at 20 %, one turbulent level per effect (points)."""
+    import pandas as pd
+
+    rows = [
+        {
+            "store": "I",
+            "turbulence": "none",
+            "impact_percent": 20.0,
+            "mc_se_percent": 0.0,
+            "discretisation_percent": 0.1,
+            "effect_points": float("nan"),
+            "effect_se_points": float("nan"),
+            "effect_significant": False,
+            "paper_percent": 19.43,
+            "difference_points": 0.57,
+            "quadrature": "trapezoid on the 3 x 3 grid",
+        }
+    ]
+    for lv, (e, se) in zip(("weak", "moderate", "strong"), effects, strict=False):
+        rows.append(
+            {
+                "store": "I",
+                "turbulence": lv,
+                "impact_percent": 20.0 + e,
+                "mc_se_percent": se,
+                "discretisation_percent": 0.1,
+                "effect_points": e,
+                "effect_se_points": se,
+                "effect_significant": abs(e) > 1.96 * se,
+                "paper_percent": float("nan"),
+                "difference_points": float("nan"),
+                "quadrature": "trapezoid on the 3 x 3 grid",
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def test_table2_findings_follow_the_numbers():
+    from stochsep.reports import table2_section
+
+    up = "\n".join(table2_section(_table2([(3.0, 0.1), (0.05, 0.1), (-2.0, 0.1)])))
+    assert "2 of the 3 turbulence effects are distinguishable" in up
+    assert "raises the risk for I/weak" in up and "lowers it for I/strong" in up
+    lo, hi = paper.turbulence_effect_range()
+    assert f"the paper's range from {lo:+.1f} to {hi:+.1f}" in up  # 3.0 is not smaller
+    small = "\n".join(table2_section(_table2([(0.2, 0.05)])))
+    assert "1 of the 1 turbulence effects" in small and "all smaller than the paper's" in small
+
+
+def test_curvature_prediction_is_computed_and_compared():
+    import pandas as pd
+
+    from stochsep.reports import curvature_section
+
+    effect = pd.DataFrame([{"store": "I", "turbulence": "weak", "std_change_m": 0.5}])
+    text = "\n".join(curvature_section(effect, _table2([(-0.9, 0.1)]), {"I": -0.08}))
+    # ½ σ² P'' = 0.5 * 0.25 * -0.08 = -0.01, i.e. -1.00 points, beside the measured -0.90
+    assert "| I | weak | 0.500 | -0.080 | -1.00 | -0.90 ± 0.10 |" in text
+    assert "in 1 of 1 cases" in text
+    wrong = "\n".join(curvature_section(effect, _table2([(+0.9, 0.1)]), {"I": -0.08}))
+    assert "in 0 of 1 cases" in wrong
