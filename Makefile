@@ -8,7 +8,7 @@ CORES  ?= $(shell nproc 2>/dev/null || echo 2)
 CONFIG ?= config/config.yaml
 SNAKE  := $(BIN)/snakemake --snakefile Snakefile --configfile $(CONFIG)
 # The study named in the config (its outputs live under results/<study>/).
-STUDY   = $(shell $(BIN)/python -c "import sys, yaml; c = {**yaml.safe_load(open('config/config.yaml')), **(yaml.safe_load(open(sys.argv[1])) or {})}; print(c.get('study', 'default'))" $(CONFIG))
+STUDY   = $(shell $(BIN)/python -c "import sys, yaml; c = {}; [c.update(yaml.safe_load(open(f)) or {}) for f in sys.argv[1:]]; print(c.get('study', 'default'))" $(CONFIG))
 
 .PHONY: run test report lint bench bench-scale clean-results
 

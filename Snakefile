@@ -3,7 +3,10 @@ from snakemake.utils import min_version
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# No configfile directive: the study's config is given with --configfile (the Makefile's
+# CONFIG, default config/config.yaml), so a user's complete config is not merged key by key
+# into the default study's. Several files merge in order: CONFIG="config/config.yaml
+# config/scale.yaml".
 
 
 report: "workflow/report/workflow.rst"

@@ -1,7 +1,7 @@
 # A study of about 10^9 trajectories, streamed and reduced where it is computed: the default
 # study (config/config.yaml, whose keys this file overrides) with 10^4 turbulence realisations
 # per envelope point at each of the three turbulent levels.
-#   make run CONFIG=config/scale.yaml          (Snakemake merges it over config/config.yaml)
+#   make run CONFIG="config/config.yaml config/scale.yaml"   (Snakemake merges them in order)
 #   .venv/bin/python benchmarks/pipeline_scale.py --config config/scale.yaml
 # 3 stores x 61 x 181 points x (1 + 3 x 10^4) = 993,701,041 trajectories; outputs under
 # results/scale/ (statistics, impact fields, tables, summary; no per-trajectory records).
