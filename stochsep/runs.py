@@ -226,6 +226,9 @@ def config_from_params(params: Sequence[str]) -> dict[str, Any]:
             node = node.setdefault(part, {})
         node[parts[-1]] = json.loads(text)
     run = raw.pop("run", None)
+    # the default examples name the paper's stores: a rule that does not read the figures
+    # gets none, so that the cross-check of examples against stores holds for any study
+    raw.setdefault("figures", {}).setdefault("examples", [])
     cfg = load_config(raw)
     if run is not None:
         cfg["run"] = run

@@ -161,3 +161,23 @@ def test_variants_are_declared_runs():
     assert run_selection(d, "cfd-paper") == (["II"], ["strong"])
     with pytest.raises(stochsep.ConfigError, match=r"variants\.bad"):
         run_config(stochsep.load_config({"variants": {"bad": {"aero": {"k": -1}}}}), "bad")
+
+
+def test_rule_configs_of_a_study_of_other_stores_load():
+    """Each rule's partial config loads for a study whose stores are not the paper's."""
+    from stochsep.runs import RULE_SECTIONS, config_from_params, rule_params
+
+    cfg = stochsep.load_config(
+        {
+            "stores": {"bundle": {"mass": 90.0, "length": 1.4, "diameter": 0.6}},
+            "figures": {"examples": [{"store": "bundle", "airspeed": 70.0, "alpha": 55.0}]},
+            "calibrate": {"enabled": False},
+            "sensitivity": {"designs": {"b": {"kind": "relative", "stores": ["bundle"]}}},
+        }
+    )
+    assert runs(cfg) == ["envelope"]
+    for rule in RULE_SECTIONS:
+        part = config_from_params(rule_params(cfg, rule))
+        for key in ("stores", "figures", "sensitivity"):
+            if any(s == key or s.startswith(key + ".") for s in RULE_SECTIONS[rule]):
+                assert part[key] == cfg[key] or key == "sensitivity", (rule, key)
