@@ -457,10 +457,12 @@ def table2_section(table: Any) -> list[str]:
     ]
     for _, r in table.iterrows():
         calm = r["mc_se_percent"] == 0
+        disc = r["discretisation_percent"]
+        grid = f"± {disc:.2f}" if _finite(disc) else "n/a: the grid cannot be halved"
         if calm:
-            err = f"± {r['discretisation_percent']:.2f} discretisation"
+            err = f"± {disc:.2f} discretisation" if _finite(disc) else f"discretisation {grid}"
         else:
-            err = f"± {r['mc_se_percent']:.2f} s.e. (grid ± {r['discretisation_percent']:.2f})"
+            err = f"± {r['mc_se_percent']:.2f} s.e. (grid {grid})"
         eff = "—"
         if _finite(r["effect_points"]):
             star = " *" if bool(r["effect_significant"]) else ""
@@ -485,7 +487,7 @@ def table2_section(table: Any) -> list[str]:
             )
         if len(down):
             parts.append(
-                "lowers it for "
+                ("lowers it for " if len(up) else "turbulence lowers the risk for ")
                 + _and([f"{r['store']}/{r['turbulence']}" for _, r in down.iterrows()])
             )
         rng = (float(eff["effect_points"].min()), float(eff["effect_points"].max()))

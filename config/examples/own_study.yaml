@@ -23,7 +23,7 @@ envelope:
   airspeed: [55.0, 75.0]  # m/s
   alpha: [0.0, 90.0]      # deg
   design: grid
-  grid: {airspeed: 21, alpha: 46}
+  grid: {airspeed: 21, alpha: 45}   # odd node counts: the discretisation estimate halves the grid
   realizations: 20
   levels: [none, moderate]
 
