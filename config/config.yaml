@@ -72,6 +72,18 @@ scatter:                  # chunks per run; on a laptop few large chunks, on a c
 
 cfd_paper: {store: II, level: strong}   # the Figure 5 run (the default `variants`)
 
+release_limit:            # the release airspeed limit at a target risk (stochsep.release)
+  airspeed: [45.0, 80.0]  # m/s; below ~48 m/s the trim needs C_L > cl_max (not flyable)
+  step: 1.0               # m/s
+  # config/release.yaml adds 1e-4 and 1e-6 (subset simulation; a few minutes more)
+  targets: [0.01, 0.001]
+  confidence: 0.95
+  levels: [none, weak, moderate, strong]
+  method: auto            # auto | monte-carlo | subset
+  cl_max: 2.0             # largest trim lift coefficient [assumption]
+  monte_carlo: {budget: 200000}
+  subset: {n_per_level: 1000, p0: 0.1}
+
 calibrate:
   key: aircraft.tail.height
   target: 0.1943          # the paper's store I without turbulence

@@ -32,12 +32,18 @@ __all__ = [
     "aero_mode",
     "aircraft_pitch",
     "evaluate",
+    "gust_points",
+    "innovations",
     "stream_key",
     "tail_segment",
     "trajectory",
 ]
 
 REQUIRED = ("mass", "length", "diameter", "airspeed", "alpha")
+
+#: dims and components of the gust innovations of a steered run (:func:`innovations`)
+INNOVATION_DIMS = ("sample", "gust_point", "component")
+INNOVATION_COMPONENTS = ("z_u", "z_w1", "z_w2")
 
 SAMPLE_ATTRS: dict[str, dict[str, str]] = {
     "mass": {"units": "kg", "long_name": "store mass"},
@@ -542,6 +548,139 @@ def _run(
     return out, flags
 
 
+def _run_steered(
+    arrays: dict[str, Any], Z: np.ndarray, threads: int | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Run :func:`stochsep.core.kernel.run_steered` on the innovations Z (n, K, 3).
+
+    Returns ``out`` and ``flags`` as :func:`_run`; InputError when a trajectory needs more
+    grid points than Z holds.
+    """
+    n = arrays["P"].shape[1]
+    out = np.zeros((kernel.NOUT, n))
+    flags = np.zeros(n, dtype=np.int64)
+    need = np.zeros(n, dtype=np.int64)
+    old = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
+    try:
+        kernel.run_steered(*_kernel_inputs(arrays), Z, out, flags, need)
+    finally:
+        numba.set_num_threads(old)
+    short = (flags & kernel.FLAG_SHORT) != 0
+    if short.any():
+        i = int(np.argmax(short))
+        raise InputError(
+            f"innovations: the trajectory of sample index {arrays['index'][i]} needs "
+            f"{int(need[i])} gust grid points, the array holds {Z.shape[1]}; give at least "
+            f"{int(need.max())} along 'gust_point' (stochsep.engine.gust_points gives a bound)"
+        )
+    return out, flags
+
+
+def _innovation_array(innovations: Any, n: int) -> np.ndarray:
+    """The checked innovations as a C-ordered float64 array (n, K, 3)."""
+    if isinstance(innovations, xr.DataArray):
+        if innovations.dims != INNOVATION_DIMS:
+            raise InputError(f"innovations: dims {innovations.dims}, expected {INNOVATION_DIMS}")
+        innovations = innovations.values
+    Z = np.asarray(innovations)
+    if Z.dtype.kind not in "iuf":
+        raise InputError(f"innovations: dtype {Z.dtype} is not numeric; expected float64")
+    if Z.ndim != 3 or Z.shape[0] != n or Z.shape[2] != 3 or Z.shape[1] < 1:
+        raise InputError(
+            f"innovations: shape {Z.shape}, expected ({n}, K >= 1, 3): one row of "
+            f"{INNOVATION_COMPONENTS} per sample and gust grid point"
+        )
+    Z = np.ascontiguousarray(Z, dtype=np.float64)
+    bad = ~np.isfinite(Z).all(axis=(1, 2))
+    if bad.any():
+        raise InputError(
+            f"innovations: NaN or inf at sample position {int(np.argmax(bad))}; "
+            "allowed: finite standard-normal deviates"
+        )
+    return Z
+
+
+def gust_points(
+    samples: xr.Dataset | str | Path, config: str | Path | Mapping[str, Any] | None = None
+) -> int:
+    """A bound on the gust grid points any trajectory of ``samples`` generates.
+
+    The store's earth-frame x never runs ahead of the door by more than its release offset
+    and speed allow (drag pulls it back towards the air mass), so ``x_E <= max(x_0, 0) +
+    (max V + vx_0 + 10 m/s) t_max``; the kernel generates a few points ahead of the store.
+
+    Parameters
+    ----------
+    samples : xarray.Dataset or path
+        As for :func:`evaluate`.
+    config : path, mapping or loaded configuration, optional
+        The study configuration.
+
+    Returns
+    -------
+    int
+        K, the length of the ``gust_point`` axis that :func:`evaluate`'s ``innovations`` need.
+    """
+    cfg = load_config(config)
+    v = _validated_samples(_as_samples(samples), cfg)
+    rel = cfg["release"]
+    reach = max(float(rel["offset"][0]), 0.0) + (
+        float(np.max(v["airspeed"])) + abs(float(rel["velocity"][0])) + 10.0
+    ) * float(cfg["integration"]["t_max"])
+    return math.ceil(reach / _gust_spacing(cfg)) + kernel._GUST_AHEAD + 3
+
+
+def innovations(
+    samples: xr.Dataset | str | Path,
+    config: str | Path | Mapping[str, Any] | None = None,
+    *,
+    n_points: int | None = None,
+) -> xr.DataArray:
+    """The standard-normal gust innovations that :func:`evaluate`'s seeded streams draw.
+
+    Feeding them back, ``evaluate(samples, config, innovations=innovations(samples, config))``
+    reproduces ``evaluate(samples, config)`` bit for bit: this is the randomness a rare-event
+    estimator steers (with the store inputs) instead of the seeded stream.
+
+    Parameters
+    ----------
+    samples : xarray.Dataset or path
+        As for :func:`evaluate` (the ``sample`` coordinate, store and level key the streams).
+    config : path, mapping or loaded configuration, optional
+        The study configuration.
+    n_points : int, optional
+        Grid points per trajectory, K (default :func:`gust_points`).
+
+    Returns
+    -------
+    xarray.DataArray
+        float64 over ``(sample, gust_point, component)`` = (n, K, 3), components
+        ``z_u, z_w1, z_w2`` (1, standard normal) of grid points ``x_k = k`` ·
+        ``turbulence.spacing`` in the air mass; zeros for samples without turbulence.
+    """
+    cfg = load_config(config)
+    ds = _as_samples(samples)
+    K = gust_points(ds, cfg) if n_points is None else int(n_points)
+    if K < 1:
+        raise InputError(f"innovations: n_points = {K}; allowed: >= 1")
+    arrays = _build(ds, cfg)
+    n = arrays["P"].shape[1]
+    Z = np.zeros((n, K, 3))
+    kernel.draw_innovations(arrays["I"], arrays["gust_table"], arrays["seed_words"], Z)
+    return xr.DataArray(
+        Z,
+        dims=INNOVATION_DIMS,
+        coords={"sample": arrays["index"], "component": list(INNOVATION_COMPONENTS)},
+        attrs={
+            "units": "1",
+            "long_name": "standard-normal innovations of the Dryden u/w gust generator",
+            "gust_spacing_m": _gust_spacing(cfg),
+        },
+    )
+
+
 def evaluate(
     samples: xr.Dataset | str | Path,
     config: str | Path | Mapping[str, Any] | None = None,
@@ -549,6 +688,7 @@ def evaluate(
     threads: int | None = None,
     progress: bool = False,
     block: int = 1 << 16,
+    innovations: np.ndarray | xr.DataArray | None = None,
 ) -> xr.Dataset:
     """Integrate one trajectory per sample and check it against the horizontal tail.
 
@@ -568,6 +708,11 @@ def evaluate(
         Show a tqdm progress bar on standard error for large batches.
     block : int, optional
         Trajectories per kernel call (only affects progress granularity, not results).
+    innovations : numpy.ndarray or xarray.DataArray, optional
+        Steer the turbulence: float64 (n, K, 3) over ``(sample, gust_point, component)``, the
+        standard-normal innovations ``(z_u, z_w1, z_w2)`` of each trajectory's gust grid
+        points, in place of its seeded stream (see :func:`innovations`, :func:`gust_points`).
+        Rows without turbulence ignore them. Default: the seeded streams.
 
     Returns
     -------
@@ -583,13 +728,19 @@ def evaluate(
         airspeed, alpha outside [-90, 90] degree, or an unknown turbulence level; the message
         names the variable and the first bad sample index. A ``sample`` coordinate that is not
         integer, outside [0, 2**32) or repeats an index (names the index and both positions).
+        Innovations of the wrong shape or dtype, with NaN or inf, or with fewer grid points
+        than a trajectory needs (names the sample index).
     ConfigError
         An invalid configuration.
     """
     cfg = load_config(config)
     ds = _as_samples(samples)
     arrays = _build(ds, cfg)
-    out, flags = _run(arrays, threads, progress, block)
+    if innovations is None:
+        out, flags = _run(arrays, threads, progress, block)
+    else:
+        Z = _innovation_array(innovations, arrays["P"].shape[1])
+        out, flags = _run_steered(arrays, Z, threads)
     bad = (flags & kernel.FLAG_TABLE) != 0
     if bad.any():
         i = int(np.argmax(bad))
@@ -599,22 +750,21 @@ def evaluate(
             f"aerodynamic table's range [{t.alpha_deg[0]:g}, {t.alpha_deg[-1]:g}] degree during "
             "flight (aero.hold: pitch_attitude needs a table over all angles reached)"
         )
-    coords = {"sample": ("sample", arrays["index"])}
-    res = xr.Dataset(coords=coords)
+    # one Dataset constructor (a merge per assigned variable costs more than a small batch)
+    data: dict[str, xr.Variable] = {}
     for name in (*REQUIRED, "turbulence", "store"):
         if name in ds:
-            res[name] = ("sample", ds[name].values)
-            res[name].attrs.update(SAMPLE_ATTRS[name])
+            data[name] = xr.Variable("sample", ds[name].values, dict(SAMPLE_ATTRS[name]))
     if "turbulence" not in ds:
-        res["turbulence"] = ("sample", np.asarray(LEVELS)[arrays["levels"]])
-        res["turbulence"].attrs.update(SAMPLE_ATTRS["turbulence"])
-    res["impact"] = ("sample", (flags & kernel.FLAG_IMPACT) != 0)
+        levels = np.asarray(LEVELS)[arrays["levels"]]
+        data["turbulence"] = xr.Variable("sample", levels, dict(SAMPLE_ATTRS["turbulence"]))
+    values = {"impact": (flags & kernel.FLAG_IMPACT) != 0}
     for j, name in enumerate(("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")):
-        res[name] = ("sample", out[j])
+        values[name] = out[j]
     for name, attrs in OUTPUT_ATTRS.items():
-        res[name].attrs.update(attrs)
-    res["sample"].attrs.update({"long_name": "global sample index"})
-    return res
+        data[name] = xr.Variable("sample", values[name], dict(attrs))
+    index = xr.Variable("sample", arrays["index"], {"long_name": "global sample index"})
+    return xr.Dataset(data, coords={"sample": index})
 
 
 def trajectory(

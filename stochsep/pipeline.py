@@ -399,6 +399,7 @@ def step_summary(
     output: str,
     sensitivity: str | None = None,
     statistics: str | None = None,
+    release: str | None = None,
 ) -> None:
     """``results/<study>/summary.md``: headline numbers beside the paper's.
 
@@ -416,11 +417,35 @@ def step_summary(
         json.loads(Path(calibration_json).read_text()) if calibration_json else None,
         effect=effect,
         sensitivity=Path(sensitivity).read_text() if sensitivity else None,
+        release=open_dataset(release, what="release limit") if release else None,
         main_run=MAIN_RUN,
     )
     with atomic_path(output) as tmp:
         tmp.write_text(text)
     log(f"summary -> {output}")
+
+
+def step_release_limit(
+    params: Sequence[str], netcdf: str, figures: Sequence[str], threads: int = 1
+) -> None:
+    """The release-limit stage: ``release/release_limit.nc`` (CF) and its figure.
+
+    See :func:`stochsep.release.release_study`.
+    """
+    from stochsep.plots import plot_release_limit, save_figure
+    from stochsep.release import release_study
+
+    cfg = config_from_params(params)
+    t0 = time.perf_counter()
+    ds = release_study(cfg, threads=threads, progress=True)
+    ds.attrs.update(provenance(cfg, "release airspeed limit"))
+    write_netcdf(ds, netcdf)
+    for path in figures:
+        save_figure(plot_release_limit(ds), path)
+    log(
+        f"release limit: {int(ds['n_calls'].sum()):,} trajectories in "
+        f"{time.perf_counter() - t0:.1f} s -> {netcdf}"
+    )
 
 
 def step_compile(output: str) -> None:

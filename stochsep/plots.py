@@ -172,6 +172,71 @@ def plot_impact_field(
     return fig
 
 
+#: line colours of the turbulence levels in the release-limit figure
+_LEVEL_COLOURS = {"none": "0.15", "weak": "tab:blue", "moderate": "tab:orange", "strong": "tab:red"}
+
+
+def plot_release_limit(ds: xr.Dataset, *, floor: float = 1e-9) -> Figure:
+    """P(tail strike) against airspeed on a log scale, with its band, targets and limits.
+
+    One panel per store, a line per turbulence level (its confidence band shaded; cells
+    without an impact drawn at their upper bound, dotted), the targets as grey dashed lines,
+    each limit marked on its target line, the airspeeds the aircraft cannot fly shaded.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.release.release_study`'s result.
+    floor : float, optional
+        Lowest probability drawn (1); smaller values and lower bounds of 0 sit on it.
+    """
+    from stochsep.paper import KNOT
+
+    stores = list(ds["store"].values)
+    v = ds["airspeed"].values
+    fig = _figure(figsize=(4.2 * len(stores) + 0.8, 4.0), layout="constrained")
+    axes = fig.subplots(1, len(stores), squeeze=False, sharey=True)[0]
+    flyable = ds["flyable"].values.astype(bool)
+    for ax, st in zip(axes, stores, strict=True):
+        if not flyable.all():
+            edge = v[~flyable].max() + 0.5 * (v[1] - v[0])
+            ax.axvspan(v[0], edge, facecolor="none", hatch="//", edgecolor="0.8", zorder=0)
+        for lv in ds["turbulence"].values:
+            c = ds.sel(store=st, turbulence=lv)
+            col = _LEVEL_COLOURS.get(str(lv), None)
+            p = c["impact_probability"].values
+            lo = np.maximum(c["ci_lower"].values, floor)
+            hi = np.maximum(c["ci_upper"].values, floor)
+            seen_any = p > 0
+            ax.fill_between(v, lo, hi, where=seen_any, color=col, alpha=0.18, linewidth=0)
+            seen = np.where(p > 0, p, np.nan)
+            ax.plot(v, seen, "-", color=col, label=str(lv), linewidth=1.4)
+            ax.plot(v, np.where(p > 0, np.nan, hi), ":", color=col, linewidth=1.0)
+            for q, t in enumerate(ds["target"].values):
+                lim = float(c["release_limit"].values[q])
+                if np.isfinite(lim):
+                    ax.plot([lim], [t], marker="v", color=col, markersize=6, zorder=5)
+        for t in ds["target"].values:
+            ax.axhline(t, color="0.5", linestyle="--", linewidth=0.8)
+            ax.text(v[-1], t, f" {t:g}", va="center", ha="left", fontsize=7, color="0.4")
+        ax.set_yscale("log")
+        ax.set_ylim(floor, 1.0)
+        ax.set_xlim(v[0], v[-1])
+        ax.set_title(f"store {st}", fontsize=10)
+        ax.set_xlabel("true airspeed (m/s)")
+        sec = ax.secondary_xaxis("top", functions=(lambda x: x / KNOT, lambda k: k * KNOT))
+        sec.set_xlabel("KTAS", fontsize=8)
+        sec.tick_params(labelsize=7)
+    axes[0].set_ylabel(f"P(tail strike), {100 * ds.attrs['confidence']:g} % band")
+    axes[-1].legend(title="turbulence", fontsize=8, title_fontsize=8, loc="lower right")
+    fig.suptitle(
+        "Release limit: ▼ highest airspeed with the upper bound below the target "
+        "(dotted: no impact found, its upper bound; hatched: not flyable)",
+        fontsize=9,
+    )
+    return fig
+
+
 def plot_calibration(iterations: xr.Dataset, *, key: str, target: float) -> Figure:
     """Bisection iterates of a calibration: impact probability against the fitted key."""
     fig = _figure(figsize=(6, 4))

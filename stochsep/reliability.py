@@ -79,6 +79,7 @@ __all__ = [
     "CE_METHOD",
     "SUS_METHOD",
     "cross_entropy_is",
+    "lognormal_interval",
     "subset_simulation",
 ]
 
@@ -270,13 +271,36 @@ def _evaluate(
 # --------------------------------------------------------------------------- #
 # Shared output
 # --------------------------------------------------------------------------- #
-def _lognormal_ci(p: float, cov: float) -> tuple[float, float]:
-    """95 % interval of a lognormal estimator with mean ``p`` and CoV ``cov``."""
+def lognormal_interval(p: float, cov: float, confidence: float = 0.95) -> tuple[float, float]:
+    """Two-sided interval of a lognormal estimator with mean ``p`` and CoV ``cov``.
+
+    Parameters
+    ----------
+    p : float
+        The estimate (mean of the estimator), in [0, 1].
+    cov : float
+        Its coefficient of variation (1).
+    confidence : float, optional
+        Two-sided confidence level in (0, 1).
+
+    Returns
+    -------
+    tuple of float
+        ``(lower, upper)``: ``p / sqrt(1 + cov^2) * exp(-+ z s)``, ``s^2 = ln(1 + cov^2)``,
+        ``z`` the standard-normal quantile of ``(1 + confidence) / 2``; ``(0, nan)`` for
+        ``p = 0`` and ``(nan, nan)`` for a non-finite CoV.
+    """
     if not (math.isfinite(cov) and p > 0):
         return (0.0, math.nan) if p == 0 else (math.nan, math.nan)
+    z = _Z95 if confidence == 0.95 else float(scipy.stats.norm.ppf(0.5 * (1.0 + confidence)))
     s = math.sqrt(math.log1p(cov**2))
     median = p / math.sqrt(1.0 + cov**2)
-    return median * math.exp(-_Z95 * s), median * math.exp(_Z95 * s)
+    return median * math.exp(-z * s), median * math.exp(z * s)
+
+
+def _lognormal_ci(p: float, cov: float) -> tuple[float, float]:
+    """95 % interval of a lognormal estimator with mean ``p`` and CoV ``cov``."""
+    return lognormal_interval(p, cov, 0.95)
 
 
 def _result(

@@ -564,6 +564,7 @@ def study_summary(
     *,
     effect: Any = None,
     sensitivity: str | None = None,
+    release: Any = None,
     main_run: str = "envelope",
     n_paper: int = paper.N_TRAJECTORIES,
 ) -> str:
@@ -579,6 +580,8 @@ def study_summary(
         :func:`stochsep.fields.turbulence_effect_from_statistics` of the main run.
     sensitivity : str, optional
         The sensitivity section (Markdown).
+    release : xarray.Dataset, optional
+        The release-limit stage's result (:func:`release_section`).
     """
     main = table[table["run"] == main_run]
     var = table[table["run"] != main_run]
@@ -644,9 +647,97 @@ def study_summary(
             ]
         if "curvature" in cal:
             lines += curvature_section(effect, main, cal["curvature"])
+    if release is not None:
+        lines += release_section(release)
     if sensitivity:
         lines += ["", sensitivity.strip()]
     return "\n".join(lines) + "\n"
+
+
+_SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def _target_label(t: float) -> str:
+    """10⁻³ for 1e-3; other numbers as ``%g``."""
+    e = math.log10(t)
+    return "10" + str(round(e)).translate(_SUPERSCRIPT) if abs(e - round(e)) < 1e-9 else f"{t:g}"
+
+
+def release_section(ds: Any) -> list[str]:
+    """The summary's release-limit section, computed from the stage's dataset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.release.release_study`'s result (``release_limit`` over store,
+        turbulence, target; ``flyable``, ``impact_probability``, ``method`` over the axis).
+
+    Returns
+    -------
+    list of str
+        Markdown lines: a table of the limits in m/s and KTAS, the paper's Figure 3 remark
+        beside them, and a sentence for every store, level and target without a safe
+        airspeed in the flyable envelope.
+    """
+    conf = 100 * float(ds.attrs["confidence"])
+    targets = [float(t) for t in ds["target"].values]
+    v = ds["airspeed"].values
+    v_fly = float(ds.attrs["lowest_flyable_airspeed"])
+    knot = float(v[0] / ds["airspeed_knots"].values[0])
+    n_subset = int((ds["method"].values == 1).sum())
+    lines = [
+        "",
+        "## Release airspeed limit",
+        "",
+        f"The highest airspeed of the axis {v[0]:g}–{v[-1]:g} m/s at which the {conf:g} % upper "
+        "confidence bound of P(tail strike) stays below the target, there and at every lower "
+        f"airspeed; α_B is {ds.attrs['alpha_distribution']} deg. {int(ds['n_calls'].sum()):,} "
+        f"trajectories; {n_subset} of {ds['method'].size} cells by subset simulation, the others "
+        "by streamed Monte Carlo. Below "
+        f"{v_fly:g} m/s ({v_fly / knot:.0f} KTAS) the level-flight trim needs a lift "
+        f"coefficient above {ds['flyable'].attrs['cl_max']:g}: the aircraft cannot fly there.",
+        "",
+        "| store | turbulence | " + " | ".join(f"P ≤ {_target_label(t)}" for t in targets) + " |",
+        "|---|---|" + "---|" * len(targets),
+    ]
+    unsafe: list[str] = []
+    for st in ds["store"].values:
+        for lv in ds["turbulence"].values:
+            cells = []
+            for q, t in enumerate(targets):
+                lim = float(ds["release_limit"].sel(store=st, turbulence=lv).values[q])
+                if not math.isfinite(lim):
+                    cells.append("none")
+                    unsafe.append(
+                        f"store {st}, {lv} turbulence, P ≤ {_target_label(t)}: none on the axis"
+                    )
+                else:
+                    cells.append(f"{lim:g} m/s ({lim / knot:.0f} KTAS)")
+                    if lim < v_fly:
+                        unsafe.append(
+                            f"store {st}, {lv} turbulence, P ≤ {_target_label(t)}: the limit, "
+                            f"{lim:g} m/s, is below the lowest flyable airspeed {v_fly:g} m/s"
+                        )
+            lines.append(f"| {st} | {lv} | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        f"The paper (Figure 3) finds no risk below about {paper.FIGURE3_NO_RISK_BELOW_KTAS:g} "
+        f"KTAS ({paper.FIGURE3_NO_RISK_BELOW_KTAS * knot:.1f} m/s) without turbulence.",
+    ]
+    if "none" in ds["turbulence"].values:
+        calm = ds["release_limit"].sel(turbulence="none")
+        lo, hi = float(calm.min()), float(calm.max())
+        if math.isfinite(lo):
+            lines[-1] += (
+                f" Here the calm limits span {lo:g}–{hi:g} m/s "
+                f"({lo / knot:.0f}–{hi / knot:.0f} KTAS) over the stores and targets."
+            )
+    if unsafe:
+        lines += ["", "**No safe release airspeed in the flyable envelope** for:", ""]
+        lines += [f"- {u}" for u in unsafe]
+    else:
+        lines += ["", "Every store and level has a safe release airspeed in the flyable envelope."]
+    return lines
 
 
 def _calibration_lines(cal: Mapping[str, Any], main: Any) -> list[str]:

@@ -166,6 +166,7 @@ RULE_SECTIONS: dict[str, tuple[str, ...]] = {
     "sobol": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.n_resamples"),
     "pce": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.pce_order"),
     "sensitivity_summary": ("study", "seed", "stores", "sensitivity.designs"),
+    "release_limit": (*PHYSICS, "stores", "envelope.alpha", "release_limit"),
 }
 
 

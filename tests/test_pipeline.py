@@ -295,6 +295,7 @@ EVALUATIONS = {
     "sensitivity_sample",
     "sensitivity_evaluate",
     "calibrate",
+    "release_limit",
 }
 
 
@@ -316,6 +317,39 @@ def test_editing_an_analysis_setting_reruns_only_the_analysis(tiny_run, tmp_path
     jobs, out = _dry_run(tiny_run, tmp_path, "{sensitivity.n_resamples: 60}")
     assert "sobol" in jobs and not EVALUATIONS & set(jobs) and "pce" not in jobs, jobs
     assert "sensitivity.n_resamples=60" in out
+
+
+def test_editing_a_release_target_reruns_only_the_release_stage(tiny_run, tmp_path):
+    jobs, out = _dry_run(tiny_run, tmp_path, "{release_limit.targets: [0.02]}")
+    assert set(jobs) == {"release_limit", "summary", "all"}, jobs
+    assert "release_limit.targets=[0.02]" in out
+
+
+def test_release_stage_equals_the_library_and_reaches_the_summary(tiny_run):
+    from stochsep.release import release_study
+
+    r = tiny_run / R
+    got = open_dataset(r / "release/release_limit.nc")
+    ref = release_study(TINY, threads=2)
+    for name in (
+        "impact_probability",
+        "ci_lower",
+        "ci_upper",
+        "n_calls",
+        "method",
+        "release_limit",
+    ):
+        np.testing.assert_array_equal(got[name].values, ref[name].values, err_msg=name)
+    assert got["release_limit"].attrs["units"] == "m s-1"
+    assert got["release_limit_knots"].attrs["units"] == "knot"
+    assert got["impact_probability"].dims == ("store", "turbulence", "airspeed")
+    assert (r / "figures/release_limit.png").read_bytes()[:4] == b"\x89PNG"
+    summary = (r / "summary.md").read_text()
+    assert "## Release airspeed limit" in summary
+    for lv in ("none", "strong"):
+        lim = float(got["release_limit"].sel(store="II", turbulence=lv, target=0.01))
+        cell = f"{lim:g} m/s ({lim / 0.514444:.0f} KTAS)" if np.isfinite(lim) else "none"
+        assert f"| II | {lv} | {cell} |" in summary
 
 
 def test_editing_the_aircraft_reruns_the_evaluations(tiny_run, tmp_path):

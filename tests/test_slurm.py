@@ -42,7 +42,7 @@ SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
 #: timed run, the workflow's jobs sharing this checkout's numba cache; the limits below still
 #: allow for it, in case a run cannot use the warmed cache.
 COLD_COMPILE = 240
-#: Hard limits per snakemake call: the streamed run has 16 evaluate jobs, one at a time on
+#: Hard limits per snakemake call: the streamed run has 4 evaluate jobs, two at a time on
 #: the one-node cluster, each a fresh process (a few seconds of start-up). The warmed cache
 #: keeps the compile out of them; the limits still allow for it.
 LOCAL_TIMEOUT = 300 + COLD_COMPILE
@@ -61,7 +61,7 @@ class Workflow:
 
 
 WORKFLOWS = [
-    # The real pipeline on the tiny study, streamed: design -> 16 evaluate chunks that reduce
+    # The real pipeline on the tiny study, streamed: design -> 4 evaluate chunks that reduce
     # their trajectories to per-point partials (scattergather) -> summed statistics -> impact
     # field. Logs and Snakemake's benchmark records carry timestamps and are not compared.
     Workflow(
@@ -298,6 +298,6 @@ def test_slurm_matches_local(
     results_slurm = tmp_path / "slurm" / "results"
     assert any(results_local.rglob("*")), "local run produced no results/"
     partials = list((results_slurm / "tiny-streamed/partials/envelope").glob("chunk-*.nc"))
-    assert len(partials) >= 16, partials
+    assert len(partials) == 4, partials
     problems = compare_results(results_local, results_slurm, ignore=workflow.ignore)
     assert not problems, "Slurm and local results differ:\n" + "\n".join(problems)

@@ -76,13 +76,16 @@ __all__ = [
     "P_V",
     "P_W",
     "P_ZERO",
+    "draw_uw_innovations",
     "gust_col_extend",
     "gust_cols_fill",
     "gust_cols_params",
     "gust_fill_uw",
+    "gust_fill_uw_given",
     "gust_next_uw",
     "gust_next_v",
     "gust_start_uw",
+    "gust_start_uw_given",
     "gust_start_v",
 ]
 
@@ -172,9 +175,37 @@ def gust_start_uw(params, rng, gstate):
         gstate[2] = 0.0
         return 0.0, 0.0
     z_u, z_w1, z_w2 = _three_deviates(rng)
+    return _uw_start(params, gstate, z_u, z_w1, z_w2)
+
+
+@njit(cache=True, inline="always")
+def _uw_start(params, gstate, z_u, z_w1, z_w2):
+    """The stationary initial u/w state from the deviates ``(z_u, z_w1, z_w2)``; ``(u_g, w_g)``."""
     u = params[P_SIGMA_U] * z_u
     gstate[0] = u
     return u, _second_order_start(params, P_W, gstate, 1, z_w1, z_w2)
+
+
+@njit(cache=True, inline="always")
+def gust_start_uw_given(params, Z, gstate):
+    """:func:`gust_start_uw` with the deviates given: grid point 0 takes ``Z[0]``.
+
+    Parameters
+    ----------
+    params : numpy.ndarray
+        ``float64[N_PARAMS]``.
+    Z : numpy.ndarray
+        ``float64[K, 3]`` standard-normal innovations ``(z_u, z_w1, z_w2)`` of grid points
+        0 .. K - 1, K >= 1 (the deviates the seeded stream would draw, in its order).
+    gstate : numpy.ndarray
+        ``float64[>= 3]``, as for :func:`gust_start_uw`.
+    """
+    if params[P_ZERO] != 0.0:
+        gstate[0] = 0.0
+        gstate[1] = 0.0
+        gstate[2] = 0.0
+        return 0.0, 0.0
+    return _uw_start(params, gstate, Z[0, 0], Z[0, 1], Z[0, 2])
 
 
 @njit(cache=True, inline="always")
@@ -266,6 +297,71 @@ def gust_fill_uw(table, row, rngs, gstates, bufs, l, k0, k1, mask):
     rngs[l, 1] = s1
     rngs[l, 2] = s2
     rngs[l, 3] = s3
+
+
+@njit(cache=True, error_model="numpy")
+def gust_fill_uw_given(table, row, Z, gstates, bufs, l, k0, k1, mask):
+    """:func:`gust_fill_uw` with the deviates given: grid point k takes ``Z[k]``.
+
+    The arithmetic is :func:`gust_fill_uw`'s (bit for bit, so that the deviates the seeded
+    stream draws reproduce its points). Grid points k >= K = ``Z.shape[0]`` take zero
+    innovations; the caller detects them from its point count and refuses the result.
+
+    Parameters
+    ----------
+    table, row, gstates, bufs, l, k0, k1, mask
+        As for :func:`gust_fill_uw`.
+    Z : numpy.ndarray
+        ``float64[K, 3]`` innovations ``(z_u, z_w1, z_w2)`` per grid point.
+    """
+    if table[row, P_ZERO] != 0.0:
+        for k in range(k0 + 1, k1 + 1):
+            bufs[l, k & mask, 0] = 0.0
+            bufs[l, k & mask, 1] = 0.0
+        return
+    phi = table[row, P_PHI_U]
+    bu = table[row, P_BU]
+    p0 = table[row, P_W + B_PHI]
+    p1 = table[row, P_W + B_PHI + 1]
+    p2 = table[row, P_W + B_PHI + 2]
+    p3 = table[row, P_W + B_PHI + 3]
+    q0 = table[row, P_W + B_LQ]
+    q2 = table[row, P_W + B_LQ + 2]
+    q3 = table[row, P_W + B_LQ + 3]
+    c0 = table[row, P_W + B_C]
+    c1 = table[row, P_W + B_C + 1]
+    u = gstates[l, 0]
+    w1 = gstates[l, 1]
+    w2 = gstates[l, 2]
+    n = Z.shape[0]
+    for k in range(k0 + 1, k1 + 1):
+        z_u = 0.0
+        z_w1 = 0.0
+        z_w2 = 0.0
+        if k < n:
+            z_u = Z[k, 0]
+            z_w1 = Z[k, 1]
+            z_w2 = Z[k, 2]
+        u, w1, w2 = _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2)
+        bufs[l, k & mask, 0] = u
+        bufs[l, k & mask, 1] = c0 * w1 + c1 * w2
+    gstates[l, 0] = u
+    gstates[l, 1] = w1
+    gstates[l, 2] = w2
+
+
+@njit(cache=True)
+def draw_uw_innovations(rng, Z):
+    """Fill ``Z`` (``float64[K, 3]``) with the next 3 K deviates of the u/w stream, in its order.
+
+    These are exactly the deviates that :func:`gust_start_uw` and :func:`gust_fill_uw` draw
+    for grid points 0 .. K - 1 from the same state ``rng`` (``uint64[4]``, advanced).
+    """
+    for k in range(Z.shape[0]):
+        z_u, z_w1, z_w2 = _three_deviates(rng)
+        Z[k, 0] = z_u
+        Z[k, 1] = z_w1
+        Z[k, 2] = z_w2
 
 
 @njit(cache=True, inline="always")

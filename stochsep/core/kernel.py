@@ -60,11 +60,15 @@ from stochsep.core.gusts import (
     GC_NF,
     GC_NU,
     GC_U,
+    P_ZERO,
+    draw_uw_innovations,
     gust_col_extend,
     gust_cols_fill,
     gust_cols_params,
     gust_fill_uw,
+    gust_fill_uw_given,
     gust_start_uw,
+    gust_start_uw_given,
 )
 from stochsep.core.rng import COLS, init_stream_into, streams_into_cols
 
@@ -73,6 +77,8 @@ NI = 6
 NOUT = 6
 FLAG_IMPACT = 1
 FLAG_TABLE = 2
+#: (steered runs) the trajectory needed more gust grid points than its innovations hold
+FLAG_SHORT = 4
 #: gust ring-buffer length (grid points); points are generated lazily as the store advances
 _GUST_BUF = 1024
 _GUST_MASK = _GUST_BUF - 1
@@ -170,6 +176,19 @@ def _gust_fill(bufs, nbuf, j, kmax, gust_table, row, rngs, gst):
     if nbuf[j] <= kmax:
         gust_fill_uw(gust_table, row, rngs, gst, bufs, j, nbuf[j] - 1, kmax, _GUST_MASK)
         nbuf[j] = kmax + 1
+
+
+@njit(cache=True, error_model="numpy")
+def _gust_fill_one(bufs, nbuf, kmax, gust_table, row, rngs, gst, Z):
+    """:func:`_gust_fill` of run_one's generator 0, from the innovations ``Z`` when it has rows.
+
+    Out of line: rare. ``Z`` (``float64[K, 3]``) with K = 0 selects the seeded stream.
+    """
+    if Z.shape[0] == 0:
+        _gust_fill(bufs, nbuf, 0, kmax, gust_table, row, rngs, gst)
+    elif nbuf[0] <= kmax:
+        gust_fill_uw_given(gust_table, row, Z, gst, bufs, 0, nbuf[0] - 1, kmax, _GUST_MASK)
+        nbuf[0] = kmax + 1
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -323,6 +342,15 @@ def _start_gusts(ip, gp, seed_words, spawn, pool, rng, gstate, buf, nbuf, j):
     _start_gusts_key(spawn, gp, seed_words, pool, rng, gstate, buf, nbuf, j)
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _start_gusts_given(gp, Z, gstate, buf, nbuf):
+    """Write gust grid point 0 of run_one's generator from the innovations ``Z[0]``."""
+    u, w = gust_start_uw_given(gp, Z, gstate)
+    buf[0, 0] = u
+    buf[0, 1] = w
+    nbuf[0] = 1
+
+
 @njit(cache=True, error_model="numpy")
 def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     """Integrate one trajectory (the reference implementation; see :func:`run_batch`).
@@ -348,7 +376,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         earth-frame vx, vz, u_g, w_g at the store, clearance; recording stops at n_rec rows.
     ws : Workspace
         Scratch arrays from :func:`workspace`, reused across trajectories (no allocation in
-        the loop).
+        the loop). Its last entry ``Z`` (``float64[K, 3]``) holds the gust innovations of a
+        steered run (:func:`run_steered`); K = 0 (the default) draws them from the seeded stream.
 
     Returns
     -------
@@ -384,12 +413,17 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         cth = math.cos(theta)
 
     turbulent = level >= 0
-    bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o = ws
+    bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o, Z = ws
     row = max(level, 0)
     buf = bufs[0]
     dxg = gust_table[row, 0]
     if turbulent:
-        _start_gusts(ip, gust_table[row], seed_words, spawn, pool, rngs[0], gst[0], buf, nbuf, 0)
+        if Z.shape[0] > 0:
+            _start_gusts_given(gust_table[row], Z, gst[0], buf, nbuf)
+        else:
+            _start_gusts(
+                ip, gust_table[row], seed_words, spawn, pool, rngs[0], gst[0], buf, nbuf, 0
+            )
 
     t = 0.0
     px = p[14]
@@ -401,7 +435,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     if turbulent:
         k, f = _gust_pos(px, dxg)
         if nbuf[0] <= k + 1:
-            _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
+            _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
         i0 = k & _GUST_MASK
         i1 = (k + 1) & _GUST_MASK
         ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -430,7 +464,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + V * t, dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
+                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -443,7 +477,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + 0.5 * h * k1px + V * (t + 0.5 * h), dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
+                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -458,7 +492,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + 0.5 * h * k2px + V * (t + 0.5 * h), dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
+                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -473,7 +507,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if turbulent:
             k, f = _gust_pos(px + h * k3px + V * (t + h), dxg)
             if nbuf[0] <= k + 1:
-                _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
+                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
             i0 = k & _GUST_MASK
             i1 = (k + 1) & _GUST_MASK
             ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -525,7 +559,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             if turbulent:
                 k, f = _gust_pos(px + V * t, dxg)
                 if nbuf[0] <= k + 1:
-                    _gust_fill(bufs, nbuf, 0, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst)
+                    _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
                 i0 = k & _GUST_MASK
                 i1 = (k + 1) & _GUST_MASK
                 ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
@@ -553,7 +587,8 @@ def workspace():
     """Scratch arrays for :func:`run_one` and :func:`run_column`.
 
     For :func:`run_one`: gust ring buffer, counter, gust state, RNG pool, RNG state and spawn
-    key; and one parameter, integer and output column for :func:`run_column`.
+    key; one parameter, integer and output column for :func:`run_column`; and the (empty)
+    gust innovations, which select the seeded stream.
     """
     return (
         np.empty((1, _GUST_BUF, 2)),
@@ -565,6 +600,7 @@ def workspace():
         np.zeros(NP),
         np.zeros(NI, np.int64),
         np.zeros(NOUT),
+        np.zeros((0, 3)),
     )
 
 
@@ -1808,3 +1844,88 @@ def run_serial(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
     rec = np.zeros((0, 8))
     for i in range(P.shape[1]):
         flags[i] = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws)
+
+
+#: trajectories per parallel work item of :func:`run_steered`
+_STEER_CHUNK = 32
+
+
+@njit(cache=True, error_model="numpy")
+def _steered_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need, lo, hi):
+    """Rows [lo, hi) of :func:`run_steered` (serially), on one workspace."""
+    ws = workspace()
+    rec = np.zeros((0, 8))
+    nbuf = ws[1]
+    K = Z.shape[1]
+    for i in range(lo, hi):
+        wsi = (ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8], Z[i])
+        nbuf[0] = 0
+        fl = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, wsi)
+        need[i] = nbuf[0] if I[1, i] >= 0 else 0
+        if need[i] > K:
+            fl |= FLAG_SHORT
+        flags[i] = fl
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _run_steered(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need):
+    n = P.shape[1]
+    nchunk = (n + _STEER_CHUNK - 1) // _STEER_CHUNK
+    for c in prange(nchunk):
+        lo = c * _STEER_CHUNK
+        _steered_chunk(
+            P,
+            I,
+            G,
+            tb,
+            tcl,
+            tcd,
+            gust_table,
+            seed_words,
+            Z,
+            out,
+            flags,
+            need,
+            lo,
+            min(n, lo + _STEER_CHUNK),
+        )
+
+
+def run_steered(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need):
+    """Integrate every column of P with its gust innovations given (run_one, in parallel).
+
+    ``Z`` (``float64[n, K, 3]``, C order): row i holds the standard-normal innovations
+    ``(z_u, z_w1, z_w2)`` of trajectory i's gust grid points 0 .. K - 1, which the seeded run
+    draws from the trajectory's stream (:func:`draw_innovations` returns exactly those). Rows
+    without turbulence ignore it. ``out`` (NOUT, n) and ``flags`` (n,) as for
+    :func:`run_batch`; ``need[i]`` receives the number of grid points trajectory i generated
+    (0 without turbulence); where it exceeds K the flag :data:`FLAG_SHORT` is set (the points
+    beyond K took zero innovations, so the result is not the one asked for).
+    """
+    with numba.parallel_chunksize(1):
+        _run_steered(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need)
+
+
+@njit(cache=True, error_model="numpy")
+def draw_innovations(I, gust_table, seed_words, Z):
+    """The gust innovations the seeded run draws: trajectory i's stream into ``Z[i]``.
+
+    ``Z`` (``float64[n, K, 3]``) receives, for every turbulent column i of I (gust row >= 0,
+    level with nonzero intensities), the first 3 K deviates of its stream keyed as run_one
+    keys it (spawn key ``I[2:6, i]``), in the generator's order; other rows get zeros.
+    """
+    spawn = np.zeros(4, np.uint32)
+    pool = np.zeros(4, np.uint64)
+    rng = np.zeros(4, np.uint64)
+    for i in range(Z.shape[0]):
+        level = I[1, i]
+        if level < 0 or gust_table[level, P_ZERO] != 0.0:
+            for k in range(Z.shape[1]):
+                Z[i, k, 0] = 0.0
+                Z[i, k, 1] = 0.0
+                Z[i, k, 2] = 0.0
+            continue
+        for q in range(4):
+            spawn[q] = np.uint32(I[2 + q, i])
+        init_stream_into(seed_words, spawn, pool, rng)
+        draw_uw_innovations(rng, Z[i])

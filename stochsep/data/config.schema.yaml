@@ -240,6 +240,59 @@ properties:
     properties:
       store: {type: string, default: II}
       level: {enum: [none, weak, moderate, strong], default: strong}
+  release_limit:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "the release airspeed limit at target risks (rule release_limit, stochsep.release)"
+    properties:
+      enabled: {type: boolean, default: true, description: "run the release_limit rule"}
+      airspeed:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 2
+        maxItems: 2
+        default: [45.0, 80.0]
+        description: "lowest and highest airspeed of the axis (m/s)"
+      step: {type: number, exclusiveMinimum: 0, default: 1.0, description: "airspeed step of the axis (m/s)"}
+      targets:
+        type: array
+        items: {type: number}
+        minItems: 1
+        default: [0.01, 0.001, 0.0001, 0.000001]
+        description: "target probabilities of a tail strike, each in (0, 1)"
+      confidence: {type: number, exclusiveMinimum: 0.5, exclusiveMaximum: 1, default: 0.95, description: "two-sided confidence of the intervals; a limit needs ci_upper <= target"}
+      levels:
+        type: array
+        items: {enum: [none, weak, moderate, strong]}
+        minItems: 1
+        uniqueItems: true
+        default: [none, weak, moderate, strong]
+      stores:
+        type: [array, "null"]
+        items: {type: string}
+        default: null
+        description: "stores of the stage; null = every store of the study"
+      alpha:
+        type: [object, "null"]
+        default: null
+        description: "distribution of the store angle of attack (deg), as a sensitivity parameter; null = uniform over envelope.alpha"
+      method: {enum: [auto, monte-carlo, subset], default: auto, description: "auto: streamed Monte Carlo while it reaches the needed bound within monte_carlo.budget, subset simulation below it"}
+      cl_max: {type: number, exclusiveMinimum: 0, default: 2.0, description: "largest trim lift coefficient the aircraft can fly; slower airspeeds are marked not flyable [assumption]"}
+      monte_carlo:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          budget: {type: integer, minimum: 8192, maximum: 33554432, default: 200000, description: "largest number of Monte Carlo trajectories per airspeed cell (streamed in blocks of 8192)"}
+      subset:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          n_per_level: {type: integer, minimum: 10, default: 1000, description: "samples per subset level"}
+          p0: {type: number, default: 0.1, description: "level probability, in (0, 0.5]"}
+          max_levels: {type: [integer, "null"], minimum: 1, default: null, description: "null = enough levels to reach a tenth of the smallest target"}
   calibrate:
     type: object
     default: {}

@@ -20,3 +20,10 @@ sensitivity:
   grid: {airspeed: 3, alpha: 7}
   designs:
     relative: {kind: relative, stores: [II], spread: 0.10}
+release_limit:
+  airspeed: [55.0, 60.0]
+  step: 1.0
+  targets: [0.01]
+  levels: [none, strong]
+  stores: [II]
+  monte_carlo: {budget: 8192}

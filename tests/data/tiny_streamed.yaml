@@ -1,5 +1,5 @@
-# The tiny study streamed as a large one is: no per-trajectory records, 16 evaluate chunks of
-# about 75 trajectories each (the Slurm test runs it locally and through the Slurm profile).
+# The tiny study streamed as a large one is: no per-trajectory records, 4 evaluate chunks of
+# about 300 trajectories each (the Slurm test runs it locally and through the Slurm profile).
 study: tiny-streamed
 seed: 7
 envelope:
@@ -8,6 +8,6 @@ envelope:
   realizations: 2
   levels: [none, strong]
 records: {mode: none}
-scatter: {evaluate: 16}
+scatter: {evaluate: 4}
 variants: {}
 sensitivity: {enabled: false}

@@ -28,6 +28,7 @@ STUDY = STUDY_CONFIG["study"]
 R = f"results/{STUDY}"
 SENSITIVITY = STUDY_CONFIG["sensitivity"]["enabled"]
 CALIBRATE = STUDY_CONFIG["calibrate"]["enabled"]
+RELEASE = STUDY_CONFIG["release_limit"]["enabled"]
 # Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
 KERNELS = f"{R}/logs/compile_kernels.txt"
 # Runs whose per-trajectory records are kept (config section `records`).
@@ -89,6 +90,12 @@ def final_outputs():
     ]
     if CALIBRATE:
         out.append(f"{R}/calibration/calibration.json")
+    if RELEASE:
+        out += [
+            f"{R}/release/release_limit.nc",
+            f"{R}/figures/release_limit.png",
+            f"{R}/figures/release_limit.svg",
+        ]
     for fig in FIGURE_OF_VARIANT:
         out += [f"{R}/figures/{fig}.png", f"{R}/figures/{fig}.svg"]
     if SENSITIVITY:
@@ -138,6 +145,8 @@ def summary_inputs(wildcards):
         inputs["calibration"] = f"{R}/calibration/calibration.json"
     if SENSITIVITY:
         inputs["sensitivity"] = f"{R}/sensitivity/summary.md"
+    if RELEASE:
+        inputs["release"] = f"{R}/release/release_limit.nc"
     return inputs
 
 

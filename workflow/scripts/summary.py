@@ -11,4 +11,5 @@ step_summary(
     snakemake.output[0],
     sensitivity=snakemake.input.get("sensitivity"),
     statistics=snakemake.input.statistics,
+    release=snakemake.input.get("release"),
 )
