@@ -299,7 +299,7 @@ def sensitivity_summary(
     pce : xarray.Dataset or None
         Polynomial-chaos indices on the same dims: ``ST`` and ``loo_error`` (``output``).
     designs : mapping, optional
-        Design -> {parameter: distribution spec} (``sensitivity_study.expand_designs``); adds
+        Design -> {parameter: distribution spec} (``sensitivity_model.expand_designs``); adds
         each parameter's relative span for the non-relative designs.
     relative_designs : collection of str, optional
         Designs that vary each parameter by the same relative spread around one store's

@@ -11,7 +11,7 @@ from stochsep.runs import (
     run_trajectories,
     runs,
 )
-from stochsep.sensitivity_study import expand_designs
+from stochsep.sensitivity_model import expand_designs
 
 # Validate the configuration before any job runs: JSON Schema (types, ranges, defaults)
 # and then the library's own checks (the same schema plus cross-key rules).

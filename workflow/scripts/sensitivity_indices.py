@@ -2,7 +2,7 @@
 
 import sys
 
-from stochsep.sensitivity_study import step_pce, step_sobol
+from stochsep.sensitivity_steps import step_pce, step_sobol
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 designs = [k.removeprefix("samples_") for k in snakemake.input.keys() if k.startswith("samples_")]

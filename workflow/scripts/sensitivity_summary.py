@@ -2,7 +2,7 @@
 
 import sys
 
-from stochsep.sensitivity_study import step_sens_summary
+from stochsep.sensitivity_steps import step_sens_summary
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_sens_summary(

@@ -1,0 +1,218 @@
+"""The sensitivity model: a store (m, L, D) -> two smooth outputs of a whole envelope.
+
+The model behind every sensitivity sample is a whole envelope evaluation: the store (m, L, D)
+is released over an inner grid of airspeed x alpha, and two smooth outputs are returned:
+
+* ``impact_probability``: the fraction of the envelope where the clearance is <= 0, with the
+  clearance interpolated linearly in alpha between grid nodes (the zero crossings are exact
+  for the interpolant) and the trapezoid rule in airspeed. Unlike the raw fraction of
+  impacting grid points it varies continuously with m, L and D.
+* ``mean_clearance``: the envelope mean of the minimum clearance (m), trapezoid rule.
+
+The designs (:func:`expand_designs`) and their seeds (:func:`design_seed`) live here too; the
+pipeline steps are in :mod:`stochsep.sensitivity_steps`, the report builder in
+:func:`stochsep.reports.sensitivity_summary`.
+"""
+
+from __future__ import annotations
+
+import zlib
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from stochsep.config import load_config
+from stochsep.engine import evaluate
+from stochsep.errors import ConfigError
+from stochsep.fields import concat
+from stochsep.sensitivity import parse_distribution
+
+__all__ = [
+    "OUTPUT_ATTRS",
+    "design_seed",
+    "envelope_metrics",
+    "expand_designs",
+    "fraction_below_zero",
+]
+
+OUTPUT_ATTRS = {
+    "impact_probability": {
+        "units": "1",
+        "long_name": "envelope impact probability (smooth estimate)",
+    },
+    "mean_clearance": {"units": "m", "long_name": "envelope mean of the minimum clearance"},
+}
+
+
+def expand_designs(config: Mapping[str, Any] | None = None) -> dict[str, dict[str, Any]]:
+    """Parameter specifications of every sensitivity design in the config.
+
+    A ``relative`` design with stores [I, II, III] becomes three designs ``relative-I`` ...,
+    each with m, L, D uniform within +-spread of that store's nominal values; a
+    ``population`` design is taken as given.
+
+    Returns
+    -------
+    dict
+        Design name -> {parameter name: distribution spec}, parameters in the order mass,
+        length, diameter.
+    """
+    cfg = load_config(config)
+    out: dict[str, dict[str, Any]] = {}
+    for name, d in cfg["sensitivity"]["designs"].items():
+        key = f"sensitivity.designs.{name}"
+        if d["kind"] == "relative":
+            spread = d.get("spread", 0.10)
+            for store in d.get("stores", list(cfg["stores"])):
+                if store not in cfg["stores"]:
+                    raise ConfigError(
+                        f"config key '{key}.stores': {store!r} is not one of {list(cfg['stores'])}"
+                    )
+                st = cfg["stores"][store]
+                out[f"{name}-{store}"] = {
+                    q: {
+                        "distribution": "uniform",
+                        "lower": st[q] * (1 - spread),
+                        "upper": st[q] * (1 + spread),
+                    }
+                    for q in ("mass", "length", "diameter")
+                }
+        else:
+            params = d.get("parameters") or {}
+            missing = {"mass", "length", "diameter"} - set(params)
+            if missing:
+                raise ConfigError(f"config key '{key}.parameters': missing {sorted(missing)}")
+            for q in ("mass", "length", "diameter"):
+                parse_distribution(params[q], key=f"{key}.parameters.{q}")
+            out[name] = {q: params[q] for q in ("mass", "length", "diameter")}
+    return out
+
+
+def fraction_below_zero(c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Fraction of [x0, x_end] where the piecewise-linear interpolant of c is <= 0.
+
+    Parameters
+    ----------
+    c : ndarray, shape (..., n)
+        Values at the nodes ``x``.
+    x : ndarray, shape (n,)
+        Increasing nodes.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        In [0, 1].
+    """
+    c0, c1 = c[..., :-1], c[..., 1:]
+    h = np.diff(x)
+    both = (c0 <= 0) & (c1 <= 0)
+    cross = (c0 <= 0) != (c1 <= 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        neg = np.where(c0 <= 0, c0, c1)
+        part = np.where(cross, np.abs(neg) / (np.abs(c0) + np.abs(c1)), 0.0)
+    length = np.where(both, h, 0.0) + part * h
+    return length.sum(axis=-1) / (x[-1] - x[0])
+
+
+def _trapezoid_mean(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    return np.trapezoid(y, x, axis=-1) / (x[-1] - x[0])
+
+
+def envelope_metrics(
+    samples: xr.Dataset,
+    config: Mapping[str, Any] | None = None,
+    *,
+    threads: int | None = None,
+    block: int = 1 << 20,
+) -> xr.Dataset:
+    """The sensitivity model: one envelope evaluation per (m, L, D) sample.
+
+    Parameters
+    ----------
+    samples : xarray.Dataset
+        Dim ``sample`` with ``mass`` (kg), ``length`` (m), ``diameter`` (m).
+    config : mapping, optional
+        Uses ``envelope`` (ranges), ``sensitivity.grid`` (inner grid sizes) and
+        ``sensitivity.level`` (turbulence level).
+    threads : int, optional
+        Numba threads.
+    block : int, optional
+        Trajectories evaluated at once (whole samples; results do not depend on it): memory
+        stays bounded whatever the number of samples.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``impact_probability`` (1) and ``mean_clearance`` (m) over dim ``sample``.
+        Trajectory j of sample i keys its random stream by the index i * G + j
+        (G = grid points), so results do not depend on chunking.
+    """
+    cfg = load_config(config)
+    sg = cfg["sensitivity"]["grid"]
+    n = samples.sizes["sample"]
+    rows = max(1, block // (sg["airspeed"] * sg["alpha"]))
+    parts = [
+        _envelope_metrics_block(samples.isel(sample=slice(i, i + rows)), cfg, threads)
+        for i in range(0, n, rows)
+    ]
+    if not parts:  # an empty chunk (more chunks than samples): nothing to evaluate
+        idx = np.asarray(samples["sample"].values) if "sample" in samples.coords else np.arange(0)
+        parts = [
+            xr.Dataset(
+                {k: ("sample", np.zeros(0), dict(a)) for k, a in OUTPUT_ATTRS.items()},
+                coords={"sample": idx},
+            )
+        ]
+    out = concat(parts, "sample") if len(parts) > 1 else parts[0]
+    out.attrs["inner_grid"] = f"{sg['airspeed']} x {sg['alpha']}"
+    return out
+
+
+def _envelope_metrics_block(
+    samples: xr.Dataset, cfg: Mapping[str, Any], threads: int | None
+) -> xr.Dataset:
+    """:func:`envelope_metrics` of a block of samples, evaluated in one engine call."""
+    env = cfg["envelope"]
+    sg = cfg["sensitivity"]["grid"]
+    (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
+    v = np.linspace(v0, v1, sg["airspeed"])
+    a = np.linspace(a0, a1, sg["alpha"])
+    V, A = np.meshgrid(v, a, indexing="ij")
+    G = V.size
+    n = samples.sizes["sample"]
+    idx = np.asarray(samples["sample"].values) if "sample" in samples.coords else np.arange(n)
+    inner = xr.Dataset(
+        {
+            q: ("sample", np.repeat(np.asarray(samples[q].values, float), G))
+            for q in ("mass", "length", "diameter")
+        }
+        | {
+            "airspeed": ("sample", np.tile(V.ravel(), n)),
+            "alpha": ("sample", np.tile(A.ravel(), n)),
+            "turbulence": ("sample", np.full(n * G, cfg["sensitivity"]["level"])),
+        },
+        coords={"sample": (np.repeat(idx.astype(np.int64), G) * G + np.tile(np.arange(G), n))},
+    )
+    ev = evaluate(inner, cfg, threads=threads)
+    c = ev["min_clearance"].values.reshape(n, v.size, a.size)
+    frac_alpha = fraction_below_zero(c, a)
+    p = _trapezoid_mean(frac_alpha, v) if v.size > 1 else frac_alpha[:, 0]
+    mc = _trapezoid_mean(_trapezoid_mean(c, a), v)
+    out = xr.Dataset(
+        {"impact_probability": ("sample", p), "mean_clearance": ("sample", mc)},
+        coords={"sample": idx},
+    )
+    for k, attrs in OUTPUT_ATTRS.items():
+        out[k].attrs.update(attrs)
+    return out
+
+
+def design_seed(config: Mapping[str, Any], design: str, kind: str) -> int:
+    """A 32-bit seed for one design's sampler, derived from the study seed and names."""
+    cfg = load_config(config)
+    ss = np.random.SeedSequence(
+        int(cfg["seed"]), spawn_key=(zlib.crc32(design.encode()), zlib.crc32(kind.encode()))
+    )
+    return int(ss.generate_state(1)[0])
