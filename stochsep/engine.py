@@ -535,10 +535,12 @@ def _run(
 
         bar = tqdm(total=n, unit="traj", desc="trajectories", mininterval=2.0)
     step = max(1, int(block)) if bar is not None else max(n, 1)
+    # a calm batch on the lanes only: its driver compiles one variant (a short cold start)
+    run = kernel.run_batch_calm if kernel.calm_batch(arrays["I"], arrays["G"]) else kernel.run_batch
     try:
         for lo in range(0, n, step):
             hi = min(n, lo + step)
-            kernel.run_batch(*_kernel_inputs(arrays), out, flags, lo, hi)
+            run(*_kernel_inputs(arrays), out, flags, lo, hi)
             if bar is not None:
                 bar.update(hi - lo)
     finally:

@@ -294,3 +294,20 @@ def test_gust_plan_layout_and_points_hint():
         x_end = sol.y_events[0][0][0]
         # (int truncation of x_end / dx + 2; the series inversion is good to ~0.1 cell)
         assert -0.15 <= x_end / dx + 2 - kernel._points_hint(P, i, dx, 60.0) < 1.15
+
+
+def test_the_calm_driver_equals_run_one_bit_for_bit():
+    args = _arrays(("none",), "angle_of_attack", seed=11)
+    assert kernel.calm_batch(args[1], args[2])
+    n = args[0].shape[1]
+    out = np.full((kernel.NOUT, n), np.nan)
+    flags = np.full(n, -1, np.int64)
+    kernel.run_batch_calm(*args, out, flags)
+    _assert_bit_identical((out, flags), _reference(args))
+    # the engine takes it only for calm, mode-0 batches with a step to take
+    for levels, hold in ((("none", "weak"), "angle_of_attack"), (("none",), "pitch_attitude")):
+        a = _arrays(levels, hold, n=50)
+        assert not kernel.calm_batch(a[1], a[2])
+    G = args[2].copy()
+    G[1] = 0.0
+    assert not kernel.calm_batch(args[1], G)

@@ -1170,7 +1170,7 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
     return int(span / dx) + _STEP_AHEAD + 3 * _WIN
 
 
-def _lanes_variant(TURB, GENERAL):
+def _lanes_variant(TURB, GENERAL, FALLBACK=True):
     """The lane kernel for rows [lo, hi), compiled on its own for one pair of flags.
 
     TURB, GENERAL (constants of the closure): neither, every row is mode 0 without turbulence;
@@ -1184,6 +1184,11 @@ def _lanes_variant(TURB, GENERAL):
     Each variant is a separate numba function rather than an ``inline="always"`` body in
     wrappers: numba's IR inliner deep-copies the callee block by block together with its whole
     variable scope, which is quadratic in the size of this function.
+
+    FALLBACK (constant): the rows that no lane takes (:func:`_lane_eligible`) are run by
+    :func:`run_column` first. Without it the caller guarantees that every row is eligible, and
+    numba prunes the branch, so that the variant does not compile the reference kernel (the
+    calm driver :func:`run_batch_calm`, a short cold start).
     """
 
     def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, slack):
@@ -1224,13 +1229,14 @@ def _lanes_variant(TURB, GENERAL):
         else:
             cg = np.empty(0)
         capf = float(cap)
-        ws = workspace()
-        rec = np.zeros((0, 8))
-        for i in range(lo, hi):
-            if not _lane_eligible(I, i, t_max):
-                flags[i] = run_column(
-                    P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws
-                )
+        if FALLBACK:
+            ws = workspace()
+            rec = np.zeros((0, 8))
+            for i in range(lo, hi):
+                if not _lane_eligible(I, i, t_max):
+                    flags[i] = run_column(
+                        P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws
+                    )
         nxt = _lane_next(I, lo, hi, t_max)
         nact = 0
         for l in range(LANES):
@@ -1697,6 +1703,8 @@ _lanes_plain = _lanes_variant(False, False)
 _lanes_turb = _lanes_variant(True, False)
 #: rows [lo, hi) with modes 0/1 and turbulence per lane
 _lanes_general = _lanes_variant(False, True)
+#: rows [lo, hi) when every row is mode 0 without turbulence and on a lane (no fallback)
+_lanes_calm = _lanes_variant(False, False, False)
 
 
 @njit(cache=True, error_model="numpy")
@@ -1835,6 +1843,52 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
         hi = P.shape[1]
     with numba.parallel_chunksize(1):
         _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+
+
+@njit(cache=True, error_model="numpy")
+def _calm_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    """Rows [lo, hi) on the calm lane variant, in blocks of at most COLS rows."""
+    for b in range(lo, hi, COLS):
+        e = min(hi, b + COLS)
+        nl = LANES if e > b else 0  # a run-time lane count (see _run_block)
+        _lanes_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    nchunk = (hi - lo + _CHUNK - 1) // _CHUNK
+    for c in prange(nchunk):
+        _calm_chunk(
+            P,
+            I,
+            G,
+            tb,
+            tcl,
+            tcd,
+            gust_table,
+            seed_words,
+            out,
+            flags,
+            lo + c * _CHUNK,
+            min(hi, lo + (c + 1) * _CHUNK),
+        )
+
+
+def calm_batch(I, G):
+    """Whether :func:`run_batch_calm` may run the batch: mode 0, no turbulence, t_max > 0."""
+    return bool(np.all(I[0] == 0) and np.all(I[1] < 0) and G[1] - 1e-12 > 0.0)
+
+
+def run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
+    """:func:`run_batch` for a batch where :func:`calm_batch` holds (bit-identical results).
+
+    Such rows take the plain lane variant in :func:`run_batch` too; this driver compiles that
+    variant alone (a calm study's cold start), not the turbulent, general and reference paths.
+    """
+    if hi is None:
+        hi = P.shape[1]
+    with numba.parallel_chunksize(1):
+        _run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
 
 
 @njit(cache=True, error_model="numpy")
