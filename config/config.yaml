@@ -84,6 +84,10 @@ release_limit:            # the release airspeed limit at a target risk (stochse
   monte_carlo: {budget: 200000}
   subset: {n_per_level: 1000, p0: 0.1}
 
+temperature:              # the paper's temperature claim: calm envelope P against the ISA offset
+  isa_offset: [-30.0, 30.0]  # K (ISA density at atmosphere.altitude for each offset)
+  step: 5.0               # K
+
 calibrate:
   key: aircraft.tail.height
   target: 0.1943          # the paper's store I without turbulence

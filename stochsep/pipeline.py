@@ -400,6 +400,7 @@ def step_summary(
     sensitivity: str | None = None,
     statistics: str | None = None,
     release: str | None = None,
+    temperature: str | None = None,
 ) -> None:
     """``results/<study>/summary.md``: headline numbers beside the paper's.
 
@@ -418,6 +419,7 @@ def step_summary(
         effect=effect,
         sensitivity=Path(sensitivity).read_text() if sensitivity else None,
         release=open_dataset(release, what="release limit") if release else None,
+        temperature=open_dataset(temperature, what="temperature scan") if temperature else None,
         main_run=MAIN_RUN,
     )
     with atomic_path(output) as tmp:
@@ -446,6 +448,31 @@ def step_release_limit(
         f"release limit: {int(ds['n_calls'].sum()):,} trajectories in "
         f"{time.perf_counter() - t0:.1f} s -> {netcdf}"
     )
+
+
+def step_temperature(
+    params: Sequence[str], netcdf: str, csv: str, figures: Sequence[str], threads: int = 1
+) -> None:
+    """The temperature scan: ``temperature/temperature.nc`` (CF), a CSV table and a figure.
+
+    See :func:`stochsep.temperature.temperature_scan`.
+    """
+    from stochsep.plots import plot_temperature, save_figure
+    from stochsep.temperature import temperature_scan
+
+    cfg = config_from_params(params)
+    t0 = time.perf_counter()
+    ds = temperature_scan(cfg, threads=threads)
+    ds.attrs.update(provenance(cfg, "envelope impact probability against the ISA offset"))
+    write_netcdf(ds, netcdf)
+    table = (100.0 * ds["impact_probability"]).to_pandas().T
+    table.columns = [f"store {c} (%)" for c in table.columns]
+    table.insert(0, "air_density_kg_m3", ds["air_density"].values)
+    with atomic_path(csv) as tmp:
+        table.to_csv(tmp, float_format="%.4f")
+    for path in figures:
+        save_figure(plot_temperature(ds), path)
+    log(f"temperature scan: {ds.sizes['isa_offset']} offsets in {time.perf_counter() - t0:.1f} s")
 
 
 def step_compile(output: str) -> None:

@@ -237,6 +237,47 @@ def plot_release_limit(ds: xr.Dataset, *, floor: float = 1e-9) -> Figure:
     return fig
 
 
+def plot_temperature(ds: xr.Dataset) -> Figure:
+    """Calm envelope impact probability (%) against the ISA offset (K), a line per store.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.temperature.temperature_scan`'s result.
+    """
+    fig = _figure(figsize=(6.4, 4.2), layout="constrained")
+    ax = fig.subplots()
+    dT = ds["isa_offset"].values
+    for st in ds["store"].values:
+        c = ds.sel(store=st)
+        p = 100.0 * c["impact_probability"].values
+        e = 100.0 * np.nan_to_num(c["discretisation_error"].values)
+        (line,) = ax.plot(
+            dT,
+            p,
+            "o-",
+            markersize=3,
+            label=f"store {st}: {float(c['change_per_10K']):+.2f} points / 10 K",
+        )
+        ax.fill_between(dT, p - e, p + e, color=line.get_color(), alpha=0.2, linewidth=0)
+    ax.set_xlabel("ISA temperature offset (K)")
+    ax.set_ylabel("envelope impact probability, no turbulence (%)")
+    rho = np.asarray(ds["air_density"].values, dtype=float)
+
+    def to_rho(x: Any) -> Any:
+        return np.interp(np.asarray(x, dtype=float), dT, rho)
+
+    def to_offset(r: Any) -> Any:
+        return np.interp(np.asarray(r, dtype=float), rho[::-1], dT[::-1])
+
+    sec = ax.secondary_xaxis("top", functions=(to_rho, to_offset))
+    sec.set_xlabel("ISA air density (kg/m³)", fontsize=8)
+    sec.tick_params(labelsize=7)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
+
+
 def plot_calibration(iterations: xr.Dataset, *, key: str, target: float) -> Figure:
     """Bisection iterates of a calibration: impact probability against the fitted key."""
     fig = _figure(figsize=(6, 4))

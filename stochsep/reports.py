@@ -565,6 +565,7 @@ def study_summary(
     effect: Any = None,
     sensitivity: str | None = None,
     release: Any = None,
+    temperature: Any = None,
     main_run: str = "envelope",
     n_paper: int = paper.N_TRAJECTORIES,
 ) -> str:
@@ -582,6 +583,8 @@ def study_summary(
         The sensitivity section (Markdown).
     release : xarray.Dataset, optional
         The release-limit stage's result (:func:`release_section`).
+    temperature : xarray.Dataset, optional
+        The temperature scan (:func:`temperature_section`).
     """
     main = table[table["run"] == main_run]
     var = table[table["run"] != main_run]
@@ -649,9 +652,88 @@ def study_summary(
             lines += curvature_section(effect, main, cal["curvature"])
     if release is not None:
         lines += release_section(release)
+    if temperature is not None:
+        lines += temperature_section(temperature, main)
     if sensitivity:
         lines += ["", sensitivity.strip()]
     return "\n".join(lines) + "\n"
+
+
+def temperature_section(ds: Any, table: Any = None) -> list[str]:
+    """The summary's section on the paper's temperature claim, computed from the scan.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.temperature.temperature_scan`'s result.
+    table : pandas.DataFrame, optional
+        The main run's Table 2 rows: their turbulence effects put the temperature effect in
+        proportion.
+
+    Returns
+    -------
+    list of str
+        Markdown lines: the change per 10 K of every store with its error, whether it exceeds
+        the grid's own error (the test of "alters significantly the results"), and the span
+        of the scan.
+    """
+    dT = ds["isa_offset"].values
+    rho = ds["air_density"].values
+    stores = [str(s) for s in ds["store"].values]
+    lines = [
+        "",
+        '## Temperature (the paper: "nonstandard temperature conditions alter significantly the results")',
+        "",
+        f"Calm envelope impact probability against the ISA offset {dT[0]:+g} to {dT[-1]:+g} K "
+        f"(ISA density {rho[0]:.3f} to {rho[-1]:.3f} kg/m³ at {ds.attrs['altitude_m']:g} m), "
+        f"aircraft mass {ds.attrs['aircraft_mass_kg']:g} kg, on the {ds.attrs['grid']} envelope "
+        "grid (trapezoid rule):",
+        "",
+        "| store | " + " | ".join(f"{d:+g} K" for d in dT) + " | change per 10 K (points) |",
+        "|---|" + "---|" * (len(dT) + 1),
+    ]
+    for st in stores:
+        c = ds.sel(store=st)
+        p = 100.0 * c["impact_probability"].values
+        lines.append(
+            f"| {st} | "
+            + " | ".join(f"{x:.2f}" for x in p)
+            + f" | {float(c['change_per_10K']):+.2f} ± {float(c['change_per_10K_se']):.2f} |"
+        )
+    sig = [s for s in stores if int(ds["significant"].sel(store=s))]
+    err = float(np.nanmax(ds["max_discretisation_points"].values))
+    change = {s: float(ds["change_per_10K"].sel(store=s)) for s in stores}
+    lo, hi = min(change.values()), max(change.values())
+    verdict = (
+        "In this model temperature **does** alter the results significantly"
+        if sig
+        else "In this model temperature does **not** alter the results significantly"
+    )
+    lines += [
+        "",
+        f"{verdict}: a 10 K warmer day changes the envelope impact probability by "
+        + ", ".join(f"{change[s]:+.2f} ({s})" for s in stores)
+        + f" points (least-squares slope), against a grid discretisation error of at most "
+        f"{err:.2f} points"
+        + (
+            f"; the change exceeds {float(ds.attrs['significance_factor']):g} times that error for "
+            + _and([f"store {s}" for s in sig])
+            if sig
+            else f"; no store's change exceeds {float(ds.attrs['significance_factor']):g} times that error"
+        )
+        + ".",
+    ]
+    if table is not None and len(table) and "effect_points" in table:
+        eff = table["effect_points"].dropna().abs()
+        if len(eff):
+            span = dT[-1] - dT[0]
+            a, b = sorted((abs(lo), abs(hi)))
+            lines.append(
+                f"For scale: over the scan's {span:g} K the change is {a * span / 10:.1f} to "
+                f"{b * span / 10:.1f} points; the turbulence effects of Table 2 are "
+                f"{eff.min():.2f} to {eff.max():.2f} points in size."
+            )
+    return lines
 
 
 _SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")

@@ -167,6 +167,14 @@ RULE_SECTIONS: dict[str, tuple[str, ...]] = {
     "pce": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.pce_order"),
     "sensitivity_summary": ("study", "seed", "stores", "sensitivity.designs"),
     "release_limit": (*PHYSICS, "stores", "envelope.alpha", "release_limit"),
+    "temperature": (
+        *PHYSICS,
+        "stores",
+        "envelope.airspeed",
+        "envelope.alpha",
+        "envelope.grid",
+        "temperature",
+    ),
 }
 
 

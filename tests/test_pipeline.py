@@ -296,6 +296,7 @@ EVALUATIONS = {
     "sensitivity_evaluate",
     "calibrate",
     "release_limit",
+    "temperature",
 }
 
 
@@ -325,7 +326,7 @@ def test_editing_a_release_target_reruns_only_the_release_stage(tiny_run, tmp_pa
     assert "release_limit.targets=[0.02]" in out
 
 
-def test_release_stage_equals_the_library_and_reaches_the_summary(tiny_run):
+def test_release_and_temperature_stages_reach_the_summary(tiny_run):
     from stochsep.release import release_study
 
     r = tiny_run / R
@@ -346,6 +347,11 @@ def test_release_stage_equals_the_library_and_reaches_the_summary(tiny_run):
     assert (r / "figures/release_limit.png").read_bytes()[:4] == b"\x89PNG"
     summary = (r / "summary.md").read_text()
     assert "## Release airspeed limit" in summary
+    temp = open_dataset(r / "temperature/temperature.nc")
+    assert temp["impact_probability"].dims == ("store", "isa_offset")
+    assert (r / "figures/temperature.png").read_bytes()[:4] == b"\x89PNG"
+    assert pd.read_csv(r / "tables/temperature.csv").shape == (13, 5)
+    assert "## Temperature" in summary and "points (least-squares slope)" in summary
     for lv in ("none", "strong"):
         lim = float(got["release_limit"].sel(store="II", turbulence=lv, target=0.01))
         cell = f"{lim:g} m/s ({lim / 0.514444:.0f} KTAS)" if np.isfinite(lim) else "none"

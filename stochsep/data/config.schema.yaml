@@ -293,6 +293,21 @@ properties:
           n_per_level: {type: integer, minimum: 10, default: 1000, description: "samples per subset level"}
           p0: {type: number, default: 0.1, description: "level probability, in (0, 0.5]"}
           max_levels: {type: [integer, "null"], minimum: 1, default: null, description: "null = enough levels to reach a tenth of the smallest target"}
+  temperature:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "the paper's temperature claim: calm envelope impact probability against the ISA offset (rule temperature)"
+    properties:
+      enabled: {type: boolean, default: true, description: "run the temperature rule"}
+      isa_offset:
+        type: array
+        items: {type: number, minimum: -100, maximum: 100}
+        minItems: 2
+        maxItems: 2
+        default: [-30.0, 30.0]
+        description: "lowest and highest ISA temperature offset (K)"
+      step: {type: number, exclusiveMinimum: 0, default: 5.0, description: "offset step (K)"}
   calibrate:
     type: object
     default: {}

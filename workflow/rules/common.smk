@@ -29,6 +29,7 @@ R = f"results/{STUDY}"
 SENSITIVITY = STUDY_CONFIG["sensitivity"]["enabled"]
 CALIBRATE = STUDY_CONFIG["calibrate"]["enabled"]
 RELEASE = STUDY_CONFIG["release_limit"]["enabled"]
+TEMPERATURE = STUDY_CONFIG["temperature"]["enabled"]
 # Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
 KERNELS = f"{R}/logs/compile_kernels.txt"
 # Runs whose per-trajectory records are kept (config section `records`).
@@ -90,6 +91,13 @@ def final_outputs():
     ]
     if CALIBRATE:
         out.append(f"{R}/calibration/calibration.json")
+    if TEMPERATURE:
+        out += [
+            f"{R}/temperature/temperature.nc",
+            f"{R}/tables/temperature.csv",
+            f"{R}/figures/temperature.png",
+            f"{R}/figures/temperature.svg",
+        ]
     if RELEASE:
         out += [
             f"{R}/release/release_limit.nc",
@@ -147,6 +155,8 @@ def summary_inputs(wildcards):
         inputs["sensitivity"] = f"{R}/sensitivity/summary.md"
     if RELEASE:
         inputs["release"] = f"{R}/release/release_limit.nc"
+    if TEMPERATURE:
+        inputs["temperature"] = f"{R}/temperature/temperature.nc"
     return inputs
 
 

@@ -23,3 +23,31 @@ rule release_limit:
         *config_params("release_limit"),
     script:
         "../scripts/release_limit.py"
+
+
+rule temperature:
+    input:
+        KERNELS,
+    output:
+        nc=f"{R}/temperature/temperature.nc",
+        csv=f"{R}/tables/temperature.csv",
+        png=report(
+            f"{R}/figures/temperature.png",
+            caption="../report/temperature.rst",
+            category="Temperature",
+        ),
+        svg=f"{R}/figures/temperature.svg",
+    log:
+        f"{R}/logs/temperature.log",
+    benchmark:
+        f"{R}/benchmarks/temperature.tsv"
+    conda:
+        "../envs/stochsep.yaml"
+    threads: 2
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(30),
+    params:
+        *config_params("temperature"),
+    script:
+        "../scripts/temperature.py"

@@ -12,4 +12,5 @@ step_summary(
     sensitivity=snakemake.input.get("sensitivity"),
     statistics=snakemake.input.statistics,
     release=snakemake.input.get("release"),
+    temperature=snakemake.input.get("temperature"),
 )
