@@ -97,13 +97,15 @@ def _child_compile() -> None:
     ds_t = samples(64, turbulence="strong")
     t1 = time.perf_counter()
     stochsep.evaluate(ds)
+    t_calm = time.perf_counter() - t1
     stochsep.evaluate(ds_t)
     t_first = time.perf_counter() - t1
     t2 = time.perf_counter()
     stochsep.evaluate(ds)
     stochsep.evaluate(ds_t)
     t_second = time.perf_counter() - t2
-    print(json.dumps({"import": t_import, "first": t_first, "second": t_second}))
+    out = {"import": t_import, "calm": t_calm, "first": t_first, "second": t_second}
+    print(json.dumps(out))
 
 
 def _child_memory(n: int, threads: int | None, turbulence: str | None) -> None:
@@ -264,7 +266,8 @@ def main() -> None:
         cold = _run_child(["--child", "compile"], env)
         warm = _run_child(["--child", "compile"], env)
     print(
-        f"cold: first evaluate() calls (no turbulence + strong) {cold['first']:.1f} s "
+        f"cold: first evaluate() of a calm study {cold['calm']:.1f} s; with a strong-turbulence "
+        f"one after it (every lane variant) {cold['first']:.1f} s "
         f"(import {cold['import']:.1f} s; a second call takes {cold['second']:.3f} s)"
     )
     print(f"cached: first calls {warm['first']:.2f} s (loading the on-disk cache)")
@@ -304,6 +307,27 @@ def main() -> None:
                 f"kernel 1 thread {n / t_kern1:,.0f} /s)"
             )
     print(f"after evaluate runs: {load()}")
+
+    n_row = sizes[-1]
+    print(
+        f"== config keys per row (aircraft.mass, atmosphere.isa_offset, aircraft.tail.height, "
+        f"release.velocity.0 per trajectory), no turbulence, N = {n_row:,d}"
+    )
+    cfg_isa = stochsep.load_config({"atmosphere": {"density": None}})
+    ds = samples(n_row)
+    rng = np.random.default_rng(3)
+    rows = ds.copy()
+    rows["aircraft.mass"] = ("sample", rng.uniform(35_000.0, 70_000.0, n_row))
+    rows["atmosphere.isa_offset"] = ("sample", rng.uniform(-20.0, 30.0, n_row))
+    rows["aircraft.tail.height"] = ("sample", rng.uniform(-1.008, -0.608, n_row))
+    rows["release.velocity.0"] = ("sample", rng.uniform(-2.0, 0.0, n_row))
+    stochsep.evaluate(rows.isel(sample=slice(0, 64)), cfg_isa)
+    t_plain = _best(3, stochsep.evaluate, ds, cfg_isa)
+    t_rows = _best(3, stochsep.evaluate, rows, cfg_isa)
+    print(
+        f"stores only {n_row / t_plain:12,.0f} /s;  with 4 config keys per row "
+        f"{n_row / t_rows:12,.0f} /s  (ratio {t_plain / t_rows:.2f})"
+    )
 
     print(f"== scipy solve_ivp loop (RK45, rtol = atol = 1e-8, leave-tail event), {n_ivp} cases")
     ivp = scipy_loop(n_ivp)

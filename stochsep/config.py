@@ -342,24 +342,41 @@ def config_sha256(cfg: Mapping[str, Any]) -> str:
     return hashlib.sha256(json.dumps(clean, sort_keys=True, default=str).encode()).hexdigest()
 
 
+def _child(node: Any, part: str, dotted: str) -> Any:
+    """``node[part]``: a mapping's key, or a list's index (``release.velocity.0``)."""
+    if isinstance(node, Mapping) and part in node:
+        return node[part]
+    if isinstance(node, list) and part.isdigit() and int(part) < len(node):
+        return node[int(part)]
+    raise ConfigError(f"config key '{dotted}': no such key")
+
+
 def get_key(cfg: Mapping[str, Any], dotted: str) -> Any:
-    """Return the value at a dotted key path such as ``'aircraft.tail.thickness'``."""
+    """Return the value at a dotted key path such as ``'aircraft.tail.thickness'``.
+
+    A numeric part indexes a list: ``'release.velocity.0'`` is the x component.
+    """
     node: Any = cfg
     for part in dotted.split("."):
-        if not isinstance(node, Mapping) or part not in node:
-            raise ConfigError(f"config key '{dotted}': no such key")
-        node = node[part]
+        node = _child(node, part, dotted)
     return node
 
 
 def set_key(cfg: Mapping[str, Any], dotted: str, value: Any) -> dict[str, Any]:
-    """Return a deep copy of ``cfg`` with the value at a dotted key path replaced."""
+    """Return a deep copy of ``cfg`` with the value at a dotted key path replaced.
+
+    A numeric part indexes a list, as in :func:`get_key`.
+    """
     new = copy.deepcopy(dict(cfg))
     node: Any = new
     parts = dotted.split(".")
     for part in parts[:-1]:
-        if not isinstance(node, dict) or part not in node:
-            raise ConfigError(f"config key '{dotted}': no such key")
-        node = node[part]
-    node[parts[-1]] = value
+        node = _child(node, part, dotted)
+    last = parts[-1]
+    if isinstance(node, list) and last.isdigit() and int(last) < len(node):
+        node[int(last)] = value
+    elif isinstance(node, dict) and (last in node or not isinstance(node, list)):
+        node[last] = value
+    else:
+        raise ConfigError(f"config key '{dotted}': no such key")
     return new

@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from stochsep import aero as aero_mod
-from stochsep.atmosphere import G0, air_density
+from stochsep.atmosphere import G0, air_density, isa_density
 from stochsep.config import load_config
 from stochsep.core import kernel
 from stochsep.core.rng import seed_words
@@ -27,6 +27,7 @@ from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
 
 __all__ = [
     "OUTPUT_ATTRS",
+    "ROW_KEYS",
     "SAMPLE_ATTRS",
     "AeroMode",
     "aero_mode",
@@ -40,6 +41,43 @@ __all__ = [
 ]
 
 REQUIRED = ("mass", "length", "diameter", "airspeed", "alpha")
+
+#: Numeric config keys that a samples variable of that dotted name sets per trajectory
+#: (``aircraft.mass``, ``atmosphere.isa_offset``, ...): no recompilation, no loop per row.
+ROW_KEYS = (
+    "aircraft.mass",
+    "aircraft.wing_area",
+    "aircraft.cl0",
+    "aircraft.cl_alpha",
+    "aircraft.tail.height",
+    "aircraft.tail.thickness",
+    "aircraft.tail.leading_edge.0",
+    "aircraft.tail.leading_edge.1",
+    "aircraft.tail.trailing_edge.0",
+    "aircraft.tail.trailing_edge.1",
+    "atmosphere.density",
+    "atmosphere.altitude",
+    "atmosphere.isa_offset",
+    "release.offset.0",
+    "release.offset.1",
+    "release.velocity.0",
+    "release.velocity.1",
+    "aero.k",
+    "aero.cd0",
+    "aero.delta_cd0",
+)
+#: ROW_KEYS with their allowed range (closed unless noted in the message) and units
+_ROW_RANGES: dict[str, tuple[float, float, str]] = {
+    "aircraft.mass": (1e-9, math.inf, "kg"),
+    "aircraft.wing_area": (1e-9, math.inf, "m^2"),
+    "aircraft.cl_alpha": (1e-9, math.inf, "1/rad"),
+    "aircraft.tail.thickness": (0.0, math.inf, "m"),
+    "atmosphere.density": (1e-9, math.inf, "kg/m^3"),
+    "atmosphere.altitude": (-500.0, 11000.0, "m"),
+    "atmosphere.isa_offset": (-100.0, 100.0, "K"),
+    "aero.k": (0.0, math.inf, "1"),
+    "aero.cd0": (0.0, math.inf, "1"),
+}
 
 #: dims and components of the gust innovations of a steered run (:func:`innovations`)
 INNOVATION_DIMS = ("sample", "gust_point", "component")
@@ -111,12 +149,22 @@ def aircraft_pitch(airspeed: np.ndarray, cfg: Mapping[str, Any], rho: float) -> 
         ``(m_A g / (0.5 rho V^2 S_W) - C_L0) / C_Lalpha``, or the fixed
         ``aircraft.pitch_attitude`` when given.
     """
+    return _pitch(np.asarray(airspeed, dtype=float), cfg, rho, {})
+
+
+def _pitch(
+    v: np.ndarray, cfg: Mapping[str, Any], rho: Any, rows: Mapping[str, np.ndarray]
+) -> np.ndarray:
+    """:func:`aircraft_pitch` with per-trajectory ``aircraft.*`` values and density (arrays)."""
     ac = cfg["aircraft"]
-    v = np.asarray(airspeed, dtype=float)
     if ac.get("pitch_attitude") is not None:
         return np.full_like(v, math.radians(ac["pitch_attitude"]))
-    cl = ac["mass"] * G0 / (0.5 * rho * v**2 * ac["wing_area"])
-    return (cl - ac["cl0"]) / ac["cl_alpha"]
+
+    def key(name: str) -> Any:
+        return rows.get(f"aircraft.{name}", ac[name])
+
+    cl = key("mass") * G0 / (0.5 * rho * v**2 * key("wing_area"))
+    return np.asarray((cl - key("cl0")) / key("cl_alpha"), dtype=float)
 
 
 def _rotated(c: np.ndarray, s: np.ndarray, xa: float, za: float) -> tuple[np.ndarray, np.ndarray]:
@@ -329,7 +377,75 @@ def _validated_samples(ds: xr.Dataset, cfg: Mapping[str, Any]) -> dict[str, Any]
     v["index"] = _sample_index(ds, n)
     v["codes"] = _level_codes(ds, cfg, n)
     v["stores"] = np.asarray(ds["store"].values).astype(str) if "store" in ds else None
+    v["rows"] = _row_values(ds, cfg)
     return v
+
+
+def _row_values(ds: xr.Dataset, cfg: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    """The samples variables that set config keys per trajectory (:data:`ROW_KEYS`), checked.
+
+    Raises
+    ------
+    InputError
+        A dotted variable that is not a per-trajectory key, a value that is not finite or
+        outside its range, aero keys where the coefficients are computed in flight, density
+        keys whose combination with the config is ambiguous; each names the variable.
+    """
+    rows: dict[str, np.ndarray] = {}
+    for name in ds.data_vars:
+        name = str(name)
+        if "." not in name:
+            continue
+        if name not in ROW_KEYS:
+            raise InputError(
+                f"samples variable '{name}': not a config key that can vary per sample; "
+                f"allowed: {', '.join(ROW_KEYS)}"
+            )
+        raw = np.asarray(ds[name].values)
+        if ds[name].dims != ("sample",) or raw.dtype.kind not in "iuf":
+            raise InputError(
+                f"samples variable '{name}': expected real numbers along ('sample',), got "
+                f"dims {ds[name].dims} and dtype {raw.dtype}"
+            )
+        arr = raw.astype(float)
+        _check_finite(name, arr)
+        lo, hi, units = _ROW_RANGES.get(name, (-math.inf, math.inf, ""))
+        _check(name, arr, (arr < lo) | (arr > hi), f"[{lo:g}, {hi:g}] {units}".strip())
+        rows[name] = arr
+    aero = cfg["aero"]
+    if any(k.startswith("aero.") for k in rows) and not (
+        aero["model"] == "hoerner" and aero_mode(aero) == AeroMode.CONSTANT
+    ):
+        bad = next(k for k in rows if k.startswith("aero."))
+        raise InputError(
+            f"samples variable '{bad}': varies per sample only with aero.model 'hoerner' and "
+            "aero.hold 'angle_of_attack' (the in-flight coefficients take one value per batch)"
+        )
+    isa = [k for k in ("atmosphere.altitude", "atmosphere.isa_offset") if k in rows]
+    if isa and "atmosphere.density" in rows:
+        raise InputError(
+            f"samples variable '{isa[0]}': given together with 'atmosphere.density'; give the "
+            "density or the ISA altitude and offset, not both"
+        )
+    if isa and cfg["atmosphere"].get("density") is not None:
+        raise ConfigError(
+            f"samples variable '{isa[0]}': varies the ISA temperature or altitude, but config "
+            f"key 'atmosphere.density' fixes the density at {cfg['atmosphere']['density']!r} "
+            "kg/m^3, so it would change nothing; set atmosphere.density: null (ISA)"
+        )
+    return rows
+
+
+def _row_density(cfg: Mapping[str, Any], rows: Mapping[str, np.ndarray]) -> Any:
+    """The air density (kg/m^3): the config's, or one per trajectory from ``rows``."""
+    if "atmosphere.density" in rows:
+        return rows["atmosphere.density"]
+    if "atmosphere.altitude" in rows or "atmosphere.isa_offset" in rows:
+        atm = cfg["atmosphere"]
+        alt = rows.get("atmosphere.altitude", atm.get("altitude") or 0.0)
+        off = rows.get("atmosphere.isa_offset", atm.get("isa_offset") or 0.0)
+        return np.asarray(isa_density(alt, off), dtype=float)
+    return air_density(cfg["atmosphere"])
 
 
 def _constant_coefficients(
@@ -359,30 +475,51 @@ def _constant_coefficients(
 
 
 def _param_columns(
-    v: Mapping[str, np.ndarray],
+    v: Mapping[str, Any],
     cfg: Mapping[str, Any],
-    rho: float,
+    rho: Any,
     alpha: np.ndarray,
     pitch: np.ndarray,
     table: Any,
 ) -> np.ndarray:
-    """The kernel's float columns P (NP, n), one per trajectory."""
+    """The kernel's float columns P (NP, n), one per trajectory.
+
+    ``rho`` (kg/m^3) is a number or one per trajectory; ``v["rows"]`` the per-trajectory
+    config keys (:func:`_row_values`).
+    """
     aero = cfg["aero"]
     tail = cfg["aircraft"]["tail"]
+    rows: Mapping[str, np.ndarray] = v["rows"]
     cl, cd, hoerner = _constant_coefficients(v, alpha, aero, table)
-    consts = np.array(
-        [
-            rho,
-            0.5 * tail["thickness"],
-            *tail["leading_edge"],
-            *tail["trailing_edge"],
-            *cfg["release"]["offset"],
-            *cfg["release"]["velocity"],
-            aero["k"],
-            aero["cd0"] + aero["delta_cd0"],
-        ],
-        dtype=float,
-    )
+
+    def key(dotted: str, value: Any) -> Any:
+        return rows.get(dotted, value)
+
+    le_z = key("aircraft.tail.leading_edge.1", tail["leading_edge"][1])
+    te_z = key("aircraft.tail.trailing_edge.1", tail["trailing_edge"][1])
+    if "aircraft.tail.height" in rows:
+        le_z = te_z = rows["aircraft.tail.height"]
+    columns = [
+        rho,
+        0.5 * key("aircraft.tail.thickness", tail["thickness"]),
+        key("aircraft.tail.leading_edge.0", tail["leading_edge"][0]),
+        le_z,
+        key("aircraft.tail.trailing_edge.0", tail["trailing_edge"][0]),
+        te_z,
+        key("release.offset.0", cfg["release"]["offset"][0]),
+        key("release.offset.1", cfg["release"]["offset"][1]),
+        key("release.velocity.0", cfg["release"]["velocity"][0]),
+        key("release.velocity.1", cfg["release"]["velocity"][1]),
+        key("aero.k", aero["k"]),
+        key("aero.cd0", aero["cd0"]) + key("aero.delta_cd0", aero["delta_cd0"]),
+    ]
+    # (N_CONSTS, 1) for one value each, (N_CONSTS, n) when a key varies per trajectory
+    m = alpha.size if any(np.ndim(c) for c in columns) else 1
+    consts = np.empty((len(columns), m))
+    for j, c in enumerate(columns):
+        consts[j] = c
+    if m > 1:
+        _check_tail_rows(consts)
     P = np.empty((kernel.NP, alpha.size))
     kernel.fill_params(
         P,
@@ -398,6 +535,17 @@ def _param_columns(
         hoerner,
     )
     return P
+
+
+def _check_tail_rows(consts: np.ndarray) -> None:
+    """InputError where a per-trajectory tail chord has no length or points forward."""
+    bad = consts[4] >= consts[2]
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(
+            f"samples variables 'aircraft.tail.*': at sample position {i} the trailing edge "
+            f"x = {consts[4, i]:g} m is not aft of the leading edge x = {consts[2, i]:g} m"
+        )
 
 
 def _gust_rows(codes: np.ndarray, cfg: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
@@ -468,11 +616,11 @@ def _globals(cfg: Mapping[str, Any]) -> np.ndarray:
 def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     """Kernel arrays for every sample of ``ds``: validate, choose the aero mode, pack."""
     v = _validated_samples(ds, cfg)
-    rho = air_density(cfg["atmosphere"])
+    rho = _row_density(cfg, v["rows"])
     aero = cfg["aero"]
     table = aero_mod.load_table(aero["table"]) if aero["model"] == "tabulated" else None
     alpha = np.radians(v["alpha"])
-    pitch = aircraft_pitch(v["airspeed"], cfg, rho)
+    pitch = _pitch(v["airspeed"], cfg, rho, v["rows"])
     # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
     P = _param_columns(v, cfg, rho, alpha, pitch, table)
     gust_table, row_of_code = _gust_rows(v["codes"], cfg)
@@ -492,6 +640,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
         "gust_table": gust_table,
         "seed_words": seed_words(int(cfg["seed"])),
         "index": v["index"],
+        "rows": v["rows"],
         "levels": v["codes"],
         "stores": v["stores"],
         "table": table,
@@ -760,6 +909,10 @@ def evaluate(
     if "turbulence" not in ds:
         levels = np.asarray(LEVELS)[arrays["levels"]]
         data["turbulence"] = xr.Variable("sample", levels, dict(SAMPLE_ATTRS["turbulence"]))
+    for name in arrays["rows"]:
+        data[name] = xr.Variable(
+            "sample", arrays["rows"][name], {"long_name": f"config key {name}"}
+        )
     values = {"impact": (flags & kernel.FLAG_IMPACT) != 0}
     for j, name in enumerate(("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")):
         values[name] = out[j]

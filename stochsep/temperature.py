@@ -112,9 +112,9 @@ def temperature_scan(config: Any = None, *, threads: int | None = None) -> xr.Da
             "impact_probability": (("store", "isa_offset"), p, {"units": "1", "long_name": "envelope impact probability without turbulence (trapezoid rule)"}),
             "discretisation_error": (("store", "isa_offset"), err, {"units": "1", "long_name": "|P_h - P_2h|: difference to the grid of every other node"}),
             "air_density": ("isa_offset", rho, {"units": "kg m-3", "long_name": "ISA air density at atmosphere.altitude"}),
-            "change_per_10K": ("store", slope10, {"units": "percentage points per 10 K", "long_name": "least-squares change of the envelope impact probability per 10 K"}),
-            "change_per_10K_se": ("store", 10.0 * se_b, {"units": "percentage points per 10 K", "long_name": "standard error of change_per_10K from the fit residuals"}),
-            "max_discretisation_points": ("store", max_err, {"units": "percentage points", "long_name": "largest discretisation error over the offsets"}),
+            "change_per_10K": ("store", slope10, {"units": "percent", "long_name": "least-squares change of the envelope impact probability per 10 K (percentage points)"}),
+            "change_per_10K_se": ("store", 10.0 * se_b, {"units": "percent", "long_name": "standard error of change_per_10K from the fit residuals (percentage points per 10 K)"}),
+            "max_discretisation_points": ("store", max_err, {"units": "percent", "long_name": "largest discretisation error over the offsets (percentage points)"}),
             "significant": ("store", significant.astype(np.int8), {"units": "1", "long_name": f"1 where |change_per_10K| > {SIGNIFICANCE_FACTOR:g} x max_discretisation_points"}),
         },
         coords={

@@ -54,7 +54,7 @@ def test_slope_is_the_least_squares_fit_and_warmer_air_is_thinner():
         p = 100.0 * ds["impact_probability"].sel(store=st).values
         slope = np.polyfit(dT, p, 1)[0]
         assert float(ds["change_per_10K"].sel(store=st)) == pytest.approx(10 * slope, rel=1e-9)
-    assert ds["change_per_10K"].attrs["units"] == "percentage points per 10 K"
+    assert ds["change_per_10K"].attrs["units"] == "percent"
 
 
 @pytest.mark.parametrize(

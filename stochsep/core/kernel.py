@@ -1760,21 +1760,23 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         Store angle of attack or attitude (rad); aircraft pitch attitude (rad).
     cl, cd : float64 arrays, shape (n,) (or any length when ``hoerner``)
         Constant lift and drag coefficients (1; zero when the kernel computes them in flight).
-    consts : float64 array, shape (10,)
+    consts : float64 array, shape (12, 1) or (12, n)
         rho (kg/m^3), tail half-thickness (m), leading edge x_A, z_A, trailing edge x_A, z_A
         (m), release offset x, z (m), release velocity x, z (m/s, relative to the aircraft),
-        Hoerner k and C_D0 + dC_D0 (1).
+        Hoerner k and C_D0 + dC_D0 (1); one column for all trajectories, or one each.
     hoerner : bool
         Compute the constant coefficients from alpha with Hoerner's model (:func:`_hoerner`)
         instead of taking cl, cd.
     """
-    rho = consts[0]
-    half_t = consts[1]
-    lex = consts[2]
-    lez = consts[3]
-    tex = consts[4]
-    tez = consts[5]
+    stride = 1 if consts.shape[1] > 1 else 0  # column of trajectory i: i * stride
     for i in prange(P.shape[1]):
+        j = i * stride
+        rho = consts[0, j]
+        half_t = consts[1, j]
+        lex = consts[2, j]
+        lez = consts[3, j]
+        tex = consts[4, j]
+        tez = consts[5, j]
         R = 0.5 * math.hypot(L[i], D[i])
         c = math.cos(pitch[i])
         s = math.sin(pitch[i])
@@ -1782,7 +1784,7 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         P[1, i] = rho * (L[i] * D[i]) / (2.0 * m[i])
         if hoerner:
             P[2, i], P[3, i] = _hoerner(
-                math.sin(alpha[i]), math.cos(alpha[i]), consts[10], consts[11]
+                math.sin(alpha[i]), math.cos(alpha[i]), consts[10, j], consts[11, j]
             )
         else:
             P[2, i] = cl[i]
@@ -1797,10 +1799,10 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         P[11, i] = c
         P[12, i] = s
         P[13, i] = tex - R - 1.0
-        P[14, i] = consts[6]
-        P[15, i] = consts[7]
-        P[16, i] = V[i] + consts[8]
-        P[17, i] = consts[9]
+        P[14, i] = consts[6, j]
+        P[15, i] = consts[7, j]
+        P[16, i] = V[i] + consts[8, j]
+        P[17, i] = consts[9, j]
 
 
 #: trajectories per parallel work item (many small items: costs vary with airspeed and alpha;
