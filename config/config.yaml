@@ -121,3 +121,15 @@ sensitivity:
         mass: {distribution: uniform, lower: 33.0, upper: 57.0}
         length: {distribution: uniform, lower: 0.90, upper: 1.17}
         diameter: {distribution: uniform, lower: 0.30, upper: 0.40}
+    operational:            # what varies on a real drop day, store II (issue: sensitivity beyond the bag)
+      kind: population
+      parameters:
+        mass: {distribution: uniform, lower: 37.35, upper: 45.65}      # kg, II +-10 %
+        length: {distribution: uniform, lower: 1.053, upper: 1.287}    # m
+        diameter: {distribution: uniform, lower: 0.27, upper: 0.33}    # m
+        aircraft.mass: {distribution: uniform, lower: 35000.0, upper: 70000.0}    # kg
+        atmosphere.isa_offset: {distribution: uniform, lower: -20.0, upper: 30.0} # K
+        release.velocity.0: {distribution: uniform, lower: -2.0, upper: 0.0}      # m/s, aft
+        release.velocity.1: {distribution: uniform, lower: -2.0, upper: 0.0}      # m/s, down
+        aircraft.tail.height: {distribution: uniform, lower: -1.008, upper: -0.608} # m, +-0.2 (epistemic)
+      overrides: {atmosphere: {density: null}}   # ISA at atmosphere.altitude with the offset

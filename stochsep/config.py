@@ -206,6 +206,15 @@ def _check_variants(cfg: dict[str, Any]) -> None:
                 )
         for section in VARIANT_SECTIONS:
             _check_override(var.get(section, {}), cfg[section], f"{key}.{section}")
+    for name, design in cfg["sensitivity"]["designs"].items():
+        key = f"sensitivity.designs.{name}.overrides"
+        for section, override in (design.get("overrides") or {}).items():
+            if section not in VARIANT_SECTIONS:
+                raise ConfigError(
+                    f"config key '{key}': unknown section {section!r}; allowed: "
+                    f"{', '.join(VARIANT_SECTIONS)}"
+                )
+            _check_override(override, cfg[section], f"{key}.{section}")
 
 
 def _check_override(override: Mapping[str, Any], base: Mapping[str, Any], key: str) -> None:

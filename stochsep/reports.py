@@ -267,7 +267,10 @@ def _spans(designs: Mapping[str, Mapping[str, Any]], relative: Collection[str]) 
         for q, spec in params.items():
             dist = parse_distribution(spec, key=f"sensitivity.designs.{d}.parameters.{q}")
             lo, hi = float(dist.inv(0.025)), float(dist.inv(0.975))  # central 95 % range
-            parts.append(f"{q} ±{100 * (hi - lo) / (hi + lo):.0f} %")
+            if q in STORE_PARAMETERS and hi + lo > 0:
+                parts.append(f"{q} ±{100 * (hi - lo) / (hi + lo):.0f} %")
+            else:  # a config key (an offset, a velocity component): its range as such
+                parts.append(f"{q} {lo:.4g} to {hi:.4g}")
         spans.append(f"{d}: central 95 % of " + ", ".join(parts) + " around the mid-range")
     return spans
 
@@ -335,18 +338,23 @@ def sensitivity_summary(
     ]
     findings: dict[tuple[str, str], IndexFinding] = {}
     notes: list[str] = []
+    # designs vary different parameters (the file holds their union; NaN where not varied)
+    present = {
+        d: [q for q in params if bool(np.isfinite(sobol["ST"].sel(design=d, parameter=q)).any())]
+        for d in design_names
+    }
     for d in design_names:
         for o in (str(x) for x in sobol["output"].values):
             s = sobol.sel(design=d, output=o)
-            st = {q: float(s["ST"].sel(parameter=q)) for q in params}
-            ci = {q: float(s["ST_conf"].sel(parameter=q)) for q in params}
+            st = {q: float(s["ST"].sel(parameter=q)) for q in present[d]}
+            ci = {q: float(s["ST_conf"].sel(parameter=q)) for q in present[d]}
             p_st: dict[str, float] | None = None
             loo = math.nan
             if pce is not None and d in pce["design"].values and o in pce["output"].values:
                 p = pce.sel(design=d, output=o)
-                p_st = {q: float(p["ST"].sel(parameter=q)) for q in params}
+                p_st = {q: float(p["ST"].sel(parameter=q)) for q in present[d]}
                 loo = float(p["loo_error"]) if "loo_error" in p else math.nan
-            cells = " | ".join(_fmt(st[q], ci[q]) for q in params)
+            cells = " | ".join(_fmt(st[q], ci[q]) if q in st else "–" for q in params)
             if not _finite(*st.values(), *ci.values()):
                 lines.append(f"| {d} | {o} | {cells} | n/a | n/a | {loo:.2e} |")
                 notes.append(f"**{d}, {o}**: no finite indices (a constant output?).")
@@ -362,7 +370,9 @@ def sensitivity_summary(
         lines.append(f"- {n}")
     if findings:
         lines += ["", _leaders_paragraph(findings)]
-    why = _explanation(findings, relative, params)
+    why = _explanation(
+        findings, relative, sorted({q for d in relative if d in present for q in present[d]})
+    )
     if why:
         lines += ["", why]
     spans = _spans(designs or {}, relative)

@@ -162,6 +162,7 @@ RULE_SECTIONS: dict[str, tuple[str, ...]] = {
         "envelope.alpha",
         "sensitivity.grid",
         "sensitivity.level",
+        "sensitivity.designs",
     ),
     "sobol": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.n_resamples"),
     "pce": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.pce_order"),

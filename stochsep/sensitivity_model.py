@@ -24,18 +24,24 @@ import numpy as np
 import xarray as xr
 
 from stochsep.config import load_config
-from stochsep.engine import evaluate
+from stochsep.engine import ROW_KEYS, evaluate
 from stochsep.errors import ConfigError
 from stochsep.fields import concat
+from stochsep.runs import _merged
 from stochsep.sensitivity import parse_distribution
 
 __all__ = [
     "OUTPUT_ATTRS",
+    "STORE_PARAMETERS",
+    "design_config",
     "design_seed",
     "envelope_metrics",
     "expand_designs",
     "fraction_below_zero",
 ]
+
+#: The store's parameters, which every design varies; a population design may add config keys.
+STORE_PARAMETERS = ("mass", "length", "diameter")
 
 OUTPUT_ATTRS = {
     "impact_probability": {
@@ -84,10 +90,59 @@ def expand_designs(config: Mapping[str, Any] | None = None) -> dict[str, dict[st
             missing = {"mass", "length", "diameter"} - set(params)
             if missing:
                 raise ConfigError(f"config key '{key}.parameters': missing {sorted(missing)}")
-            for q in ("mass", "length", "diameter"):
+            extra = [q for q in params if q not in STORE_PARAMETERS]
+            for q in extra:
+                if q not in ROW_KEYS:
+                    raise ConfigError(
+                        f"config key '{key}.parameters.{q}': not a parameter of the envelope "
+                        f"model; allowed: mass, length, diameter and the config keys "
+                        f"{', '.join(ROW_KEYS)}"
+                    )
+            names = [*STORE_PARAMETERS, *extra]
+            for q in names:
                 parse_distribution(params[q], key=f"{key}.parameters.{q}")
-            out[name] = {q: params[q] for q in ("mass", "length", "diameter")}
+            isa = [q for q in extra if q in ("atmosphere.altitude", "atmosphere.isa_offset")]
+            if isa and design_config(cfg, name)["atmosphere"].get("density") is not None:
+                raise ConfigError(
+                    f"config key '{key}.parameters.{isa[0]}': varies the ISA temperature or "
+                    "altitude, but atmosphere.density fixes the density, so it would change "
+                    f"nothing; set {key}.overrides.atmosphere.density: null (ISA)"
+                )
+            out[name] = {q: params[q] for q in names}
     return out
+
+
+def _base_design(cfg: Mapping[str, Any], design: str) -> str:
+    """The configured design an expanded design comes from (``relative-II`` -> ``relative``)."""
+    designs = cfg["sensitivity"]["designs"]
+    if design in designs:
+        return design
+    base = design.rsplit("-", 1)[0]
+    if base in designs and designs[base]["kind"] == "relative":
+        return base
+    raise ConfigError(f"sensitivity design {design!r}: not a design of sensitivity.designs")
+
+
+def design_config(config: Mapping[str, Any], design: str) -> dict[str, Any]:
+    """The configuration a design's samples are evaluated with: its ``overrides`` applied.
+
+    Parameters
+    ----------
+    config : mapping
+        The study configuration.
+    design : str
+        A configured or expanded design name (``population``, ``relative-II``).
+
+    Returns
+    -------
+    dict
+        The loaded configuration, with the design's override sections merged in.
+    """
+    cfg = load_config(config)
+    overrides = cfg["sensitivity"]["designs"][_base_design(cfg, design)].get("overrides") or {}
+    if not overrides:
+        return cfg
+    return load_config(_merged(cfg, overrides))
 
 
 def fraction_below_zero(c: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -183,11 +238,10 @@ def _envelope_metrics_block(
     G = V.size
     n = samples.sizes["sample"]
     idx = np.asarray(samples["sample"].values) if "sample" in samples.coords else np.arange(n)
+    # the store parameters and the config keys of the design, each repeated over the grid
+    names = [q for q in map(str, samples.data_vars) if q in STORE_PARAMETERS or "." in q]
     inner = xr.Dataset(
-        {
-            q: ("sample", np.repeat(np.asarray(samples[q].values, float), G))
-            for q in ("mass", "length", "diameter")
-        }
+        {q: ("sample", np.repeat(np.asarray(samples[q].values, float), G)) for q in names}
         | {
             "airspeed": ("sample", np.tile(V.ravel(), n)),
             "alpha": ("sample", np.tile(A.ravel(), n)),

@@ -20,7 +20,12 @@ from stochsep.pipeline import chunk_bounds, config_from_params, log
 from stochsep.plots import plot_sobol, save_figure
 from stochsep.reports import sensitivity_summary
 from stochsep.sensitivity import n_pce_terms, pce_design, pce_fit, sobol_analyze, sobol_design
-from stochsep.sensitivity_model import design_seed, envelope_metrics, expand_designs
+from stochsep.sensitivity_model import (
+    design_config,
+    design_seed,
+    envelope_metrics,
+    expand_designs,
+)
 
 __all__ = [
     "step_pce",
@@ -65,6 +70,7 @@ def step_sens_evaluate(
         f"{samples} chunk {scatteritem}: {hi - lo} samples x {g['airspeed'] * g['alpha']} trajectories"
     )
     t0 = time.perf_counter()
+    cfg = design_config(cfg, str(ds.attrs["sensitivity_design"]))
     out = envelope_metrics(ds.isel(sample=slice(lo, hi)), cfg, threads=threads)
     write_netcdf(out, output)
     log(f"done in {time.perf_counter() - t0:.1f} s")

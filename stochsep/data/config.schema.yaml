@@ -394,3 +394,6 @@ properties:
             stores: {type: array, items: {type: string}, minItems: 1}
             spread: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
             parameters: {type: object}
+            overrides:
+              type: object
+              description: "config sections (aircraft, atmosphere, aero, release, integration, turbulence) overridden for this design's evaluations, as in variants"

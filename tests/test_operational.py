@@ -1,0 +1,112 @@
+"""Sensitivity designs with config-key parameters (the operational design).
+
+Truth: envelope_metrics of samples that carry a config key per row equals envelope_metrics
+of each row under the config that sets that value.
+"""
+
+from __future__ import annotations
+
+import pytest
+import xarray as xr
+
+import stochsep
+from stochsep.config import set_key
+from stochsep.errors import ConfigError
+from stochsep.sensitivity_model import design_config, envelope_metrics, expand_designs
+
+STORE = {
+    "mass": {"distribution": "uniform", "lower": 37.0, "upper": 46.0},
+    "length": {"distribution": "uniform", "lower": 1.05, "upper": 1.29},
+    "diameter": {"distribution": "uniform", "lower": 0.27, "upper": 0.33},
+}
+
+
+def _cfg(params, overrides=None):
+    design = {"kind": "population", "parameters": {**STORE, **params}}
+    if overrides is not None:
+        design["overrides"] = overrides
+    return stochsep.load_config(
+        {"sensitivity": {"grid": {"airspeed": 4, "alpha": 7}, "designs": {"op": design}}}
+    )
+
+
+def test_config_key_parameters_are_applied_per_sample():
+    cfg = _cfg(
+        {
+            "aircraft.mass": {"distribution": "uniform", "lower": 35e3, "upper": 70e3},
+            "atmosphere.isa_offset": {"distribution": "uniform", "lower": -20.0, "upper": 30.0},
+        },
+        {"atmosphere": {"density": None}},
+    )
+    assert list(expand_designs(cfg)["op"]) == [
+        "mass",
+        "length",
+        "diameter",
+        "aircraft.mass",
+        "atmosphere.isa_offset",
+    ]
+    c = design_config(cfg, "op")
+    assert c["atmosphere"]["density"] is None
+    ds = xr.Dataset(
+        {
+            "mass": ("sample", [40.0, 44.0, 38.0]),
+            "length": ("sample", [1.1, 1.2, 1.25]),
+            "diameter": ("sample", [0.3, 0.28, 0.32]),
+            "aircraft.mass": ("sample", [36e3, 52e3, 69e3]),
+            "atmosphere.isa_offset": ("sample", [-15.0, 5.0, 25.0]),
+        },
+        coords={"sample": [0, 1, 2]},
+    )
+    got = envelope_metrics(ds, c, threads=2)
+    for i in range(3):
+        row = ds.isel(sample=[i])
+        ci = set_key(
+            set_key(c, "aircraft.mass", float(row["aircraft.mass"][0])),
+            "atmosphere.isa_offset",
+            float(row["atmosphere.isa_offset"][0]),
+        )
+        ref = envelope_metrics(
+            row.drop_vars(["aircraft.mass", "atmosphere.isa_offset"]), ci, threads=2
+        )
+        for name in ("impact_probability", "mean_clearance"):
+            assert got[name].values[i] == ref[name].values[0], (i, name)
+
+
+def test_an_isa_parameter_with_a_fixed_density_is_refused():
+    with pytest.raises(
+        ConfigError,
+        match=r"parameters.atmosphere.isa_offset': varies the ISA.*overrides.atmosphere.density: null",
+    ):
+        expand_designs(
+            _cfg(
+                {"atmosphere.isa_offset": {"distribution": "uniform", "lower": -5.0, "upper": 5.0}}
+            )
+        )
+
+
+def test_unknown_parameters_and_override_sections_are_refused():
+    with pytest.raises(ConfigError, match=r"parameters\.turbulence\.altitude': not a parameter"):
+        expand_designs(
+            _cfg(
+                {"turbulence.altitude": {"distribution": "uniform", "lower": 50.0, "upper": 300.0}}
+            )
+        )
+    with pytest.raises(ConfigError, match="overrides': unknown section 'envelope'"):
+        _cfg({}, {"envelope": {"realizations": 3}})
+
+
+def test_the_default_study_has_the_operational_design():
+    d = expand_designs(stochsep.load_config("config/config.yaml"))["operational"]
+    assert {
+        "aircraft.mass",
+        "atmosphere.isa_offset",
+        "release.velocity.0",
+        "release.velocity.1",
+        "aircraft.tail.height",
+    } <= set(d)
+    assert (
+        design_config(stochsep.load_config("config/config.yaml"), "operational")["atmosphere"][
+            "density"
+        ]
+        is None
+    )
