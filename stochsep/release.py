@@ -399,15 +399,17 @@ def _subset(
 
 
 def _subset_estimate(ss: xr.Dataset, confidence: float) -> dict[str, Any]:
+    # intervals on the fully correlated CoV (sum of the level CoVs): over repeated seeds the
+    # one on the uncorrelated CoV covers too seldom (stochsep.reliability.subset_simulation)
     p = float(ss["probability"])
     if ss.attrs["converged"]:
         cov = float(ss["cov"])
-        lo, hi = lognormal_interval(p, cov, confidence)
+        lo, hi = lognormal_interval(p, float(ss["cov_upper"]), confidence)
     else:
         # no failure within max_levels: P <= P(g <= b) of the last threshold b > 0 reached
         cond = ss["conditional_probability"].values[:-1]
         dlt = ss["level_cov"].values[:-1]
-        bound, cov_b = float(np.prod(cond)), float(np.sqrt(np.sum(dlt**2)))
+        bound, cov_b = float(np.prod(cond)), float(np.sum(dlt))
         p, cov, lo, hi = 0.0, math.nan, 0.0, lognormal_interval(bound, cov_b, confidence)[1]
     return {
         "probability": p,
@@ -599,7 +601,8 @@ def _dataset(
             "subset_max_levels": s.max_levels,
             "interval_note": (
                 "Monte Carlo: exact Clopper-Pearson; subset simulation: lognormal with the "
-                "chain-correlated CoV; without a failure, ci_upper bounds P by the last level"
+                "chain-correlated CoV of fully correlated levels (cov_upper); without a "
+                "failure, ci_upper bounds P by the last level"
             ),
         }
     )

@@ -315,8 +315,9 @@ def _result(
     extra_scalars: Mapping[str, tuple[float, str, str]],
     extra_levels: Mapping[str, tuple[list[float], str, str]],
     attrs: Mapping[str, Any],
+    ci_cov: float | None = None,
 ) -> xr.Dataset:
-    lo, hi = _lognormal_ci(probability, cov)
+    lo, hi = _lognormal_ci(probability, cov if ci_cov is None else ci_cov)
     ds = xr.Dataset(
         {
             "probability": ((), probability, {"long_name": "failure probability P[g <= 0]", "units": "1"}),
@@ -485,7 +486,11 @@ def subset_simulation(
     positively correlated through the seeds), ``cov_upper = sum_i delta_i`` is
     the fully correlated upper bound. The estimator's O(1/N) bias (adaptive
     thresholds) is not corrected. The 95 % interval takes the estimator as
-    lognormal with mean ``probability`` and CoV ``cov`` (module docstring).
+    lognormal with mean ``probability`` and CoV ``cov_upper`` (module
+    docstring): over repeated seeds an interval on ``cov`` covers the truth in
+    only about 81-88 % of the runs on the multi-level benchmarks (the levels
+    are positively correlated), the one on ``cov_upper`` in the nominal 95 %
+    (tests/test_reliability.py).
 
     Parameters
     ----------
@@ -642,8 +647,9 @@ def subset_simulation(
             "converged": converged,
             "parameters": json.dumps(list(space.dists)),
             "cov_note": "cov = sqrt(sum level_cov^2): level estimates taken as uncorrelated; chain correlation included via gamma",
-            "ci_note": _CI_NOTE,
+            "ci_note": _CI_NOTE.replace("CoV = cov", "CoV = cov_upper"),
         },
+        ci_cov=cov_upper,
     )  # fmt: skip
     return ds
 

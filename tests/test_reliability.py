@@ -40,13 +40,12 @@ Statistical checks over R = 40 fixed seeds per method and benchmark
   naive CoV (independent samples, gamma = 0) being farther from the
   empirical spread than the stated one and smaller than it by more than 20 %.
 * Coverage: for an exact 95 % interval the number of covering runs is
-  Binomial(40, 0.95); ``P[X <= 33] = 0.34 %``, so cross-entropy IS must
-  cover in >= 34/40 = 0.85 of the runs. Subset simulation's interval is
-  built on the uncorrelated-level CoV; with the spread up to 1.5 times the
-  stated CoV its expected coverage is ``2 Phi(1.96 / 1.5) - 1 = 0.81`` and
-  ``P[Binomial(40, 0.81) <= 24] = 0.17 %``, so it must cover in >= 25/40;
-  the interval built on ``cov_upper`` (fully correlated levels) must reach
-  the nominal band, >= 34/40.
+  Binomial(40, 0.95); ``P[X <= 33] = 0.34 %``, so both methods' intervals
+  must cover in >= 34/40 = 0.85 of the runs. Subset simulation's interval
+  is built on ``cov_upper`` (fully correlated levels); one built on the
+  uncorrelated-level ``cov`` would, with the spread up to 1.5 times that
+  CoV, cover ``2 Phi(1.96 / 1.5) - 1 = 0.81`` of the runs
+  (``P[Binomial(40, 0.81) <= 24] = 0.17 %``): it must cover >= 25/40.
 
 Cross-entropy IS is not run on ``four_branch`` for these checks: with
 N = 1000 samples per iteration the Gaussian mixture misses one of the two
@@ -294,10 +293,11 @@ def test_interval_coverage(method: str, name: str) -> None:
     if method == "ce":
         assert coverage >= 34 / RUNS, coverage
         return
-    assert coverage >= 25 / RUNS, coverage
-    bounds = np.array([_lognormal_ci(p, c) for p, c in zip(r["p"], r["cov_upper"], strict=True)])
-    conservative = float(np.mean((bounds[:, 0] <= truth) & (truth <= bounds[:, 1])))
-    assert conservative >= 34 / RUNS, conservative
+    # subset simulation's interval is built on cov_upper (fully correlated levels): nominal
+    assert coverage >= 34 / RUNS, coverage
+    bounds = np.array([_lognormal_ci(p, c) for p, c in zip(r["p"], r["cov"], strict=True)])
+    uncorrelated = float(np.mean((bounds[:, 0] <= truth) & (truth <= bounds[:, 1])))
+    assert uncorrelated >= 25 / RUNS, uncorrelated  # one on cov alone: ~0.81 expected
 
 
 def test_subset_simulation_100_dimensions() -> None:
