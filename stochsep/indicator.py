@@ -778,7 +778,7 @@ def indicator_summary(ds: xr.Dataset, *, alpha: float = 0.01, ks_threshold: floa
             "indicator_measures (dims design, parameter)"
         )
     lines = [
-        "# Which inputs separate impacts from clear releases",
+        "## Which inputs separate impacts from clear releases",
         "",
         f"An input separates the outcomes when its two-sample Kolmogorov-Smirnov test "
         f"rejects equal distributions in impacting and clear samples at the "
@@ -787,7 +787,7 @@ def indicator_summary(ds: xr.Dataset, *, alpha: float = 0.01, ks_threshold: floa
     params = [str(p) for p in ds["parameter"].values]
     for design in ds["design"].values:
         sub = ds.sel(design=design)
-        lines += ["", f"## Design `{design}`", ""]
+        lines += ["", f"### Design `{design}`", ""]
         if "n_impacts" in sub and "n_clear" in sub:
             lines.append(
                 f"{int(sub['n_impacts'])} impacting and {int(sub['n_clear'])} clear samples."
@@ -798,19 +798,16 @@ def indicator_summary(ds: xr.Dataset, *, alpha: float = 0.01, ks_threshold: floa
         if not np.isfinite(stat).any():
             lines.append("No KS statistic is available (one class is empty); nothing is ranked.")
             continue
-        sep = [
-            j
-            for j in range(len(params))
-            if math.isfinite(stat[j]) and pval[j] < alpha and stat[j] >= ks_threshold
-        ]
+        # the inputs this design varies (a file of several designs holds their union: NaN
+        # where a design does not vary an input, since both classes are non-empty here)
+        varied = [j for j in range(len(params)) if math.isfinite(stat[j])]
+        sep = [j for j in varied if pval[j] < alpha and stat[j] >= ks_threshold]
         sep.sort(key=lambda j: (-stat[j], params[j]))
-        rest = sorted(
-            (j for j in range(len(params)) if j not in sep), key=lambda j: (-stat[j], params[j])
-        )
+        rest = sorted((j for j in varied if j not in sep), key=lambda j: (-stat[j], params[j]))
         if sep:
             names = ", ".join(f"`{params[j]}`" for j in sep)
             lines += [
-                f"{len(sep)} of {len(params)} inputs separate the outcomes, "
+                f"{len(sep)} of {len(varied)} inputs separate the outcomes, "
                 f"strongest first: {names}.",
                 "",
                 "| rank | input | KS distance | KS p-value | PAWN median | S1 | ST |",
@@ -824,7 +821,7 @@ def indicator_summary(ds: xr.Dataset, *, alpha: float = 0.01, ks_threshold: floa
                     f"{_fmt(float(sub['ST_indicator'].values[j]))} |"
                 )
         else:
-            lines.append(f"None of the {len(params)} inputs separates the outcomes.")
+            lines.append(f"None of the {len(varied)} inputs separates the outcomes.")
         if rest:
             desc = ", ".join(
                 f"`{params[j]}` (KS {_fmt(stat[j])}, p {_fmt(pval[j], '.2g')})" for j in rest

@@ -278,6 +278,36 @@ def plot_temperature(ds: xr.Dataset) -> Figure:
     return fig
 
 
+def plot_indicator(ds: xr.Dataset) -> Figure:
+    """KS distance (impacting vs clear) and total Sobol' index of the indicator, per design.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        ``sensitivity/indicator.nc`` (:func:`stochsep.indicator.indicator_measures`).
+    """
+    designs = [str(d) for d in ds["design"].values]
+    params = [str(q) for q in ds["parameter"].values]
+    fig = _figure(
+        figsize=(max(6.0, 0.9 * len(params) + 2.0), 2.4 * len(designs) + 0.6), layout="constrained"
+    )
+    axes = fig.subplots(len(designs), 1, squeeze=False, sharex=True)[:, 0]
+    x = np.arange(len(params))
+    for ax, d in zip(axes, designs, strict=True):
+        c = ds.sel(design=d)
+        ks = np.nan_to_num(c["ks_statistic"].values)
+        st = np.nan_to_num(c["ST_indicator"].values)
+        err = np.nan_to_num(c["ST_indicator_conf"].values) if "ST_indicator_conf" in c else None
+        ax.bar(x - 0.2, ks, 0.4, label="KS distance (impact vs clear)")
+        ax.bar(x + 0.2, st, 0.4, yerr=err, capsize=2, label="ST of the impact indicator")
+        ax.set_title(f"design {d}", fontsize=9)
+        ax.set_ylim(0, 1)
+        ax.grid(axis="y", alpha=0.3)
+    axes[-1].set_xticks(x, params, rotation=30, ha="right", fontsize=8)
+    axes[0].legend(fontsize=7, loc="upper right")
+    return fig
+
+
 def plot_calibration(iterations: xr.Dataset, *, key: str, target: float) -> Figure:
     """Bisection iterates of a calibration: impact probability against the fitted key."""
     fig = _figure(figsize=(6, 4))

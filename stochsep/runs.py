@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -167,6 +168,16 @@ RULE_SECTIONS: dict[str, tuple[str, ...]] = {
     "sobol": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.n_resamples"),
     "pce": ("study", "seed", "stores", "sensitivity.designs", "sensitivity.pce_order"),
     "sensitivity_summary": ("study", "seed", "stores", "sensitivity.designs"),
+    "sensitivity_indicator": (
+        *PHYSICS,
+        "stores",
+        "envelope.airspeed",
+        "envelope.alpha",
+        "sensitivity.designs",
+        "sensitivity.level",
+        "sensitivity.n_base",
+        "sensitivity.n_resamples",
+    ),
     "release_limit": (*PHYSICS, "stores", "envelope.alpha", "release_limit"),
     "temperature": (
         *PHYSICS,
@@ -180,12 +191,19 @@ RULE_SECTIONS: dict[str, tuple[str, ...]] = {
 
 
 def _leaves(node: Any, prefix: str) -> list[tuple[str, Any]]:
+    """(dotted path, value) of every leaf; a key with a dot in it is bracketed: ``[a.b]``."""
     if isinstance(node, Mapping) and node:
         out: list[tuple[str, Any]] = []
         for k in sorted(node):
-            out += _leaves(node[k], f"{prefix}.{k}")
+            part = f"[{k}]" if "." in str(k) else str(k)
+            out += _leaves(node[k], f"{prefix}.{part}")
         return out
     return [(prefix, node)]
+
+
+def _path_parts(key: str) -> list[str]:
+    """The parts of a :func:`_leaves` path: split at dots outside brackets, brackets removed."""
+    return [p[1:-1] if p.startswith("[") else p for p in re.findall(r"\[[^\]]*\]|[^.]+", key)]
 
 
 def _node(cfg: Mapping[str, Any], dotted: str) -> Any:
@@ -231,7 +249,7 @@ def config_from_params(params: Sequence[str]) -> dict[str, Any]:
     for item in params:
         key, _, text = str(item).partition("=")
         node = raw
-        parts = key.split(".")
+        parts = _path_parts(key)
         for part in parts[:-1]:
             node = node.setdefault(part, {})
         node[parts[-1]] = json.loads(text)

@@ -31,6 +31,7 @@ from stochsep.runs import _merged
 from stochsep.sensitivity import parse_distribution
 
 __all__ = [
+    "INDICATOR_FILTER_SAMPLES",
     "OUTPUT_ATTRS",
     "STORE_PARAMETERS",
     "design_config",
@@ -38,6 +39,9 @@ __all__ = [
     "envelope_metrics",
     "expand_designs",
     "fraction_below_zero",
+    "indicator_of",
+    "indicator_parameters",
+    "indicator_samples",
 ]
 
 #: The store's parameters, which every design varies; a population design may add config keys.
@@ -270,3 +274,51 @@ def design_seed(config: Mapping[str, Any], design: str, kind: str) -> int:
         int(cfg["seed"]), spawn_key=(zlib.crc32(design.encode()), zlib.crc32(kind.encode()))
     )
     return int(ss.generate_state(1)[0])
+
+
+#: Independent trajectories per design for Monte Carlo filtering and PAWN.
+INDICATOR_FILTER_SAMPLES = 8192
+
+
+def indicator_parameters(config: Mapping[str, Any], design: str) -> dict[str, Any]:
+    """The inputs of one trajectory of a design: its parameters plus airspeed and alpha.
+
+    Airspeed (m/s) and alpha (degree) are uniform over ``envelope.airspeed`` and
+    ``envelope.alpha``: the per-trajectory impact indicator varies them too.
+    """
+    cfg = load_config(config)
+    env = cfg["envelope"]
+    specs = dict(expand_designs(cfg)[design])
+    for q in ("airspeed", "alpha"):
+        lo, hi = (float(x) for x in env[q])
+        specs[q] = {"distribution": "uniform", "lower": lo, "upper": hi}
+    return specs
+
+
+def indicator_samples(config: Mapping[str, Any], design: str, *, n: int, seed: int) -> xr.Dataset:
+    """``n`` independent trajectories of a design (:func:`indicator_parameters`), seeded.
+
+    Returns
+    -------
+    xarray.Dataset
+        One variable per input on ``sample`` (coordinate ``0 .. n - 1``), in its units.
+    """
+    specs = indicator_parameters(config, design)
+    u = np.random.default_rng(seed).random((n, len(specs)))
+    data = {}
+    for j, (q, spec) in enumerate(specs.items()):
+        dist = parse_distribution(spec, key=f"sensitivity.designs.{design}.parameters.{q}")
+        data[q] = ("sample", np.asarray(dist.inv(u[:, j]), dtype=float).reshape(-1))
+    return xr.Dataset(data, coords={"sample": np.arange(n)})
+
+
+def indicator_of(samples: xr.Dataset, cfg: Mapping[str, Any], threads: int | None) -> np.ndarray:
+    """The impact indicator (bool, one per sample row) at ``sensitivity.level``."""
+    names = [q for q in map(str, samples.data_vars) if q not in ("turbulence", "store")]
+    n = samples.sizes["sample"]
+    ds = xr.Dataset(
+        {q: ("sample", np.asarray(samples[q].values, float)) for q in names}
+        | {"turbulence": ("sample", np.full(n, cfg["sensitivity"]["level"]))},
+        coords={"sample": np.arange(n)},
+    )
+    return np.asarray(evaluate(ds, cfg, threads=threads)["impact"].values, dtype=bool)

@@ -15,16 +15,21 @@ from typing import Any
 import xarray as xr
 
 from stochsep.fields import concat, gather, provenance
+from stochsep.indicator import indicator_measures, indicator_summary
 from stochsep.io import atomic_path, open_dataset, write_netcdf
 from stochsep.pipeline import chunk_bounds, config_from_params, log
-from stochsep.plots import plot_sobol, save_figure
+from stochsep.plots import plot_indicator, plot_sobol, save_figure
 from stochsep.reports import sensitivity_summary
 from stochsep.sensitivity import n_pce_terms, pce_design, pce_fit, sobol_analyze, sobol_design
 from stochsep.sensitivity_model import (
+    INDICATOR_FILTER_SAMPLES,
     design_config,
     design_seed,
     envelope_metrics,
     expand_designs,
+    indicator_of,
+    indicator_parameters,
+    indicator_samples,
 )
 
 __all__ = [
@@ -32,6 +37,7 @@ __all__ = [
     "step_sens_evaluate",
     "step_sens_figure",
     "step_sens_gather",
+    "step_sens_indicator",
     "step_sens_sample",
     "step_sens_summary",
     "step_sobol",
@@ -139,11 +145,53 @@ def step_sens_figure(sobol: str, outputs: list[str]) -> None:
         )
 
 
-def step_sens_summary(sobol: str, pce: str, params: Sequence[str], output: str) -> None:
-    """The report section on sensitivity (``results/<study>/sensitivity/summary.md``)."""
+def step_sens_indicator(
+    params: Sequence[str], output: str, figures: Sequence[str], threads: int = 1
+) -> None:
+    """Measures for the yes/no outcome per design: ``sensitivity/indicator.nc`` and a figure.
+
+    Per design, :data:`INDICATOR_FILTER_SAMPLES` independent trajectories (its parameters,
+    airspeed and alpha) for Monte Carlo filtering and PAWN, and a Saltelli design of
+    ``sensitivity.n_base`` (at most 1024) for the Sobol' indices of the indicator itself.
+    """
+    cfg = config_from_params(params)
+    s = cfg["sensitivity"]
+    parts = []
+    for d in expand_designs(cfg):
+        c = design_config(cfg, d)
+        fs = indicator_samples(c, d, n=INDICATOR_FILTER_SAMPLES, seed=design_seed(c, d, "filter"))
+        sd = sobol_design(
+            indicator_parameters(c, d),
+            n_base=min(int(s["n_base"]), 1024),
+            seed=design_seed(c, d, "indicator"),
+        )
+        res = indicator_measures(
+            {d: (fs, indicator_of(fs, c, threads), (sd, indicator_of(sd, c, threads)))},
+            seed=design_seed(c, d, "indicator-bootstrap"),
+            n_resamples=int(s["n_resamples"]),
+        )
+        parts.append(res)
+        log(f"indicator {d}: {int(res['n_impacts'].sum())} impacts of {fs.sizes['sample']}")
+    ds = concat(parts, "design")
+    ds.attrs.update(provenance(cfg, "impact-indicator sensitivity measures"))
+    write_netcdf(ds, output)
+    for path in figures:
+        save_figure(plot_indicator(ds), path)
+
+
+def step_sens_summary(
+    sobol: str, pce: str, params: Sequence[str], output: str, indicator: str | None = None
+) -> None:
+    """The report section on sensitivity (``results/<study>/sensitivity/summary.md``).
+
+    With ``indicator`` (``sensitivity/indicator.nc``) it ends with which inputs separate
+    impacts from clear releases (:func:`stochsep.indicator.indicator_summary`).
+    """
     cfg = config_from_params(params)
     text = sensitivity_summary(
         open_dataset(sobol, what="sobol"), open_dataset(pce, what="pce"), expand_designs(cfg)
     )
+    if indicator:
+        text += "\n" + indicator_summary(open_dataset(indicator, what="indicator"))
     with atomic_path(output) as tmp:
         tmp.write_text(text)

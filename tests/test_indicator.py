@@ -288,8 +288,8 @@ def _made_up() -> xr.Dataset:
 
 def test_indicator_summary_from_made_up_numbers() -> None:
     text = ind.indicator_summary(_made_up())
-    sec_a, sec_b, sec_c = (text.split(f"## Design `{d}`")[1] for d in "ABC")
-    sec_a, sec_b = sec_a.split("## Design")[0], sec_b.split("## Design")[0]
+    sec_a, sec_b, sec_c = (text.split(f"### Design `{d}`")[1] for d in "ABC")
+    sec_a, sec_b = sec_a.split("### Design")[0], sec_b.split("### Design")[0]
     # A: a (0.50) and b (0.30) pass; c is significant but small, d large but p = 0.02
     assert "2 of 4 inputs separate the outcomes, strongest first: `a`, `b`." in sec_a
     assert "| 1 | `a` | 0.500 |" in sec_a and "| 2 | `b` | 0.300 |" in sec_a
@@ -382,3 +382,23 @@ def test_bad_settings(study) -> None:
         warnings.simplefilter("error")
         with pytest.raises(RuntimeWarning, match="constant"):
             ind.pawn(samples, np.ones(N))
+
+
+def test_designs_that_vary_different_inputs_are_summarised_on_their_own_inputs():
+    from stochsep.fields import concat
+
+    rng = np.random.default_rng(5)
+
+    def case(names):
+        x = {q: rng.uniform(0, 1, 4000) for q in names}
+        hit = x["x1"] + 0.1 * x["x2"] > 0.9
+        return xr.Dataset({q: ("sample", v) for q, v in x.items()}), hit
+
+    a = ind.indicator_measures({"A": case(["x1", "x2", "x3"])}, seed=1)
+    b = ind.indicator_measures({"B": case(["x1", "x2"])}, seed=1)
+    both = concat([a, b], "design")
+    assert np.isnan(both["ks_statistic"].sel(design="B", parameter="x3"))
+    text = ind.indicator_summary(both)
+    sec_b = text.split("### Design `B`")[1]
+    assert "of 2 inputs separate the outcomes, strongest first: `x1`" in sec_b
+    assert "`x3`" not in sec_b and "`x3`" in text.split("### Design `B`")[0]

@@ -110,3 +110,14 @@ def test_the_default_study_has_the_operational_design():
         ]
         is None
     )
+
+
+def test_rule_params_carry_dotted_parameter_names_through():
+    from stochsep.runs import config_from_params, rule_params
+
+    cfg = stochsep.load_config("config/config.yaml")
+    params = rule_params(cfg, "sensitivity_sample")
+    assert any(".parameters.[aircraft.mass].lower=35000.0" in p for p in params)
+    back = config_from_params(params)
+    assert back["sensitivity"]["designs"] == cfg["sensitivity"]["designs"]
+    assert "aircraft.mass" in back["sensitivity"]["designs"]["operational"]["parameters"]

@@ -110,7 +110,9 @@ def final_outputs():
         out += [
             f"{R}/sensitivity/sobol.nc",
             f"{R}/sensitivity/pce.nc",
+            f"{R}/sensitivity/indicator.nc",
             f"{R}/figures/sobol_indices.png",
+            f"{R}/figures/indicator_measures.png",
         ]
     return out
 

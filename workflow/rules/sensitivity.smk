@@ -141,10 +141,38 @@ rule sensitivity_figure:
         "../scripts/sensitivity_figure.py"
 
 
+rule sensitivity_indicator:
+    input:
+        KERNELS,
+    output:
+        nc=f"{R}/sensitivity/indicator.nc",
+        png=report(
+            f"{R}/figures/indicator_measures.png",
+            caption="../report/indicator.rst",
+            category="Sensitivity",
+        ),
+        svg=f"{R}/figures/indicator_measures.svg",
+    log:
+        f"{R}/logs/sensitivity/indicator.log",
+    benchmark:
+        f"{R}/benchmarks/sensitivity/indicator.tsv"
+    conda:
+        "../envs/stochsep.yaml"
+    threads: 2
+    resources:
+        mem_mb=attempt_scaled(2000),
+        runtime=attempt_scaled(30),
+    params:
+        *config_params("sensitivity_indicator"),
+    script:
+        "../scripts/sensitivity_indicator.py"
+
+
 rule sensitivity_summary:
     input:
         sobol=f"{R}/sensitivity/sobol.nc",
         pce=f"{R}/sensitivity/pce.nc",
+        indicator=f"{R}/sensitivity/indicator.nc",
     output:
         f"{R}/sensitivity/summary.md",
     log:
