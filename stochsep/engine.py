@@ -28,6 +28,7 @@ from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
 __all__ = [
     "OUTPUT_ATTRS",
     "ROW_KEYS",
+    "ROW_RANGES",
     "SAMPLE_ATTRS",
     "AeroMode",
     "aero_mode",
@@ -66,8 +67,8 @@ ROW_KEYS = (
     "aero.cd0",
     "aero.delta_cd0",
 )
-#: ROW_KEYS with their allowed range (closed unless noted in the message) and units
-_ROW_RANGES: dict[str, tuple[float, float, str]] = {
+#: The ROW_KEYS with an allowed range (closed) and its units
+ROW_RANGES: dict[str, tuple[float, float, str]] = {
     "aircraft.mass": (1e-9, math.inf, "kg"),
     "aircraft.wing_area": (1e-9, math.inf, "m^2"),
     "aircraft.cl_alpha": (1e-9, math.inf, "1/rad"),
@@ -409,7 +410,7 @@ def _row_values(ds: xr.Dataset, cfg: Mapping[str, Any]) -> dict[str, np.ndarray]
             )
         arr = raw.astype(float)
         _check_finite(name, arr)
-        lo, hi, units = _ROW_RANGES.get(name, (-math.inf, math.inf, ""))
+        lo, hi, units = ROW_RANGES.get(name, (-math.inf, math.inf, ""))
         _check(name, arr, (arr < lo) | (arr > hi), f"[{lo:g}, {hi:g}] {units}".strip())
         rows[name] = arr
     aero = cfg["aero"]

@@ -24,7 +24,7 @@ import numpy as np
 import xarray as xr
 
 from stochsep.config import load_config
-from stochsep.engine import ROW_KEYS, evaluate
+from stochsep.engine import ROW_KEYS, ROW_RANGES, evaluate
 from stochsep.errors import ConfigError
 from stochsep.fields import concat
 from stochsep.runs import _merged
@@ -104,7 +104,16 @@ def expand_designs(config: Mapping[str, Any] | None = None) -> dict[str, dict[st
                     )
             names = [*STORE_PARAMETERS, *extra]
             for q in names:
-                parse_distribution(params[q], key=f"{key}.parameters.{q}")
+                dist = parse_distribution(params[q], key=f"{key}.parameters.{q}")
+                if q in ROW_RANGES:
+                    lo, hi, units = ROW_RANGES[q]
+                    d_lo, d_hi = float(dist.lower[0]), float(dist.upper[0])
+                    if d_lo < lo or d_hi > hi:
+                        raise ConfigError(
+                            f"config key '{key}.parameters.{q}': the distribution's support "
+                            f"[{d_lo:g}, {d_hi:g}] leaves the key's allowed range "
+                            f"[{lo:g}, {hi:g}] {units}"
+                        )
             isa = [q for q in extra if q in ("atmosphere.altitude", "atmosphere.isa_offset")]
             if isa and design_config(cfg, name)["atmosphere"].get("density") is not None:
                 raise ConfigError(

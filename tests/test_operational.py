@@ -6,6 +6,7 @@ of each row under the config that sets that value.
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -121,3 +122,63 @@ def test_rule_params_carry_dotted_parameter_names_through():
     back = config_from_params(params)
     assert back["sensitivity"]["designs"] == cfg["sensitivity"]["designs"]
     assert "aircraft.mass" in back["sensitivity"]["designs"]["operational"]["parameters"]
+
+
+def test_a_distribution_leaving_the_keys_range_is_refused():
+    bad = {"aircraft.mass": {"distribution": "normal", "mean": 45e3, "std": 1e4}}
+    with pytest.raises(
+        ConfigError,
+        match=r"parameters.aircraft.mass': the distribution's support \[-37200, 127200\] leaves the key's allowed range \[1e-09, inf\] kg",
+    ):
+        expand_designs(_cfg(bad))
+    with pytest.raises(ConfigError, match="not a parameter of the envelope model"):
+        expand_designs(
+            _cfg({"aero.model": {"distribution": "uniform", "lower": 0.0, "upper": 1.0}})
+        )
+
+
+def test_sobol_over_config_keys_agrees_with_a_brute_force_first_order_estimate():
+    """S1 = Var(E[Y | X_i]) / Var(Y) by a double loop, Y the envelope mean clearance."""
+    from stochsep.sensitivity import sobol_analyze, sobol_design
+
+    spec = {
+        "aircraft.mass": {"distribution": "uniform", "lower": 35e3, "upper": 70e3},
+        "release.velocity.1": {"distribution": "uniform", "lower": -2.0, "upper": 0.0},
+    }
+    cfg = stochsep.load_config(
+        {
+            "sensitivity": {"grid": {"airspeed": 3, "alpha": 5}},
+            "envelope": {"airspeed": [55.0, 75.0]},
+        }
+    )
+    store = {"mass": 41.5, "length": 1.17, "diameter": 0.30}
+
+    def model(x: dict) -> np.ndarray:
+        n = len(next(iter(x.values())))
+        ds = xr.Dataset(
+            {q: ("sample", np.full(n, v)) for q, v in store.items()}
+            | {q: ("sample", np.asarray(v, float)) for q, v in x.items()},
+            coords={"sample": np.arange(n)},
+        )
+        return envelope_metrics(ds, cfg, threads=2)["mean_clearance"].values
+
+    design = sobol_design({**spec}, n_base=512, seed=3)
+    y = model({q: design[q].values for q in spec})
+    out = xr.Dataset({"mean_clearance": ("sample", y)}, coords={"sample": design["sample"]})
+    s1 = sobol_analyze(design, out, seed=4, n_resamples=200)["S1"].sel(output="mean_clearance")
+    rng = np.random.default_rng(9)
+    outer, inner = 100, 20
+    lows = {q: (v["lower"], v["upper"]) for q, v in spec.items()}
+    for q in spec:
+        other = next(k for k in spec if k != q)
+        xi = np.repeat(rng.uniform(*lows[q], outer), inner)
+        xo = rng.uniform(*lows[other], outer * inner)
+        y2 = model({q: xi, other: xo}).reshape(outer, inner)
+        # Var(E[Y|X_i]): the variance of the inner means less their own sampling variance
+        within = y2.var(axis=1, ddof=1).mean() / inner
+        brute = (y2.mean(axis=1).var(ddof=1) - within) / y2.var(ddof=1)
+        assert abs(float(s1.sel(parameter=q)) - brute) < 0.08, (
+            q,
+            float(s1.sel(parameter=q)),
+            brute,
+        )
