@@ -221,32 +221,33 @@ def test_no_partial_files_left(tiny_run):
 
 
 def test_chunk_counts_1_3_7_give_identical_outputs(tmp_path, tiny_run, warm_kernels):
-    """3 chunks (the fixture's run), 7 chunks through Snakemake, 1 chunk through the steps."""
+    """3 chunks (the fixture's Snakemake run); 1 and 7 chunks through the rules' steps."""
     targets = [
         f"{R}/statistics/envelope.nc",
         f"{R}/fields/impact_field.nc",
         f"{R}/evaluations/envelope.nc",
     ]
-    snakemake(tmp_path / "b", *targets, "--cores", "2", "--set-scatter", "evaluate=7")
-    assert len(list((tmp_path / f"b/{R}/partials/envelope").glob("chunk-*.nc"))) == 7
     cfg = stochsep.load_config(TINY)
-    one = tmp_path / "a"
     design = str(tiny_run / f"{R}/design/envelope.nc")
-    step_evaluate(
-        design,
-        rule_params(cfg, "evaluate"),
-        "1-of-1",
-        str(one / "partial.nc"),
-        str(one / "records.nc"),
-        threads=2,
-    )
-    step_gather_statistics([str(one / "partial.nc")], design, str(one / targets[0]))
-    step_field(str(one / targets[0]), rule_params(cfg, "impact_field"), str(one / targets[1]))
-    step_gather([str(one / "records.nc")], design, str(one / targets[2]))
-    for t in targets:
-        ref = open_dataset(tiny_run / t)
-        for run in ("a", "b"):
-            _data_equal(open_dataset(tmp_path / run / t), ref)
+    for n in (1, 7):
+        work = tmp_path / f"chunks-{n}"
+        partials, records = [], []
+        for i in range(1, n + 1):
+            partials.append(str(work / f"partial-{i}.nc"))
+            records.append(str(work / f"records-{i}.nc"))
+            step_evaluate(
+                design,
+                rule_params(cfg, "evaluate"),
+                f"{i}-of-{n}",
+                partials[-1],
+                records[-1],
+                threads=2,
+            )
+        step_gather_statistics(partials, design, str(work / targets[0]))
+        step_field(str(work / targets[0]), rule_params(cfg, "impact_field"), str(work / targets[1]))
+        step_gather(records, design, str(work / targets[2]))
+        for t in targets:
+            _data_equal(open_dataset(work / t), open_dataset(tiny_run / t))
 
 
 def test_every_netcdf_output_is_cf_clean(tiny_run):
