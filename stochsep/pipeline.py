@@ -475,30 +475,56 @@ def step_temperature(
     log(f"temperature scan: {ds.sizes['isa_offset']} offsets in {time.perf_counter() - t0:.1f} s")
 
 
-def step_compile(output: str) -> None:
+def _warm(level: str) -> list[str]:
+    """Compile (or load) the kernels one level's evaluate needs; strong adds the trajectory."""
+    import numba
+
+    from stochsep.engine import evaluate, trajectory
+
+    base = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
+    ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in base.items()}, coords={"sample": [0]})
+    ds["turbulence"] = ("sample", np.asarray([level]))
+    numba.set_num_threads(1)
+    t0 = time.perf_counter()
+    evaluate(ds, None)
+    lines = [f"evaluate, turbulence {level}: {time.perf_counter() - t0:.1f} s"]
+    if level != "none":
+        t0 = time.perf_counter()
+        trajectory(None, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
+        lines.append(f"trajectory: {time.perf_counter() - t0:.1f} s")
+    return lines
+
+
+def step_compile(output: str, workers: int = 2) -> None:
     """Compile (or load from numba's cache) every kernel path once, before the scattered jobs.
 
     Without this, the first jobs that start in parallel would each compile the same kernels.
-    Writes a short record of what was compiled and how long it took.
+    The calm driver and the turbulent paths compile in two processes at once (each numba
+    compilation is single-threaded) when ``workers`` >= 2. Writes a short record of what was
+    compiled and how long it took.
     """
+    import subprocess
+
     import numba
 
     import stochsep
-    from stochsep.engine import evaluate, trajectory
 
     lines = [f"stochsep {stochsep.__version__}, numba {numba.__version__}"]
-    base = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
-    for level in ("none", "strong"):
-        ds = xr.Dataset(
-            {k: ("sample", np.asarray(v)) for k, v in base.items()}, coords={"sample": [0]}
-        )
-        ds["turbulence"] = ("sample", np.asarray([level]))
-        t0 = time.perf_counter()
-        evaluate(ds, None)
-        lines.append(f"evaluate, turbulence {level}: {time.perf_counter() - t0:.1f} s")
     t0 = time.perf_counter()
-    trajectory(None, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
-    lines.append(f"trajectory: {time.perf_counter() - t0:.1f} s")
+    if workers >= 2:
+        code = "import json, sys; from stochsep.pipeline import _warm; print(json.dumps(_warm(sys.argv[1])))"
+        procs = [
+            subprocess.Popen([sys.executable, "-c", code, level], stdout=subprocess.PIPE, text=True)
+            for level in ("none", "strong")
+        ]
+        for level, proc in zip(("none", "strong"), procs, strict=True):
+            out, _ = proc.communicate()
+            if proc.returncode != 0:
+                raise RuntimeError(f"compiling the kernels for turbulence {level} failed")
+            lines += json.loads(out.strip().splitlines()[-1])
+    else:
+        lines += _warm("none") + _warm("strong")
+    lines.append(f"all: {time.perf_counter() - t0:.1f} s wall, {max(1, workers)} process(es)")
     for line in lines:
         log(line)
     with atomic_path(output) as tmp:

@@ -7,7 +7,8 @@ rule compile_kernels:
         f"{R}/benchmarks/compile_kernels.tsv"
     conda:
         "../envs/stochsep.yaml"
-    threads: 1
+    # the calm and the turbulent kernels compile in two processes at once
+    threads: 2
     resources:
         mem_mb=attempt_scaled(1000),
         runtime=attempt_scaled(10),
