@@ -16,6 +16,7 @@ pipeline steps are in :mod:`stochsep.sensitivity_steps`, the report builder in
 
 from __future__ import annotations
 
+import math
 import zlib
 from collections.abc import Mapping
 from typing import Any
@@ -33,6 +34,7 @@ from stochsep.sensitivity import parse_distribution
 __all__ = [
     "INDICATOR_FILTER_SAMPLES",
     "OUTPUT_ATTRS",
+    "SAMPLE_PARAMETERS",
     "STORE_PARAMETERS",
     "design_config",
     "design_seed",
@@ -46,6 +48,13 @@ __all__ = [
 
 #: The store's parameters, which every design varies; a population design may add config keys.
 STORE_PARAMETERS = ("mass", "length", "diameter")
+#: Sample variables a population design may name, with their allowed range and units. A
+#: named one replaces that axis of the inner envelope grid by the sample's value (both named:
+#: one trajectory per sample, whose indicator and clearance are the outputs).
+SAMPLE_PARAMETERS: dict[str, tuple[float, float, str]] = {
+    "airspeed": (1e-9, math.inf, "m/s"),
+    "alpha": (-90.0, 90.0, "degree"),
+}
 
 OUTPUT_ATTRS = {
     "impact_probability": {
@@ -96,17 +105,17 @@ def expand_designs(config: Mapping[str, Any] | None = None) -> dict[str, dict[st
                 raise ConfigError(f"config key '{key}.parameters': missing {sorted(missing)}")
             extra = [q for q in params if q not in STORE_PARAMETERS]
             for q in extra:
-                if q not in ROW_KEYS:
+                if q not in ROW_KEYS and q not in SAMPLE_PARAMETERS:
                     raise ConfigError(
                         f"config key '{key}.parameters.{q}': not a parameter of the envelope "
-                        f"model; allowed: mass, length, diameter and the config keys "
-                        f"{', '.join(ROW_KEYS)}"
+                        f"model; allowed: mass, length, diameter, airspeed, alpha and the "
+                        f"config keys {', '.join(ROW_KEYS)}"
                     )
             names = [*STORE_PARAMETERS, *extra]
             for q in names:
                 dist = parse_distribution(params[q], key=f"{key}.parameters.{q}")
-                if q in ROW_RANGES:
-                    lo, hi, units = ROW_RANGES[q]
+                if q in ROW_RANGES or q in SAMPLE_PARAMETERS:
+                    lo, hi, units = {**ROW_RANGES, **SAMPLE_PARAMETERS}[q]
                     d_lo, d_hi = float(dist.lower[0]), float(dist.upper[0])
                     if d_lo < lo or d_hi > hi:
                         raise ConfigError(
@@ -245,28 +254,38 @@ def _envelope_metrics_block(
     env = cfg["envelope"]
     sg = cfg["sensitivity"]["grid"]
     (v0, v1), (a0, a1) = env["airspeed"], env["alpha"]
-    v = np.linspace(v0, v1, sg["airspeed"])
-    a = np.linspace(a0, a1, sg["alpha"])
+    # an axis that the design names as a parameter is the sample's value, not a grid
+    v = np.zeros(1) if "airspeed" in samples else np.linspace(v0, v1, sg["airspeed"])
+    a = np.zeros(1) if "alpha" in samples else np.linspace(a0, a1, sg["alpha"])
     V, A = np.meshgrid(v, a, indexing="ij")
     G = V.size
     n = samples.sizes["sample"]
     idx = np.asarray(samples["sample"].values) if "sample" in samples.coords else np.arange(n)
     # the store parameters and the config keys of the design, each repeated over the grid
     names = [q for q in map(str, samples.data_vars) if q in STORE_PARAMETERS or "." in q]
+
+    def axis(name: str, grid: np.ndarray) -> np.ndarray:
+        if name in samples:
+            return np.repeat(np.asarray(samples[name].values, float), G)
+        return np.tile(grid.ravel(), n)
+
     inner = xr.Dataset(
         {q: ("sample", np.repeat(np.asarray(samples[q].values, float), G)) for q in names}
         | {
-            "airspeed": ("sample", np.tile(V.ravel(), n)),
-            "alpha": ("sample", np.tile(A.ravel(), n)),
+            "airspeed": ("sample", axis("airspeed", V)),
+            "alpha": ("sample", axis("alpha", A)),
             "turbulence": ("sample", np.full(n * G, cfg["sensitivity"]["level"])),
         },
         coords={"sample": (np.repeat(idx.astype(np.int64), G) * G + np.tile(np.arange(G), n))},
     )
     ev = evaluate(inner, cfg, threads=threads)
     c = ev["min_clearance"].values.reshape(n, v.size, a.size)
-    frac_alpha = fraction_below_zero(c, a)
+    if a.size > 1:
+        frac_alpha, mean_alpha = fraction_below_zero(c, a), _trapezoid_mean(c, a)
+    else:  # alpha per sample: the indicator and the clearance themselves
+        frac_alpha, mean_alpha = (c[:, :, 0] <= 0.0).astype(float), c[:, :, 0]
     p = _trapezoid_mean(frac_alpha, v) if v.size > 1 else frac_alpha[:, 0]
-    mc = _trapezoid_mean(_trapezoid_mean(c, a), v)
+    mc = _trapezoid_mean(mean_alpha, v) if v.size > 1 else mean_alpha[:, 0]
     out = xr.Dataset(
         {"impact_probability": ("sample", p), "mean_clearance": ("sample", mc)},
         coords={"sample": idx},
@@ -299,8 +318,9 @@ def indicator_parameters(config: Mapping[str, Any], design: str) -> dict[str, An
     env = cfg["envelope"]
     specs = dict(expand_designs(cfg)[design])
     for q in ("airspeed", "alpha"):
-        lo, hi = (float(x) for x in env[q])
-        specs[q] = {"distribution": "uniform", "lower": lo, "upper": hi}
+        if q not in specs:  # (unless the design names it)
+            lo, hi = (float(x) for x in env[q])
+            specs[q] = {"distribution": "uniform", "lower": lo, "upper": hi}
     return specs
 
 

@@ -182,3 +182,46 @@ def test_sobol_over_config_keys_agrees_with_a_brute_force_first_order_estimate()
             float(s1.sel(parameter=q)),
             brute,
         )
+
+
+def test_a_design_may_name_airspeed_and_alpha():
+    from stochsep.engine import evaluate
+    from stochsep.sensitivity_model import fraction_below_zero
+
+    v_spec = {"airspeed": {"distribution": "uniform", "lower": 50.0, "upper": 80.0}}
+    a_spec = {"alpha": {"distribution": "uniform", "lower": 0.0, "upper": 90.0}}
+    cfg = _cfg({**v_spec})
+    assert "airspeed" in expand_designs(cfg)["op"]
+    store = {"mass": [41.5, 44.0], "length": [1.17, 1.2], "diameter": [0.3, 0.31]}
+    ds = xr.Dataset(
+        {q: ("sample", v) for q, v in store.items()} | {"airspeed": ("sample", [62.0, 71.0])},
+        coords={"sample": [0, 1]},
+    )
+    got = envelope_metrics(ds, cfg, threads=2)
+    a = np.linspace(0.0, 90.0, 7)  # the sensitivity grid's alpha axis (_cfg: 7 points)
+    for i in range(2):
+        grid = xr.Dataset(
+            {q: ("sample", np.full(7, store[q][i])) for q in store}
+            | {"airspeed": ("sample", np.full(7, ds["airspeed"].values[i])), "alpha": ("sample", a)}
+        )
+        c = evaluate(grid, cfg)["min_clearance"].values
+        assert got["mean_clearance"].values[i] == pytest.approx(
+            np.trapezoid(c, a) / 90.0, rel=1e-12
+        )
+        assert got["impact_probability"].values[i] == pytest.approx(
+            fraction_below_zero(c[None, :], a)[0], abs=1e-12
+        )
+    # both named: one trajectory per sample, its indicator and clearance
+    both = _cfg({**v_spec, **a_spec})
+    one = ds.assign(alpha=("sample", [35.0, 80.0]))
+    got = envelope_metrics(one, both, threads=2)
+    ref = evaluate(one, both)
+    np.testing.assert_array_equal(got["mean_clearance"].values, ref["min_clearance"].values)
+    np.testing.assert_array_equal(
+        got["impact_probability"].values, ref["impact"].values.astype(float)
+    )
+    with pytest.raises(
+        ConfigError,
+        match=r"parameters.alpha': the distribution's support \[0, 120\] leaves the key's allowed range \[-90, 90\] degree",
+    ):
+        expand_designs(_cfg({"alpha": {"distribution": "uniform", "lower": 0.0, "upper": 120.0}}))
