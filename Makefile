@@ -4,6 +4,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.stochsep-installed
+DEVSTAMP := $(VENV)/.stochsep-dev-installed
 CORES  ?= $(shell nproc 2>/dev/null || echo 2)
 CONFIG ?= config/config.yaml
 SNAKE  := $(BIN)/snakemake --snakefile Snakefile --configfile $(CONFIG)
@@ -12,11 +13,19 @@ STUDY   = $(shell $(BIN)/python -c "import sys, yaml; c = {}; [c.update(yaml.saf
 
 .PHONY: run test report lint bench bench-scale clean-results
 
+# `make run` installs the package and what it runs on; `make test` adds the dev tools
+# (test runner, linters, type checker, CF checker, Slurm plugin) on top.
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(BIN)/python -m pip install --quiet -e .
 	touch $(STAMP)
+
+$(DEVSTAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	touch $(STAMP) $(DEVSTAMP)
 
 run: $(STAMP)
 	$(SNAKE) --cores $(CORES) --workflow-profile workflow/profiles/default
@@ -25,11 +34,11 @@ run: $(STAMP)
 
 # The lint gate runs first: `make test` fails on any lint finding.
 # In CI (CI=true) the Slurm test must not skip: a broken cluster setup is a failure.
-test: $(STAMP)
+test: $(DEVSTAMP)
 	$(MAKE) lint
 	STOCHSEP_REQUIRE_SLURM="$${STOCHSEP_REQUIRE_SLURM:-$${CI:+1}}" $(BIN)/pytest
 
-lint: $(STAMP)
+lint: $(DEVSTAMP)
 	$(BIN)/ruff check stochsep tests workflow benchmarks
 	$(BIN)/ruff format --check stochsep tests workflow benchmarks
 	$(BIN)/mypy stochsep

@@ -39,6 +39,7 @@ __all__ = [
     "stream_key",
     "tail_segment",
     "trajectory",
+    "warm",
 ]
 
 REQUIRED = ("mass", "length", "diameter", "airspeed", "alpha")
@@ -1033,3 +1034,51 @@ def trajectory(
         }
     )
     return res
+
+
+#: the kernel paths :func:`warm` compiles: each is one numba entry point with what it links
+KERNEL_PATHS = ("calm", "general", "turbulent", "trajectory", "steered")
+
+
+def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
+    """Compile (or load from numba's cache) the named kernel paths, one trajectory each.
+
+    ``calm``: the plain lane variant (a calm, constant-coefficient study); ``general``: the
+    general lane variant (``aero.hold: pitch_attitude``, and a turbulent block whose fast path
+    gives up); ``turbulent``: the turbulent lane variant; ``trajectory``: :func:`trajectory`'s
+    reference kernel; ``steered``: the reference kernel's parallel driver, which runs
+    :func:`evaluate` with ``innovations`` and the rows no lane takes (tabulated aerodynamics
+    with the attitude held). Each path compiles only
+    what it links, so that two processes can warm disjoint sets at once (the pipeline's compile
+    step). Returns the wall seconds per path, in the order given.
+    """
+    import time
+
+    unknown = sorted(set(paths) - set(KERNEL_PATHS))
+    if unknown:
+        raise ValueError(f"warm: unknown kernel paths {unknown}; known: {list(KERNEL_PATHS)}")
+    one = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
+
+    def samples(level: str) -> xr.Dataset:
+        ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in one.items()})
+        ds["turbulence"] = ("sample", np.asarray([level]))
+        return ds
+
+    cfg = load_config(None)
+    held = load_config({**cfg, "aero": {**cfg["aero"], "hold": "pitch_attitude"}})
+    seconds: dict[str, float] = {}
+    for path in paths:
+        t0 = time.perf_counter()
+        if path == "calm":
+            evaluate(samples("none"), cfg)
+        elif path == "general":
+            evaluate(samples("none"), held)
+        elif path == "turbulent":
+            evaluate(samples("strong"), cfg)
+        elif path == "trajectory":
+            trajectory(cfg, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
+        else:
+            ds = samples("strong")
+            evaluate(ds, cfg, innovations=innovations(ds, cfg))
+        seconds[path] = time.perf_counter() - t0
+    return seconds

@@ -475,32 +475,27 @@ def step_temperature(
     log(f"temperature scan: {ds.sizes['isa_offset']} offsets in {time.perf_counter() - t0:.1f} s")
 
 
-def _warm(level: str) -> list[str]:
-    """Compile (or load) the kernels one level's evaluate needs; strong adds the trajectory."""
+#: the kernel paths (:data:`stochsep.engine.KERNEL_PATHS`) each compile process warms: two
+#: disjoint sets of about the same compile time, so that no function compiles in both
+_WARM_GROUPS = (("calm", "turbulent"), ("general", "trajectory", "steered"))
+
+
+def _warm(paths: str) -> list[str]:
+    """Compile (or load) the comma-separated kernel paths; one line of seconds per path."""
     import numba
 
-    from stochsep.engine import evaluate, trajectory
+    from stochsep.engine import warm
 
-    base = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
-    ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in base.items()}, coords={"sample": [0]})
-    ds["turbulence"] = ("sample", np.asarray([level]))
     numba.set_num_threads(1)
-    t0 = time.perf_counter()
-    evaluate(ds, None)
-    lines = [f"evaluate, turbulence {level}: {time.perf_counter() - t0:.1f} s"]
-    if level != "none":
-        t0 = time.perf_counter()
-        trajectory(None, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
-        lines.append(f"trajectory: {time.perf_counter() - t0:.1f} s")
-    return lines
+    return [f"{path}: {sec:.1f} s" for path, sec in warm(paths.split(",")).items()]
 
 
 def step_compile(output: str, workers: int = 2) -> None:
     """Compile (or load from numba's cache) every kernel path once, before the scattered jobs.
 
     Without this, the first jobs that start in parallel would each compile the same kernels.
-    The calm driver and the turbulent paths compile in two processes at once (each numba
-    compilation is single-threaded) when ``workers`` >= 2. Writes a short record of what was
+    The kernel paths compile in two processes at once (each numba compilation is
+    single-threaded; :data:`_WARM_GROUPS`) when ``workers`` >= 2. Writes a short record of what was
     compiled and how long it took.
     """
     import subprocess
@@ -511,19 +506,20 @@ def step_compile(output: str, workers: int = 2) -> None:
 
     lines = [f"stochsep {stochsep.__version__}, numba {numba.__version__}"]
     t0 = time.perf_counter()
+    groups = [",".join(g) for g in _WARM_GROUPS]
     if workers >= 2:
         code = "import json, sys; from stochsep.pipeline import _warm; print(json.dumps(_warm(sys.argv[1])))"
         procs = [
-            subprocess.Popen([sys.executable, "-c", code, level], stdout=subprocess.PIPE, text=True)
-            for level in ("none", "strong")
+            subprocess.Popen([sys.executable, "-c", code, group], stdout=subprocess.PIPE, text=True)
+            for group in groups
         ]
-        for level, proc in zip(("none", "strong"), procs, strict=True):
+        for group, proc in zip(groups, procs, strict=True):
             out, _ = proc.communicate()
             if proc.returncode != 0:
-                raise RuntimeError(f"compiling the kernels for turbulence {level} failed")
+                raise RuntimeError(f"compiling the kernel paths {group} failed")
             lines += json.loads(out.strip().splitlines()[-1])
     else:
-        lines += _warm("none") + _warm("strong")
+        lines += _warm(",".join(groups))
     lines.append(f"all: {time.perf_counter() - t0:.1f} s wall, {max(1, workers)} process(es)")
     for line in lines:
         log(line)

@@ -71,16 +71,11 @@ def warm_kernels() -> float:
     A test that times a subprocess running the kernels asks for this first: a cold compile
     (~80 s, more on a busy machine) then happens here, outside any timeout. Subprocesses of
     this checkout's stochsep (the CLI, Snakemake jobs, Slurm jobs on this machine) share its
-    numba cache in ``stochsep/core/__pycache__``. The calls are the pipeline's compile step
-    through the public API: calm and strong ``evaluate`` and one ``trajectory``.
+    numba cache (``stochsep.core.CACHE_DIR``). The calls are the pipeline's compile step:
+    :func:`stochsep.engine.warm` on every kernel path.
     """
-    import stochsep
+    from stochsep.engine import warm
 
     t0 = time.monotonic()
-    one = {"mass": [33.0], "length": [0.9], "diameter": [0.3], "airspeed": [60.0], "alpha": [40.0]}
-    for level in ("none", "strong"):
-        ds = xr.Dataset({k: ("sample", np.asarray(v)) for k, v in one.items()})
-        ds["turbulence"] = ("sample", np.asarray([level]))
-        stochsep.evaluate(ds)
-    stochsep.trajectory(mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
+    warm()
     return time.monotonic() - t0

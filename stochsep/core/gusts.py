@@ -55,9 +55,9 @@ Performance
 -----------
 All ``gust_*`` functions are declared ``inline="always"`` so that numba inlines
 them into the caller's IR: a non-inlined call costs ~15 ns of array reference counting, more than
-the whole level-``none`` step. Numba's on-disk cache does not track callees in other modules:
-after editing this module or :mod:`stochsep.core.rng`, delete the stale ``*.nbi``/``*.nbc`` files
-of the calling kernels (``__pycache__``).
+the whole level-``none`` step. Numba's on-disk cache does not track callees in other modules;
+the cache directory is keyed by a hash of this package's sources (:mod:`stochsep.core`), so an
+edit here never runs stale kernels.
 """
 
 from __future__ import annotations

@@ -604,7 +604,7 @@ def workspace():
     )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     """:func:`run_one` on column i of P (NP, n) and I (NI, n), writing column i of out (NOUT, n).
 
@@ -633,7 +633,7 @@ def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
 # LANES independent trajectories fill the pipeline. Rare work (the bisection refinement, gust
 # grid generation, loading a new trajectory into a lane whose trajectory ended) is scalar.
 #
-# Three variants (run_chunk picks one per chunk): plain (mode 0, no turbulence: the whole RK4
+# Three variants (run_batch picks one per column block): plain (mode 0, no turbulence: the whole RK4
 # step in one lane loop); turbulent (mode 0, with or without turbulence: the chunk's streams
 # are keyed and each row's estimated gust points generated up front in a column block, SIMD
 # across the rows; before each step a row whose points end before a bound on the step's
@@ -1170,7 +1170,7 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
     return int(span / dx) + _STEP_AHEAD + 3 * _WIN
 
 
-def _lanes_variant(TURB, GENERAL, FALLBACK=True):
+def _lanes_variant(TURB, GENERAL):
     """The lane kernel for rows [lo, hi), compiled on its own for one pair of flags.
 
     TURB, GENERAL (constants of the closure): neither, every row is mode 0 without turbulence;
@@ -1185,10 +1185,10 @@ def _lanes_variant(TURB, GENERAL, FALLBACK=True):
     wrappers: numba's IR inliner deep-copies the callee block by block together with its whole
     variable scope, which is quadratic in the size of this function.
 
-    FALLBACK (constant): the rows that no lane takes (:func:`_lane_eligible`) are run by
-    :func:`run_column` first. Without it the caller guarantees that every row is eligible, and
-    numba prunes the branch, so that the variant does not compile the reference kernel (the
-    calm driver :func:`run_batch_calm`, a short cold start).
+    The rows that no lane takes (:func:`_lane_eligible`) are skipped: the drivers run them on
+    :func:`run_column` (:func:`run_batch`). A variant holds no call of the reference kernel, so
+    that its compilation does not include :func:`run_one` (numba links a callee's IR into every
+    caller and generates its machine code again there).
     """
 
     def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, slack):
@@ -1229,14 +1229,6 @@ def _lanes_variant(TURB, GENERAL, FALLBACK=True):
         else:
             cg = np.empty(0)
         capf = float(cap)
-        if FALLBACK:
-            ws = workspace()
-            rec = np.zeros((0, 8))
-            for i in range(lo, hi):
-                if not _lane_eligible(I, i, t_max):
-                    flags[i] = run_column(
-                        P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws
-                    )
         nxt = _lane_next(I, lo, hi, t_max)
         nact = 0
         for l in range(LANES):
@@ -1703,47 +1695,6 @@ _lanes_plain = _lanes_variant(False, False)
 _lanes_turb = _lanes_variant(True, False)
 #: rows [lo, hi) with modes 0/1 and turbulence per lane
 _lanes_general = _lanes_variant(False, True)
-#: rows [lo, hi) when every row is mode 0 without turbulence and on a lane (no fallback)
-_lanes_calm = _lanes_variant(False, False, False)
-
-
-@njit(cache=True, error_model="numpy")
-def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) on the lane kernel (serially), in blocks of at most COLS rows.
-
-    The column blocks of the random streams and gust points hold COLS rows.
-    """
-    for b in range(lo, hi, COLS):
-        _run_block(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, min(hi, b + COLS))
-
-
-@njit(cache=True, error_model="numpy")
-def _run_block(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) (hi - lo <= COLS) on the lane kernel: the plain, turbulent or general variant.
-
-    The turbulent one hands the rows to the general one when it gives up.
-    """
-    # The lane count reaches the lane loops as a value LLVM cannot fold to the constant LANES:
-    # with a constant trip count of 8 it unrolls them fully and leaves scalar code; with a
-    # run-time one its loop vectoriser emits packed (AVX) arithmetic across the lanes.
-    nl = LANES if hi > lo else 0
-    general = False
-    turbulent = False
-    for i in range(lo, hi):
-        general |= I[0, i] != 0
-        turbulent |= I[1, i] >= 0
-    if not general and turbulent:
-        # (the rare bound overrun sends the rows to the general path: same results)
-        general = (
-            _lanes_turb(
-                P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, _SLACK
-            )
-            != 0
-        )
-    if general:
-        _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, 0.0)
-    elif not turbulent:
-        _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, 0.0)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -1809,71 +1760,148 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
 #: one column block of the lane kernel)
 _CHUNK = COLS
 
+# Drivers. Each is one parallel loop over column blocks (or rows) that calls one kernel
+# variant directly: numba links a callee's IR into its caller and optimises and generates the
+# machine code of the whole again, so every level of njit calls between a driver and a variant,
+# and every variant a driver can reach, is compiled once more. The choice of variant per block
+# is made in Python (run_batch), and each driver compiles only what its blocks need.
+
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    nchunk = (hi - lo + _CHUNK - 1) // _CHUNK
-    for c in prange(nchunk):
-        run_chunk(
-            P,
-            I,
-            G,
-            tb,
-            tcl,
-            tcd,
-            gust_table,
-            seed_words,
-            out,
-            flags,
-            lo + c * _CHUNK,
-            min(hi, lo + (c + 1) * _CHUNK),
+def _drive_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
+    """The plain lane variant on the column blocks [starts[c], min(hi, starts[c] + COLS))."""
+    for c in prange(starts.size):
+        b = starts[c]
+        e = min(hi, b + COLS)
+        # The lane count reaches the lane loops as a value LLVM cannot fold to the constant
+        # LANES: with a constant trip count of 8 it unrolls them fully and leaves scalar code;
+        # with a run-time one its loop vectoriser emits packed (AVX) arithmetic across lanes.
+        nl = LANES if e > b else 0
+        _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _drive_turb(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi, gave_up):
+    """The turbulent lane variant on column blocks (see :func:`_drive_plain`).
+
+    ``gave_up[c]`` (int64) is set to the step at which block c's turbulent path gave up, or 0:
+    such a block must be run again on the general path.
+    """
+    for c in prange(starts.size):
+        b = starts[c]
+        e = min(hi, b + COLS)
+        nl = LANES if e > b else 0
+        gave_up[c] = _lanes_turb(
+            P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, _SLACK
         )
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _drive_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
+    """The general lane variant on column blocks (see :func:`_drive_plain`)."""
+    for c in prange(starts.size):
+        b = starts[c]
+        e = min(hi, b + COLS)
+        nl = LANES if e > b else 0
+        _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
+
+
+#: rows per parallel work item of the reference-kernel drivers
+_ROW_CHUNK = 32
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _drive_columns(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, rows, Z, need):
+    """:func:`run_column` on the listed rows (int64), 32 rows per work item, one workspace each.
+
+    ``Z`` (``float64[n, K, 3]``): with n > 0, row i's gust innovations (:func:`run_steered`),
+    ``need[i]`` receives its number of gust grid points and :data:`FLAG_SHORT` is set where that
+    exceeds K; with n = 0 (``Z`` of shape (0, 0, 3)) the rows draw from their seeded streams and
+    ``need`` is not touched.
+    """
+    n = rows.size
+    steered = Z.shape[0] > 0
+    K = Z.shape[1]
+    for c in prange((n + _ROW_CHUNK - 1) // _ROW_CHUNK):
+        ws = workspace()
+        rec = np.zeros((0, 8))
+        nbuf = ws[1]
+        for j in range(c * _ROW_CHUNK, min(n, (c + 1) * _ROW_CHUNK)):
+            i = rows[j]
+            wsi = ws
+            if steered:
+                wsi = (ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8], Z[i])
+            nbuf[0] = 0
+            fl = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, wsi)
+            if steered:
+                need[i] = nbuf[0] if I[1, i] >= 0 else 0
+                if need[i] > K:
+                    fl |= FLAG_SHORT
+            flags[i] = fl
+
+
+#: the empty innovations and counts of :func:`_drive_columns` on the seeded streams
+_NO_Z = np.zeros((0, 0, 3))
+_NO_NEED = np.zeros(0, np.int64)
+
+
+def _blocks(I, G, lo, hi):
+    """The routing of rows [lo, hi) (see :func:`run_batch`).
+
+    Returns the rows no lane takes, and the starts (int64) of the column blocks of COLS rows
+    from lo for the plain, turbulent and general variants: general where a row of the block
+    has an aerodynamic mode other than 0, else turbulent where a row has turbulence, else plain.
+    """
+    mode = I[0, lo:hi]
+    off = np.flatnonzero((mode == 2) | (not (0.0 < G[1] - 1e-12))).astype(np.int64) + lo
+    starts = np.arange(lo, hi, COLS, dtype=np.int64)
+    nb = starts.size
+    pad = nb * COLS - (hi - lo)
+    general = np.concatenate((mode != 0, np.zeros(pad, bool))).reshape(nb, COLS).any(axis=1)
+    turb = np.concatenate((I[1, lo:hi] >= 0, np.zeros(pad, bool))).reshape(nb, COLS).any(axis=1)
+    return off, starts[~general & ~turb], starts[~general & turb], starts[general]
 
 
 def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
     """Integrate the independent trajectories ``lo:hi`` (default: all) in parallel.
 
     ``P`` (NP, n), ``I`` (NI, n): one column per trajectory (see the module docstring and
-    :func:`run_one`). Chunks of ``_CHUNK`` columns go to the lane kernel (:func:`run_chunk`),
-    dynamically scheduled one chunk at a time (costs vary a lot with airspeed and alpha). Per
-    trajectory the arithmetic is exactly run_one's and the random stream depends only on its
-    own column, so the results are bit-identical to run_one's, whatever the thread count, the
-    chunking or the order of the columns. ``out`` (NOUT, n) and ``flags`` (n,) are written in
-    place.
+    :func:`run_one`). Column blocks of ``COLS`` rows go to a lane variant (plain, turbulent or
+    general: :func:`_blocks`), dynamically scheduled one block at a time (costs vary a lot with
+    airspeed and alpha); a turbulent block whose path gives up is run again on the general
+    path, and the rows no lane takes on :func:`run_column`. Per trajectory the arithmetic is
+    exactly run_one's and the random stream depends only on its own column, so the results are
+    bit-identical to run_one's, whatever the thread count, the chunking or the order of the
+    columns. ``out`` (NOUT, n) and ``flags`` (n,) are written in place.
     """
     if hi is None:
         hi = P.shape[1]
+    if hi <= lo:
+        return
+    args = (P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags)
+    off, plain, turb, general = _blocks(I, G, lo, hi)
     with numba.parallel_chunksize(1):
-        _run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+        if off.size:
+            _drive_columns(*args, off, _NO_Z, _NO_NEED)
+        if plain.size:
+            _drive_plain(*args, plain, hi)
+        if turb.size:
+            gave_up = np.zeros(turb.size, np.int64)
+            _drive_turb(*args, turb, hi, gave_up)
+            # (the rare bound overrun sends the block to the general path: same results)
+            general = np.sort(np.concatenate((general, turb[gave_up != 0])))
+        if general.size:
+            _drive_general(*args, general, hi)
 
 
-@njit(cache=True, error_model="numpy")
-def _calm_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) on the calm lane variant, in blocks of at most COLS rows."""
-    for b in range(lo, hi, COLS):
-        e = min(hi, b + COLS)
-        nl = LANES if e > b else 0  # a run-time lane count (see _run_block)
-        _lanes_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def _run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    nchunk = (hi - lo + _CHUNK - 1) // _CHUNK
-    for c in prange(nchunk):
-        _calm_chunk(
-            P,
-            I,
-            G,
-            tb,
-            tcl,
-            tcd,
-            gust_table,
-            seed_words,
-            out,
-            flags,
-            lo + c * _CHUNK,
-            min(hi, lo + (c + 1) * _CHUNK),
-        )
+def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
+    """Rows [lo, hi) as :func:`run_batch` runs them, on one thread."""
+    old = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+    finally:
+        numba.set_num_threads(old)
 
 
 def calm_batch(I, G):
@@ -1884,13 +1912,18 @@ def calm_batch(I, G):
 def run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
     """:func:`run_batch` for a batch where :func:`calm_batch` holds (bit-identical results).
 
-    Such rows take the plain lane variant in :func:`run_batch` too; this driver compiles that
-    variant alone (a calm study's cold start), not the turbulent, general and reference paths.
+    Every block of such a batch takes the plain lane variant; this entry skips the routing, and
+    a calm study's cold start compiles that variant alone.
     """
     if hi is None:
         hi = P.shape[1]
+    if hi <= lo:
+        return
     with numba.parallel_chunksize(1):
-        _run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
+        _drive_plain(
+            P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags,
+            np.arange(lo, hi, COLS, dtype=np.int64), hi,
+        )  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
@@ -1900,51 +1933,6 @@ def run_serial(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags):
     rec = np.zeros((0, 8))
     for i in range(P.shape[1]):
         flags[i] = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws)
-
-
-#: trajectories per parallel work item of :func:`run_steered`
-_STEER_CHUNK = 32
-
-
-@njit(cache=True, error_model="numpy")
-def _steered_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need, lo, hi):
-    """Rows [lo, hi) of :func:`run_steered` (serially), on one workspace."""
-    ws = workspace()
-    rec = np.zeros((0, 8))
-    nbuf = ws[1]
-    K = Z.shape[1]
-    for i in range(lo, hi):
-        wsi = (ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8], Z[i])
-        nbuf[0] = 0
-        fl = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, wsi)
-        need[i] = nbuf[0] if I[1, i] >= 0 else 0
-        if need[i] > K:
-            fl |= FLAG_SHORT
-        flags[i] = fl
-
-
-@njit(cache=True, parallel=True, error_model="numpy")
-def _run_steered(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need):
-    n = P.shape[1]
-    nchunk = (n + _STEER_CHUNK - 1) // _STEER_CHUNK
-    for c in prange(nchunk):
-        lo = c * _STEER_CHUNK
-        _steered_chunk(
-            P,
-            I,
-            G,
-            tb,
-            tcl,
-            tcd,
-            gust_table,
-            seed_words,
-            Z,
-            out,
-            flags,
-            need,
-            lo,
-            min(n, lo + _STEER_CHUNK),
-        )
 
 
 def run_steered(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need):
@@ -1958,8 +1946,9 @@ def run_steered(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, ne
     (0 without turbulence); where it exceeds K the flag :data:`FLAG_SHORT` is set (the points
     beyond K took zero innovations, so the result is not the one asked for).
     """
+    rows = np.arange(P.shape[1], dtype=np.int64)
     with numba.parallel_chunksize(1):
-        _run_steered(P, I, G, tb, tcl, tcd, gust_table, seed_words, Z, out, flags, need)
+        _drive_columns(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, rows, Z, need)
 
 
 @njit(cache=True, error_model="numpy")
