@@ -30,15 +30,22 @@ aero:
   cd0: 0.02
   delta_cd0: 0.24
   table: null             # CSV/NetCDF table of cl, cd over alpha (deg), for model tabulated
-  hold: angle_of_attack   # angle_of_attack | pitch_attitude
+  hold: angle_of_attack   # angle_of_attack | pitch_attitude | free (pitching dynamics, MODEL §8a)
+  moment:                 # the pitching model of hold: free
+    munk_factor: 0.5      # fraction of the potential-flow Munk couple that survives separation [assumption]
+    cg_offset: 0.0        # m, CG ahead of the mid-length
+    pitch_damping: null   # C_mq; null = crossflow strip theory
+    inertia: null         # kg m^2; null = uniform solid cylinder
 
 release:
   offset: [0.0, 0.0]      # m
   velocity: [0.0, 0.0]    # m/s, ejection velocity added to (V, 0)
+  pitch_rate: 0.0         # deg/s, nose up (hold: free)
 
 integration:
   dt: 0.2                 # s, RK4 step
   t_max: 5.0              # s
+  pitch_dt: 0.02          # s, RK4 step with hold: free
 
 turbulence:
   level: none             # used when samples carry no level
@@ -83,6 +90,11 @@ release_limit:            # the release airspeed limit at a target risk (stochse
   cl_max: 2.0             # largest trim lift coefficient [assumption]
   monte_carlo: {budget: 200000}
   subset: {n_per_level: 1000, p0: 0.1}
+
+free_pitch:               # the paper's further work: the attitude free (aero.hold: free) vs held
+  munk_factor: [0.0, 0.02, 0.05, 0.1, 0.25, 0.5, 1.0]   # fraction of the Munk couple (unknown for a bag)
+  pitch_rate: [-30.0, 0.0, 30.0]             # deg/s at release, nose up [assumption]
+  grid: {airspeed: 31, alpha: 46}
 
 temperature:              # the paper's temperature claim: calm envelope P against the ISA offset
   isa_offset: [-30.0, 30.0]  # K (ISA density at atmosphere.altitude for each offset)

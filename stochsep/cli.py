@@ -47,7 +47,11 @@ def _parser() -> argparse.ArgumentParser:
     tr.add_argument("--seed", type=int, default=0, help="random-stream seed")
     tr.add_argument("--sample", type=int, default=0, help="sample index of the random stream")
     tr.add_argument("-o", "--output", help="write the time history as NetCDF")
-    tr.add_argument("--plot", help="write a PNG/SVG of the path relative to the aircraft")
+    tr.add_argument(
+        "--plot",
+        help="write a PNG/SVG of the path relative to the aircraft (and, with aero.hold free, "
+        "the attitude over time)",
+    )
     return p
 
 
@@ -92,9 +96,9 @@ def _trajectory(args: argparse.Namespace) -> None:
     if args.output:
         write_netcdf(tr, args.output)
     if args.plot:
-        from stochsep.plots import plot_trajectories, save_figure
+        from stochsep.plots import plot_release, save_figure
 
-        save_figure(plot_trajectories([tr], title="store path relative to the aircraft"), args.plot)
+        save_figure(plot_release(tr, title="store path relative to the aircraft"), args.plot)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -131,6 +131,18 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
             f"{integ['t_max']!r} s; allowed: >= t_max / {MAX_STEPS:g} = "
             f"{integ['t_max'] / MAX_STEPS:.3g} s"
         )
+    if cfg["aero"]["hold"] == "free":
+        if integ["t_max"] / integ["pitch_dt"] > MAX_STEPS:
+            raise ConfigError(
+                f"config key 'integration.pitch_dt': {integ['pitch_dt']!r} s gives "
+                f"{integ['t_max'] / integ['pitch_dt']:.3g} steps over integration.t_max; "
+                f"allowed: >= t_max / {MAX_STEPS:g} = {integ['t_max'] / MAX_STEPS:.3g} s"
+            )
+        if cfg["aero"]["model"] == "cfd-paper":
+            raise ConfigError(
+                "config key 'aero.hold': 'free' needs coefficients at every angle of attack; "
+                "allowed with aero.model 'hoerner' or 'tabulated', not 'cfd-paper'"
+            )
     tail = cfg["aircraft"]["tail"]
     if tail.get("height") is not None:
         tail["leading_edge"] = [tail["leading_edge"][0], float(tail["height"])]

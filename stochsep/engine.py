@@ -20,7 +20,7 @@ import xarray as xr
 from stochsep import aero as aero_mod
 from stochsep.atmosphere import G0, air_density, isa_density
 from stochsep.config import load_config
-from stochsep.core import kernel
+from stochsep.core import kernel, layout
 from stochsep.core.rng import seed_words
 from stochsep.errors import ConfigError, InputError
 from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
@@ -67,7 +67,12 @@ ROW_KEYS = (
     "aero.k",
     "aero.cd0",
     "aero.delta_cd0",
+    "aero.moment.munk_factor",
+    "aero.moment.cg_offset",
+    "release.pitch_rate",
 )
+#: the ROW_KEYS of the pitching model (aero.hold: free only)
+FREE_ROW_KEYS = ("aero.moment.munk_factor", "aero.moment.cg_offset", "release.pitch_rate")
 #: The ROW_KEYS with an allowed range (closed) and its units
 ROW_RANGES: dict[str, tuple[float, float, str]] = {
     "aircraft.mass": (1e-9, math.inf, "kg"),
@@ -79,6 +84,9 @@ ROW_RANGES: dict[str, tuple[float, float, str]] = {
     "atmosphere.isa_offset": (-100.0, 100.0, "K"),
     "aero.k": (0.0, math.inf, "1"),
     "aero.cd0": (0.0, math.inf, "1"),
+    "aero.moment.munk_factor": (0.0, 1.0, "1"),
+    "aero.moment.cg_offset": (-10.0, 10.0, "m"),
+    "release.pitch_rate": (-1000.0, 1000.0, "degree/s"),
 }
 
 #: dims and components of the gust innovations of a steered run (:func:`innovations`)
@@ -111,6 +119,11 @@ OUTPUT_ATTRS: dict[str, dict[str, str]] = {
         "long_name": "store z at closest approach, aircraft axes from door",
     },
     "t_end": {"units": "s", "long_name": "time at which the trajectory ended"},
+}
+#: the attitude at the closest approach, an output of ``aero.hold: free`` only
+THETA_ATTRS = {
+    "units": "degree",
+    "long_name": "store attitude (axis above the horizon) at closest approach",
 }
 
 
@@ -328,10 +341,16 @@ class AeroMode(IntEnum):
     HOERNER = 1
     #: the aerodynamic table at the instantaneous angle of attack (pitch attitude held)
     TABLE = 2
+    #: Hoerner's model, the attitude free (pitching dynamics, MODEL.md §8a)
+    FREE_HOERNER = 3
+    #: the aerodynamic table, the attitude free
+    FREE_TABLE = 4
 
 
 def aero_mode(aero: Mapping[str, Any]) -> AeroMode:
     """The kernel's aerodynamic mode for the config's ``aero`` section (``model``, ``hold``)."""
+    if aero["hold"] == "free":
+        return AeroMode.FREE_HOERNER if aero["model"] == "hoerner" else AeroMode.FREE_TABLE
     if aero["hold"] != "pitch_attitude" or aero["model"] == "cfd-paper":
         return AeroMode.CONSTANT
     return AeroMode.HOERNER if aero["model"] == "hoerner" else AeroMode.TABLE
@@ -415,10 +434,15 @@ def _row_values(ds: xr.Dataset, cfg: Mapping[str, Any]) -> dict[str, np.ndarray]
         _check(name, arr, (arr < lo) | (arr > hi), f"[{lo:g}, {hi:g}] {units}".strip())
         rows[name] = arr
     aero = cfg["aero"]
-    if any(k.startswith("aero.") for k in rows) and not (
-        aero["model"] == "hoerner" and aero_mode(aero) == AeroMode.CONSTANT
-    ):
-        bad = next(k for k in rows if k.startswith("aero."))
+    free = [k for k in rows if k in FREE_ROW_KEYS]
+    if free and aero["hold"] != "free":
+        raise InputError(
+            f"samples variable '{free[0]}': a pitching-model key, which changes nothing unless "
+            f"aero.hold is 'free' (it is {aero['hold']!r})"
+        )
+    coef = [k for k in rows if k.startswith("aero.") and k not in FREE_ROW_KEYS]
+    if coef and not (aero["model"] == "hoerner" and aero_mode(aero) == AeroMode.CONSTANT):
+        bad = coef[0]
         raise InputError(
             f"samples variable '{bad}': varies per sample only with aero.model 'hoerner' and "
             "aero.hold 'angle_of_attack' (the in-flight coefficients take one value per batch)"
@@ -522,7 +546,8 @@ def _param_columns(
         consts[j] = c
     if m > 1:
         _check_tail_rows(consts)
-    P = np.empty((kernel.NP, alpha.size))
+    free = aero_mode(aero) >= AeroMode.FREE_HOERNER
+    P = np.empty((layout.NP_FREE if free else layout.NP, alpha.size))
     kernel.fill_params(
         P,
         v["airspeed"],
@@ -536,7 +561,80 @@ def _param_columns(
         consts,
         hoerner,
     )
+    if free:
+        _free_rows(P, v, cfg, rho)
     return P
+
+
+def spheroid_added_mass(fineness: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+    """Lamb's added-mass coefficients (k1 axial, k2 transverse) of a spheroid of length/diameter.
+
+    With the eccentricity e of the spheroid whose axis of symmetry over its diameter is the
+    fineness ratio ``L/D`` (prolate above 1, oblate below, the sphere at 1: k1 = k2 = 1/2),
+    ``alpha0 = 2 (1 - e^2) (atanh e - e) / e^3`` (prolate) or ``2 (1 - sqrt(1 - e^2) asin(e) /
+    e) / e^2`` (oblate), ``beta0 = (2 - alpha0) / 2`` (the three ellipsoid constants sum to 2),
+    ``k1 = alpha0 / (2 - alpha0)`` and ``k2 = beta0 / (2 - beta0)`` (Lamb, Hydrodynamics, §373;
+    for L/D = 3: k1 = 0.122, k2 = 0.803).
+
+    Parameters
+    ----------
+    fineness : float or array
+        L / D (1), positive.
+
+    Returns
+    -------
+    k1, k2 : arrays
+        The axial and transverse coefficients (1), shaped as ``fineness``.
+    """
+    r = np.asarray(fineness, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ep = np.sqrt(np.clip(1.0 - 1.0 / r**2, 0.0, 1.0))  # prolate: b/a = 1/r
+        eo = np.sqrt(np.clip(1.0 - r**2, 0.0, 1.0))  # oblate: a/b = r
+        a_pro = 2.0 * (1.0 - ep**2) * (np.arctanh(ep) - ep) / ep**3
+        a_obl = 2.0 * (1.0 - np.sqrt(1.0 - eo**2) * np.arcsin(eo) / eo) / eo**2
+    near = np.abs(r - 1.0) < 1e-6
+    alpha0 = np.where(near, 2.0 / 3.0, np.where(r > 1.0, a_pro, a_obl))
+    beta0 = (2.0 - alpha0) / 2.0
+    return alpha0 / (2.0 - alpha0), beta0 / (2.0 - beta0)
+
+
+def _free_rows(P: np.ndarray, v: Mapping[str, Any], cfg: Mapping[str, Any], rho: Any) -> None:
+    """Fill the pitching-model rows of P (NP_FREE, n): MODEL.md §8a (``aero.moment``).
+
+    Raises
+    ------
+    InputError
+        A CG offset that does not lie inside the store (|cg_offset| >= L / 2), naming the
+        sample position.
+    """
+    aero = cfg["aero"]
+    mom = aero["moment"]
+    rows: Mapping[str, np.ndarray] = v["rows"]
+    m, L, D = v["mass"], v["length"], v["diameter"]
+    cg = np.broadcast_to(rows.get("aero.moment.cg_offset", mom["cg_offset"]), L.shape)
+    bad = np.abs(cg) >= 0.5 * L
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InputError(
+            f"config key 'aero.moment.cg_offset': {float(cg[i]):g} m at sample position {i} is "
+            f"not inside the store (length {float(L[i]):g} m); allowed: |cg_offset| < L / 2"
+        )
+    inertia = mom["inertia"]
+    I_yy = m * (L**2 / 12.0 + D**2 / 16.0) if inertia is None else np.full_like(L, inertia)
+    k1, k2 = spheroid_added_mass(L / D)
+    f_m = rows.get("aero.moment.munk_factor", mom["munk_factor"])
+    dl = cg / L
+    P[layout.P_KM] = rho * (L * D) * L / (2.0 * I_yy)
+    P[layout.P_DL] = dl
+    P[layout.P_MUNK] = f_m * (k2 - k1) * (math.pi * D**2 * L / 4.0) / (L * D * L)
+    if mom["pitch_damping"] is None:  # crossflow strip theory about the CG
+        P[layout.P_CMQ] = 0.0
+        P[layout.P_CS] = aero["k"] / 3.0 * (1.0 + 12.0 * dl**2)
+    else:
+        P[layout.P_CMQ] = mom["pitch_damping"]
+        P[layout.P_CS] = 0.0
+    P[layout.P_LH] = 0.5 * L
+    P[layout.P_Q0] = np.radians(rows.get("release.pitch_rate", cfg["release"]["pitch_rate"]))
 
 
 def _check_tail_rows(consts: np.ndarray) -> None:
@@ -602,7 +700,10 @@ def _check_gust_buffer(P: np.ndarray, cfg: Mapping[str, Any], turbulent: bool) -
 
 
 def _globals(cfg: Mapping[str, Any]) -> np.ndarray:
-    """The kernel's globals G: dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0."""
+    """The kernel's globals G (:mod:`stochsep.core.layout`).
+
+    dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0, the free attitude's step (s).
+    """
     aero = cfg["aero"]
     return np.array(
         [
@@ -611,6 +712,7 @@ def _globals(cfg: Mapping[str, Any]) -> np.ndarray:
             G0,
             aero["k"],
             aero["cd0"] + aero["delta_cd0"],
+            cfg["integration"]["pitch_dt"],
         ]
     )
 
@@ -628,6 +730,14 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     gust_table, row_of_code = _gust_rows(v["codes"], cfg)
     ints = _int_columns(v, cfg, row_of_code)
     _check_gust_buffer(P, cfg, turbulent=bool(np.any(row_of_code >= 0)))
+    if table is not None and aero["hold"] == "free":
+        lo, hi = float(np.min(v["alpha"])), float(np.max(v["alpha"]))
+        if lo < table.alpha_deg[0] - 1e-9 or hi > table.alpha_deg[-1] + 1e-9:
+            raise ConfigError(
+                f"config key 'aero.table': spans [{table.alpha_deg[0]:g}, "
+                f"{table.alpha_deg[-1]:g}] degree, but the free rotation starts at alpha "
+                f"[{lo:g}, {hi:g}] degree; allowed: a table over every angle the rotation reaches"
+            )
     if table is not None:
         tb, tcl, tcd = aero_mod.pchip_pieces(table)
     else:
@@ -901,7 +1011,7 @@ def evaluate(
         raise InputError(
             f"samples variable 'alpha': at sample index {i} the store's angle of attack left the "
             f"aerodynamic table's range [{t.alpha_deg[0]:g}, {t.alpha_deg[-1]:g}] degree during "
-            "flight (aero.hold: pitch_attitude needs a table over all angles reached)"
+            f"flight (aero.hold: {cfg['aero']['hold']} needs a table over all angles reached)"
         )
     # one Dataset constructor (a merge per assigned variable costs more than a small batch)
     data: dict[str, xr.Variable] = {}
@@ -920,6 +1030,10 @@ def evaluate(
         values[name] = out[j]
     for name, attrs in OUTPUT_ATTRS.items():
         data[name] = xr.Variable("sample", values[name], dict(attrs))
+    if cfg["aero"]["hold"] == "free":
+        data["theta_closest"] = xr.Variable(
+            "sample", np.degrees(out[layout.O_THETA]), dict(THETA_ATTRS)
+        )
     index = xr.Variable("sample", arrays["index"], {"long_name": "global sample index"})
     return xr.Dataset(data, coords={"sample": index})
 
@@ -960,8 +1074,10 @@ def trajectory(
     xarray.Dataset
         Over dim ``time`` (s): ``x``, ``z`` (door-relative, earth axes, m), ``x_aircraft``,
         ``z_aircraft`` (aircraft axes from the door, m), ``vx``, ``vz`` (earth frame, m/s),
-        ``u_g``, ``w_g`` (gust at the store, m/s), ``clearance`` (m); attributes hold the
-        summary outputs of :func:`evaluate` and the tail geometry (aircraft axes).
+        ``u_g``, ``w_g`` (gust at the store, m/s), ``clearance`` (m), and with
+        ``aero.hold: free`` the attitude ``theta`` (degree) and pitch rate ``q`` (degree/s);
+        attributes hold the summary outputs of :func:`evaluate` and the tail geometry
+        (aircraft axes).
     """
     cfg = dict(load_config(config))
     cfg["seed"] = int(seed)
@@ -979,8 +1095,10 @@ def trajectory(
     if store is not None:
         ds["store"] = ("sample", np.asarray([store]))
     arrays = _build(ds, cfg)
-    nrec = math.ceil(cfg["integration"]["t_max"] / cfg["integration"]["dt"]) + 2
-    rec = np.full((nrec, 8), np.nan)
+    free = cfg["aero"]["hold"] == "free"
+    step = cfg["integration"]["pitch_dt" if free else "dt"]
+    nrec = math.ceil(cfg["integration"]["t_max"] / step) + 2
+    rec = np.full((nrec, layout.NREC), np.nan)
     out = np.zeros(kernel.NOUT)
     inputs = _kernel_inputs(arrays)
     flags = kernel.run_one(
@@ -1009,6 +1127,9 @@ def trajectory(
         "w_g": (rec[:, 6], "m s-1", "vertical gust at the store"),
         "clearance": (rec[:, 7], "m", "clearance between store bounding circle and tail"),
     }
+    if free:
+        spec["theta"] = (np.degrees(rec[:, layout.R_THETA]), "degree", "store attitude")
+        spec["q"] = (np.degrees(rec[:, layout.R_Q]), "degree s-1", "store pitch rate")
     for name, (val, units, long_name) in spec.items():
         res[name] = ("time", val, {"units": units, "long_name": long_name})
     tail = cfg["aircraft"]["tail"]
@@ -1021,6 +1142,7 @@ def trajectory(
             "z_closest": out[3],
             "t_end": out[4],
             "pitch_attitude_deg": math.degrees(arrays["pitch"][0]),
+            "hold": cfg["aero"]["hold"],
             "tail_leading_edge": list(tail["leading_edge"]),
             "tail_trailing_edge": list(tail["trailing_edge"]),
             "tail_thickness": tail["thickness"],

@@ -401,6 +401,7 @@ def step_summary(
     statistics: str | None = None,
     release: str | None = None,
     temperature: str | None = None,
+    free_pitch: str | None = None,
 ) -> None:
     """``results/<study>/summary.md``: headline numbers beside the paper's.
 
@@ -420,6 +421,7 @@ def step_summary(
         sensitivity=Path(sensitivity).read_text() if sensitivity else None,
         release=open_dataset(release, what="release limit") if release else None,
         temperature=open_dataset(temperature, what="temperature scan") if temperature else None,
+        free_pitch=open_dataset(free_pitch, what="free pitch") if free_pitch else None,
         main_run=MAIN_RUN,
     )
     with atomic_path(output) as tmp:
@@ -473,6 +475,50 @@ def step_temperature(
     for path in figures:
         save_figure(plot_temperature(ds), path)
     log(f"temperature scan: {ds.sizes['isa_offset']} offsets in {time.perf_counter() - t0:.1f} s")
+
+
+def step_free_pitch(
+    params: Sequence[str], netcdf: str, csv: str, figures: Sequence[str], threads: int = 1
+) -> None:
+    """The free-attitude envelope beside the held one: ``free_pitch/free_pitch.nc``, a table.
+
+    See :func:`stochsep.free_pitch.free_pitch_study`. The CSV holds one row per store, Munk
+    factor and pitch rate: the envelope impact probability (%) free and held, and the release
+    limits (m/s) free and held at each target.
+    """
+    import pandas as pd
+
+    from stochsep.free_pitch import free_pitch_study
+    from stochsep.plots import plot_free_pitch, save_figure
+
+    cfg = config_from_params(params)
+    t0 = time.perf_counter()
+    ds = free_pitch_study(cfg, threads=threads)
+    ds.attrs.update(provenance(cfg, "envelope with the store's attitude free"))
+    write_netcdf(ds, netcdf)
+    rows = []
+    for st in ds["store"].values:
+        for f in ds["munk_factor"].values:
+            for q in ds["pitch_rate"].values:
+                c = ds.sel(store=st, munk_factor=f, pitch_rate=q)
+                row = {
+                    "store": st,
+                    "munk_factor": f,
+                    "pitch_rate_deg_s": q,
+                    "impact_percent_free": 100.0 * float(c["impact_probability"]),
+                    "impact_percent_held": 100.0 * float(c["impact_probability_held"]),
+                }
+                for t in ds["target"].values:
+                    row[f"limit_m_s_free_{t:g}"] = float(c["release_limit"].sel(target=t))
+                    row[f"limit_m_s_held_{t:g}"] = float(c["release_limit_held"].sel(target=t))
+                row["conservative"] = int(c["conservative"])
+                rows.append(row)
+    with atomic_path(csv) as tmp:
+        pd.DataFrame(rows).to_csv(tmp, index=False, float_format="%.4f")
+    for path in figures:
+        save_figure(plot_free_pitch(ds), path)
+    n = ds["impact_probability"].size * ds.sizes["airspeed"] * int(ds.attrs["grid"].split()[-1])
+    log(f"free pitch: {n:,} free trajectories in {time.perf_counter() - t0:.1f} s -> {netcdf}")
 
 
 #: the kernel paths (:data:`stochsep.engine.KERNEL_PATHS`) each compile process warms: two

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import matplotlib
 import numpy as np
 import xarray as xr
 from matplotlib.axes import Axes
@@ -22,7 +23,13 @@ from matplotlib.patches import Circle, Polygon
 
 from stochsep.io import atomic_path
 
-__all__ = ["plot_trajectories", "save_figure"]
+__all__ = [
+    "plot_attitude",
+    "plot_free_pitch",
+    "plot_release",
+    "plot_trajectories",
+    "save_figure",
+]
 
 
 def _figure(**kwargs: Any) -> Figure:
@@ -107,6 +114,57 @@ def plot_trajectories(
     ax.legend(fontsize=7, loc="lower left")
     if title:
         ax.set_title(title)
+    return fig
+
+
+def plot_attitude(
+    trajs: Sequence[xr.Dataset], ax: Axes | None = None, *, title: str | None = None
+) -> Figure:
+    """The store's attitude theta(t) (``aero.hold: free`` trajectories), closest approach marked.
+
+    Parameters
+    ----------
+    trajs : sequence of xarray.Dataset
+        Outputs of :func:`stochsep.trajectory` with a ``theta`` variable (degree).
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure otherwise.
+    title : str, optional
+        Axes title.
+    """
+    if ax is None:
+        fig = _figure(figsize=(8, 3))
+        ax = fig.add_subplot()
+    else:
+        fig = ax.get_figure()  # type: ignore[assignment]
+    for tr in trajs:
+        a = tr.attrs
+        t = tr["time"].values
+        (line,) = ax.plot(t, tr["theta"], "-", lw=1.5, label=f"V={a['airspeed']:.0f} m/s")
+        ax.plot(
+            [a["t_closest"]],
+            [np.interp(a["t_closest"], t, tr["theta"].values)],
+            "x",
+            color=line.get_color(),
+            label="closest approach",
+        )
+    ax.axhline(90.0, color="0.6", lw=0.8, ls=":", label="broadside (90°)")
+    ax.set_xlabel("time after release (s)")
+    ax.set_ylabel("attitude θ (degree, nose up +)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+def plot_release(tr: xr.Dataset, *, title: str | None = None) -> Figure:
+    """One release: its path relative to the aircraft, and theta(t) below when it has one."""
+    if "theta" not in tr:
+        return plot_trajectories([tr], title=title)
+    fig = _figure(figsize=(8, 7.5))
+    top, bottom = fig.subplots(2, 1, height_ratios=[3, 2])
+    plot_trajectories([tr], ax=top, title=title)
+    plot_attitude([tr], ax=bottom)
     return fig
 
 
@@ -275,6 +333,37 @@ def plot_temperature(ds: xr.Dataset) -> Figure:
     sec.tick_params(labelsize=7)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
+    return fig
+
+
+def plot_free_pitch(ds: xr.Dataset) -> Figure:
+    """P(impact | airspeed) (%) with the attitude free, per Munk factor, beside the held angle.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.free_pitch.free_pitch_study`'s result; the lines are at the pitch rate
+        closest to zero.
+    """
+    stores = list(ds["store"].values)
+    fig = _figure(figsize=(4.0 * len(stores), 3.8), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(stores), sharey=True))
+    q0 = float(ds["pitch_rate"].values[np.argmin(np.abs(ds["pitch_rate"].values))])
+    V = ds["airspeed"].values
+    cmap = matplotlib.colormaps["viridis"]
+    munk = ds["munk_factor"].values
+    for ax, st in zip(axes, stores, strict=True):
+        c = ds.sel(store=st)
+        for j, f in enumerate(munk):
+            p = 100.0 * c["p_airspeed"].sel(munk_factor=f, pitch_rate=q0).values
+            color = cmap(j / max(len(munk) - 1, 1))
+            ax.plot(V, p, "-", color=color, lw=1.3, label=f"free, Munk factor {f:g}")
+        ax.plot(V, 100.0 * c["p_airspeed_held"].values, "k-", lw=2.0, label="angle of attack held")
+        ax.set_title(f"store {st} ({ds.attrs['turbulence']})")
+        ax.set_xlabel("airspeed (m/s)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel(f"P(impact | airspeed), α_B uniform (%); q₀ = {q0:g}°/s")
+    axes[0].legend(fontsize=7, loc="upper left")
     return fig
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -84,16 +85,46 @@ def reference_trajectory(
     V = airspeed
     k = rho * length * diameter / (2.0 * mass)
     R = 0.5 * math.hypot(length, diameter)
-    c, s = math.cos(pitch), math.sin(pitch)
-    rot = np.array([[c, -s], [s, c]])
-    a = rot @ np.asarray(leading_edge, float)
-    b = rot @ np.asarray(trailing_edge, float)
-    x_lim = trailing_edge[0] - R - 1.0
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
         vx, vz = y[2], y[3]
         wn = math.hypot(vx, vz)
         return [vx - V, vz, k * wn * (-cd * vx - cl * vz), k * wn * (-cd * vz + cl * vx) - g]
+
+    return _closest(
+        rhs,
+        [0.0, 0.0, V, 0.0],
+        R,
+        thickness,
+        pitch,
+        leading_edge,
+        trailing_edge,
+        t_max,
+        method,
+        rtol,
+        atol,
+    )
+
+
+def _closest(
+    rhs: Any,
+    y0: list[float],
+    R: float,
+    thickness: float,
+    pitch: float,
+    leading_edge: tuple[float, float],
+    trailing_edge: tuple[float, float],
+    t_max: float,
+    method: str,
+    rtol: float,
+    atol: float,
+) -> ReferenceResult:
+    """Integrate ``rhs`` (state x, z, vx, vz, ... door-relative) and find the closest approach."""
+    c, s = math.cos(pitch), math.sin(pitch)
+    rot = np.array([[c, -s], [s, c]])
+    a = rot @ np.asarray(leading_edge, float)
+    b = rot @ np.asarray(trailing_edge, float)
+    x_lim = trailing_edge[0] - R - 1.0
 
     def aft(_t: float, y: np.ndarray) -> float:
         return c * y[0] + s * y[1] - x_lim
@@ -103,7 +134,7 @@ def reference_trajectory(
     sol = solve_ivp(
         rhs,
         (0.0, t_max),
-        [0.0, 0.0, V, 0.0],
+        y0,
         method=method,
         rtol=rtol,
         atol=atol,
@@ -128,3 +159,92 @@ def reference_trajectory(
             best, tbest = float(r.fun), float(r.x)
     clearance = best - R - 0.5 * thickness
     return ReferenceResult(clearance <= 0.0, float(clearance), float(tbest), t_end, int(sol.nfev))
+
+
+def reference_free_trajectory(
+    *,
+    mass: float,
+    length: float,
+    diameter: float,
+    airspeed: float,
+    theta_deg: float,
+    rho: float,
+    pitch: float,
+    leading_edge: tuple[float, float],
+    trailing_edge: tuple[float, float],
+    thickness: float,
+    k: float,
+    cd0: float,
+    added_mass_difference: float,
+    munk_factor: float,
+    cg_offset: float = 0.0,
+    pitch_damping: float | None = None,
+    inertia: float | None = None,
+    pitch_rate_deg: float = 0.0,
+    t_max: float = 5.0,
+    method: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float = 1e-10,
+    g: float = 9.80665,
+) -> ReferenceResult:
+    """One release with the store's attitude free (MODEL.md §8a), integrated by scipy.
+
+    The equations are written out again from MODEL.md: Hoerner's coefficients at alpha = theta
+    - atan2(vz, vx) (calm air), ``I q' = rho/2 |w|^2 S L (C_m + C_mq q L / (2 |w|))`` with ``C_m
+    = -C_N cg_offset / L + munk_factor (k2 - k1) Vol sin(2 alpha) / (S L)``, ``Vol = pi D^2 L /
+    4``, ``S = L D`` and, by default, the strip-theory damping ``C_mq = -k |sin alpha| (1 + 12
+    (cg_offset / L)^2) / 3``.
+
+    Parameters
+    ----------
+    theta_deg : float
+        Initial attitude of the store's axis above the horizon (degree).
+    k, cd0 : float
+        Hoerner's crossflow coefficient and the zero-incidence drag with end effects (1).
+    added_mass_difference : float
+        k2 - k1 of the store's equivalent spheroid (1).
+    munk_factor, cg_offset, pitch_damping, inertia, pitch_rate_deg
+        As the config keys ``aero.moment.*`` and ``release.pitch_rate`` (1, m, 1 or None,
+        kg m^2 or None, degree/s).
+    Others
+        As :func:`reference_trajectory`.
+
+    Returns
+    -------
+    ReferenceResult
+    """
+    V = airspeed
+    L, D = length, diameter
+    S = L * D
+    kk = rho * S / (2.0 * mass)
+    I_yy = mass * (L * L / 12.0 + D * D / 16.0) if inertia is None else inertia
+    km = rho * S * L / (2.0 * I_yy)
+    vol = math.pi * D * D * L / 4.0
+    munk = munk_factor * added_mass_difference * vol / (S * L)
+    d = cg_offset / L
+    R = 0.5 * math.hypot(L, D)
+
+    def rhs(_t: float, y: np.ndarray) -> list[float]:
+        vx, vz, th, q = y[2], y[3], y[4], y[5]
+        wn = math.hypot(vx, vz)
+        al = th - math.atan2(vz, vx)
+        sa, ca = math.sin(al), math.cos(al)
+        cl = k * sa * abs(sa) * ca
+        cd = k * abs(sa) ** 3 + cd0
+        cn = cl * ca + cd * sa
+        cm = -cn * d + munk * math.sin(2.0 * al)
+        cmq = -k * abs(sa) * (1.0 + 12.0 * d * d) / 3.0 if pitch_damping is None else pitch_damping
+        qd = km * wn * wn * (cm + cmq * q * L / (2.0 * wn))
+        return [
+            vx - V,
+            vz,
+            kk * wn * (-cd * vx - cl * vz),
+            kk * wn * (-cd * vz + cl * vx) - g,
+            q,
+            qd,
+        ]
+
+    y0 = [0.0, 0.0, V, 0.0, math.radians(theta_deg), math.radians(pitch_rate_deg)]
+    return _closest(
+        rhs, y0, R, thickness, pitch, leading_edge, trailing_edge, t_max, method, rtol, atol
+    )

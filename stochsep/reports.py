@@ -576,6 +576,7 @@ def study_summary(
     sensitivity: str | None = None,
     release: Any = None,
     temperature: Any = None,
+    free_pitch: Any = None,
     main_run: str = "envelope",
     n_paper: int = paper.N_TRAJECTORIES,
 ) -> str:
@@ -595,6 +596,8 @@ def study_summary(
         The release-limit stage's result (:func:`release_section`).
     temperature : xarray.Dataset, optional
         The temperature scan (:func:`temperature_section`).
+    free_pitch : xarray.Dataset, optional
+        The free-attitude envelope (:func:`free_pitch_section`).
     """
     main = table[table["run"] == main_run]
     var = table[table["run"] != main_run]
@@ -664,9 +667,127 @@ def study_summary(
         lines += release_section(release)
     if temperature is not None:
         lines += temperature_section(temperature, main)
+    if free_pitch is not None:
+        lines += free_pitch_section(free_pitch)
     if sensitivity:
         lines += ["", sensitivity.strip()]
     return "\n".join(lines) + "\n"
+
+
+def _speed(v: float, top: float = math.inf) -> str:
+    """A release limit (m/s) for the text: none, at least the grid's top, or its value."""
+    if not np.isfinite(v):
+        return "none on the grid"
+    return f"≥ {v:.0f} m/s" if v >= top else f"{v:.0f} m/s"
+
+
+def free_pitch_section(ds: Any) -> list[str]:
+    """The summary's section on the pitching dynamics, every sentence computed from ``ds``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.free_pitch.free_pitch_study`'s result.
+
+    Returns
+    -------
+    list of str
+        Markdown lines: the envelope impact probability of every store with the attitude free
+        (per Munk factor, at zero initial pitch rate) beside the held angle, the release limits
+        at the first target, and per store whether holding the angle is conservative over all
+        the cases (Munk factor x pitch rate), and where it is not.
+    """
+    stores = [str(s) for s in ds["store"].values]
+    munk = [float(f) for f in ds["munk_factor"].values]
+    rates = [float(q) for q in ds["pitch_rate"].values]
+    q0 = min(rates, key=abs)
+    target = float(ds["target"].values[0])
+    top = float(ds["airspeed"].values[-1])
+    lines = [
+        "",
+        "## Pitching dynamics (the paper's further work: the store's attitude free)",
+        "",
+        'The paper holds α_B constant as a worst case and adds that "there were indications '
+        'that [the moment] is very important". Here each store pitches under its aerodynamic '
+        "moment (`aero.hold: free`: the normal force about the CG, the fraction `munk_factor` "
+        "of the potential-flow Munk couple, crossflow pitch damping), starting at the sample's "
+        f"α_B, over the {ds.attrs['grid']} envelope grid, turbulence {ds.attrs['turbulence']}, "
+        f"CG offset {float(ds.attrs['cg_offset_m']):g} m, RK4 step {float(ds.attrs['pitch_dt_s']):g} s.",
+        "",
+        f"Envelope impact probability (%, trapezoid rule) at initial pitch rate {q0:g}°/s, and "
+        f"the release limit at P ≤ {target:g} (m/s):",
+        "",
+        "| store | α_B held | "
+        + " | ".join(f"free, Munk {f:g}" for f in munk)
+        + f" | limit held | limits free (Munk {munk[0]:g} … {munk[-1]:g}) |",
+        "|---|---|" + "---|" * len(munk) + "---|---|",
+    ]
+    for st in stores:
+        c = ds.sel(store=st)
+        free = [
+            100.0 * float(c["impact_probability"].sel(munk_factor=f, pitch_rate=q0)) for f in munk
+        ]
+        lims = [
+            float(c["release_limit"].sel(munk_factor=f, pitch_rate=q0, target=target)) for f in munk
+        ]
+        lines.append(
+            f"| {st} | {100.0 * float(c['impact_probability_held']):.2f} | "
+            + " | ".join(f"{x:.2f}" for x in free)
+            + f" | {_speed(float(c['release_limit_held'].sel(target=target)), top)} | "
+            + ", ".join(_speed(v, top) for v in lims)
+            + " |"
+        )
+    lines.append("")
+    n_cases = len(munk) * len(rates)
+    for st in stores:
+        c = ds.sel(store=st)
+        bad = c["conservative"].values == 0
+        held_p = 100.0 * float(c["impact_probability_held"])
+        held_v = float(c["release_limit_held"].sel(target=target))
+        if not bad.any():
+            p_max = 100.0 * float(c["impact_probability"].max())
+            lines.append(
+                f"- Store {st}: holding α_B **is conservative** in all {n_cases} cases (Munk "
+                f"factor {munk[0]:g}–{munk[-1]:g}, pitch rate {rates[0]:g} to {rates[-1]:g}°/s): "
+                f"the free attitude gives at most {p_max:.2f} % against {held_p:.2f} % held, and "
+                "no lower release limit."
+            )
+            continue
+        p = 100.0 * c["impact_probability"].values
+        lim = c["release_limit"].sel(target=target).values
+        parts = []
+        worse_p = p > held_p + 1e-9
+        if worse_p.any():
+            w = np.unravel_index(int(np.argmax(np.where(worse_p, p, -np.inf))), p.shape)
+            parts.append(
+                f"the envelope probability rises in {int(worse_p.sum())}, to up to {p[w]:.2f} % "
+                f"(Munk factor {munk[w[0]]:g}, {rates[w[1]]:g}°/s) against {held_p:.2f} % held"
+            )
+        lo = airspeed_floor = float(ds["airspeed"].values[0]) - 1.0
+        low = np.nan_to_num(lim, nan=lo)
+        worse_v = low < (held_v if np.isfinite(held_v) else airspeed_floor)
+        if worse_v.any():
+            w = np.unravel_index(int(np.argmin(np.where(worse_v, low, np.inf))), low.shape)
+            parts.append(
+                f"the release limit at P ≤ {target:g} falls in {int(worse_v.sum())}, to "
+                f"{_speed(float(lim[w]), top)} (Munk factor {munk[w[0]]:g}, {rates[w[1]]:g}°/s) "
+                f"against {_speed(held_v, top)} held"
+            )
+        lines.append(
+            f"- Store {st}: holding α_B is **not conservative** in {int(bad.sum())} of {n_cases} "
+            "cases: " + "; ".join(parts) + "."
+        )
+    spread = 100.0 * (
+        ds["impact_probability"].max("munk_factor") - ds["impact_probability"].min("munk_factor")
+    )
+    lines += [
+        "",
+        "How much the unmeasured Munk factor decides: over 0–1 it moves the envelope probability "
+        "by up to "
+        + ", ".join(f"{float(spread.sel(store=st).max()):.2f} ({st})" for st in stores)
+        + " percentage points at one pitch rate.",
+    ]
+    return lines
 
 
 def temperature_section(ds: Any, table: Any = None) -> list[str]:

@@ -187,6 +187,7 @@ RULE_SECTIONS: dict[str, tuple[str, ...]] = {
         "envelope.grid",
         "temperature",
     ),
+    "free_pitch": (*PHYSICS, "stores", "envelope.airspeed", "envelope.alpha", "free_pitch"),
 }
 
 

@@ -70,11 +70,89 @@ from stochsep.core.gusts import (
     gust_start_uw,
     gust_start_uw_given,
 )
+from stochsep.core.layout import (
+    G_DT,
+    G_G,
+    G_HCD0,
+    G_HK,
+    G_PITCH_DT,
+    G_TMAX,
+    I_LEVEL,
+    I_MODE,
+    MODE_FREE_HOERNER,
+    MODE_HOERNER,
+    MODE_TABLE,
+    NI,
+    NOUT,
+    NP,
+    NP_FREE,
+    NREC,
+    O_CLEARANCE,
+    O_STEPS,
+    O_T,
+    O_T_END,
+    O_THETA,
+    O_X,
+    O_Z,
+    P_AX,
+    P_AZ,
+    P_BX,
+    P_BZ,
+    P_CD,
+    P_CL,
+    P_CMQ,
+    P_COS_A,
+    P_CS,
+    P_DL,
+    P_KK,
+    P_KM,
+    P_LH,
+    P_MUNK,
+    P_Q0,
+    P_REACH,
+    P_SIN_A,
+    P_THETA,
+    P_V,
+    P_VX0,
+    P_VZ0,
+    P_X0,
+    P_XLIM,
+    P_Z0,
+    R_CLEARANCE,
+    R_Q,
+    R_T,
+    R_THETA,
+    R_UG,
+    R_VX,
+    R_VZ,
+    R_WG,
+    R_X,
+    R_Z,
+)
 from stochsep.core.rng import COLS, init_stream_into, streams_into_cols
 
-NP = 18
-NI = 6
-NOUT = 6
+__all__ = [
+    "COLS",
+    "FLAG_IMPACT",
+    "FLAG_SHORT",
+    "FLAG_TABLE",
+    "LANES",
+    "NI",
+    "NOUT",
+    "NP",
+    "NP_FREE",
+    "calm_batch",
+    "draw_innovations",
+    "fill_params",
+    "run_batch",
+    "run_batch_calm",
+    "run_chunk",
+    "run_one",
+    "run_serial",
+    "run_steered",
+    "workspace",
+]
+
 FLAG_IMPACT = 1
 FLAG_TABLE = 2
 #: (steered runs) the trajectory needed more gust grid points than its innovations hold
@@ -351,29 +429,85 @@ def _start_gusts_given(gp, Z, gstate, buf, nbuf):
     nbuf[0] = 1
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _gust_at(xe, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z):
+    """(u_g, w_g) at earth x ``xe`` (m): the gust grid of ring buffer 0, extended as needed."""
+    k, f = _gust_pos(xe, dxg)
+    if nbuf[0] <= k + 1:
+        _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
+    buf = bufs[0]
+    i0 = k & _GUST_MASK
+    i1 = (k + 1) & _GUST_MASK
+    return buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0]), buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _accel_free(vx, vz, ug, wg, th, q, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p):
+    """Acceleration (m/s^2), pitch acceleration (rad/s^2) and a table flag, attitude ``th`` free.
+
+    MODEL.md §8a: the coefficients at alpha = th - gamma_w; ``q' = P_KM |w|^2 (C_m + C_mq q L /
+    (2 |w|))`` with ``C_m = -C_N P_DL + P_MUNK sin 2 alpha`` and ``C_mq = P_CMQ - P_CS |sin
+    alpha|``. The translation is :func:`_accel`'s arithmetic, operation for operation, with the
+    attitude's sine and cosine: a constant attitude gives its results bit for bit.
+    """
+    wx = vx - ug
+    wz = vz - wg
+    wn = math.sqrt(wx * wx + wz * wz)
+    st = math.sin(th)
+    ct = math.cos(th)
+    flag = 0
+    cl = 0.0
+    cd = 0.0
+    qd = 0.0
+    if wn > 0.0:
+        cg = wx / wn
+        sg = wz / wn
+        sa = st * cg - ct * sg  # sin(theta - gamma)
+        ca = ct * cg + st * sg  # cos(theta - gamma)
+        if cmode == MODE_HOERNER:
+            cl, cd = _hoerner(sa, ca, hk, hcd0)
+        else:
+            a = math.atan2(sa, ca)
+            if a < tb[0]:
+                a = tb[0]
+                flag = FLAG_TABLE
+            elif a > tb[tb.shape[0] - 1]:
+                a = tb[tb.shape[0] - 1]
+                flag = FLAG_TABLE
+            cl = _pchip_eval(a, tb, tcl)
+            cd = _pchip_eval(a, tb, tcd)
+        cn = cl * ca + cd * sa  # normal-force coefficient
+        cm = -cn * p[P_DL] + p[P_MUNK] * (2.0 * sa * ca)
+        cmq = p[P_CMQ] - p[P_CS] * abs(sa)
+        qd = p[P_KM] * wn * (wn * cm + cmq * q * p[P_LH])
+    f = kk * wn
+    return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, qd, flag
+
+
 @njit(cache=True, error_model="numpy")
 def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     """Integrate one trajectory (the reference implementation; see :func:`run_batch`).
 
     Parameters
     ----------
-    p : float64 array, shape (NP,)
-        Parameter row (see module docstring).
+    p : float64 array, shape (NP,) or (NP_FREE,)
+        Parameter row (:mod:`stochsep.core.layout`; NP_FREE rows for a free attitude).
     ip : int64 array, shape (NI,)
         Integer row.
-    G : float64 array, shape (5,)
-        Globals.
+    G : float64 array, shape (NG,)
+        Globals (the pitch step only read for a free attitude).
     tb, tcl, tcd : float64 arrays, shapes (m,), (4, m-1), (4, m-1)
-        Aerodynamic table as piecewise cubics over alpha (rad); unused unless mode 2.
+        Aerodynamic table as piecewise cubics over alpha (rad); unused unless a table mode.
     gust_table : float64 array, shape (n_levels, n_gust_params)
         Gust-model parameter vectors (see :func:`stochsep.turbulence.gust_parameters`).
     seed_words : uint32 array
         The study seed as 32-bit words (the stream's SeedSequence entropy).
     out : float64 array, shape (NOUT,)
-        Written: min clearance, t_closest, x_closest, z_closest, t_end, steps.
-    rec : float64 array, shape (n_rec, 8)
+        Written: min clearance, t_closest, x_closest, z_closest, t_end, steps, theta_closest.
+    rec : float64 array, shape (n_rec, 8) or (n_rec, NREC)
         When n_rec > 0, row j receives the state after j steps: t, door-relative x, z,
-        earth-frame vx, vz, u_g, w_g at the store, clearance; recording stops at n_rec rows.
+        earth-frame vx, vz, u_g, w_g at the store, clearance, and with NREC columns the
+        attitude theta (rad) and pitch rate q (rad/s); recording stops at n_rec rows.
     ws : Workspace
         Scratch arrays from :func:`workspace`, reused across trajectories (no allocation in
         the loop). Its last entry ``Z`` (``float64[K, 3]``) holds the gust innovations of a
@@ -384,137 +518,165 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     int
         Flags: bit 0 impact, bit 1 the angle of attack left the aerodynamic table.
     """
-    V = p[0]
-    kk = p[1]
-    cl = p[2]
-    cd = p[3]
-    theta = p[4]
-    reach = p[5]
-    ax = p[7]
-    az = p[8]
-    ex = p[9] - ax
-    ez = p[10] - az
+    V = p[P_V]
+    kk = p[P_KK]
+    cl = p[P_CL]
+    cd = p[P_CD]
+    theta = p[P_THETA]
+    reach = p[P_REACH]
+    ax = p[P_AX]
+    az = p[P_AZ]
+    ex = p[P_BX] - ax
+    ez = p[P_BZ] - az
     iee = 1.0 / (ex * ex + ez * ez)
-    ca = p[11]
-    sa = p[12]
-    x_lim = p[13]
-    mode = ip[0]
-    level = ip[1]
-    dt = G[0]
-    t_max = G[1]
-    g = G[2]
-    hk = G[3]
-    hcd0 = G[4]
+    ca = p[P_COS_A]
+    sa = p[P_SIN_A]
+    x_lim = p[P_XLIM]
+    mode = ip[I_MODE]
+    level = ip[I_LEVEL]
+    dt = G[G_DT]
+    t_max = G[G_TMAX]
+    g = G[G_G]
+    hk = G[G_HK]
+    hcd0 = G[G_HCD0]
     flags = 0
+    free = mode >= MODE_FREE_HOERNER
+    cmode = mode - 2 if free else mode  # the coefficient model: Hoerner or table
     sth = 0.0
     cth = 0.0
     if mode != 0:
         sth = math.sin(theta)
         cth = math.cos(theta)
+    q = 0.0
+    if free:
+        dt = G[G_PITCH_DT]
+        q = p[P_Q0]
+    th = theta
+    qd1 = qd2 = qd3 = qd4 = 0.0
 
     turbulent = level >= 0
     bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o, Z = ws
     row = max(level, 0)
-    buf = bufs[0]
     dxg = gust_table[row, 0]
     if turbulent:
         if Z.shape[0] > 0:
-            _start_gusts_given(gust_table[row], Z, gst[0], buf, nbuf)
+            _start_gusts_given(gust_table[row], Z, gst[0], bufs[0], nbuf)
         else:
             _start_gusts(
-                ip, gust_table[row], seed_words, spawn, pool, rngs[0], gst[0], buf, nbuf, 0
+                ip, gust_table[row], seed_words, spawn, pool, rngs[0], gst[0], bufs[0], nbuf, 0
             )
 
     t = 0.0
-    px = p[14]
-    pz = p[15]
-    vx = p[16]
-    vz = p[17]
+    px = p[P_X0]
+    pz = p[P_Z0]
+    vx = p[P_VX0]
+    vz = p[P_VZ0]
     ug = 0.0
     wg = 0.0
     if turbulent:
-        k, f = _gust_pos(px, dxg)
-        if nbuf[0] <= k + 1:
-            _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
-        i0 = k & _GUST_MASK
-        i1 = (k + 1) & _GUST_MASK
-        ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
-        wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
+        ug, wg = _gust_at(px, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
     d0, n0x, n0z = _seg_d2(px, pz, ax, az, ex, ez, iee)
     best = d0  # squared distances until the end
     tbest = 0.0
     bpx = px
     bpz = pz
+    bth = th
     nrec = rec.shape[0]
     if nrec > 0:
-        rec[0, 0] = t
-        rec[0, 1] = px
-        rec[0, 2] = pz
-        rec[0, 3] = vx
-        rec[0, 4] = vz
-        rec[0, 5] = ug
-        rec[0, 6] = wg
-        rec[0, 7] = math.sqrt(d0) - reach
+        rec[0, R_T] = t
+        rec[0, R_X] = px
+        rec[0, R_Z] = pz
+        rec[0, R_VX] = vx
+        rec[0, R_VZ] = vz
+        rec[0, R_UG] = ug
+        rec[0, R_WG] = wg
+        rec[0, R_CLEARANCE] = math.sqrt(d0) - reach
+        if rec.shape[1] >= NREC:
+            rec[0, R_THETA] = th
+            rec[0, R_Q] = q
     steps = 0
     while t < t_max - 1e-12:
         h = dt
         if t + h > t_max:
             h = t_max - t
-        # --- classical RK4 on (p, v); gusts sampled at the stage's earth x ---
+        # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x ---
         if turbulent:
-            k, f = _gust_pos(px + V * t, dxg)
-            if nbuf[0] <= k + 1:
-                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
-            i0 = k & _GUST_MASK
-            i1 = (k + 1) & _GUST_MASK
-            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
-            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-        a1x, a1z, f1 = _accel(vx, vz, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd)
+            ug, wg = _gust_at(px + V * t, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+        if free:
+            a1x, a1z, qd1, f1 = _accel_free(
+                vx, vz, ug, wg, th, q, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
+            )
+        else:
+            a1x, a1z, f1 = _accel(
+                vx, vz, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
+            )
         k1px = vx - V
         k1pz = vz
         v2x = vx + 0.5 * h * a1x
         v2z = vz + 0.5 * h * a1z
+        q2 = q + 0.5 * h * qd1
         if turbulent:
-            k, f = _gust_pos(px + 0.5 * h * k1px + V * (t + 0.5 * h), dxg)
-            if nbuf[0] <= k + 1:
-                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
-            i0 = k & _GUST_MASK
-            i1 = (k + 1) & _GUST_MASK
-            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
-            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-        a2x, a2z, f2 = _accel(
-            v2x, v2z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
-        )
+            ug, wg = _gust_at(
+                px + 0.5 * h * k1px + V * (t + 0.5 * h),
+                dxg,
+                bufs,
+                nbuf,
+                gust_table,
+                row,
+                rngs,
+                gst,
+                Z,
+            )
+        if free:
+            a2x, a2z, qd2, f2 = _accel_free(
+                v2x, v2z, ug, wg, th + 0.5 * h * q, q2, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
+            )
+        else:
+            a2x, a2z, f2 = _accel(
+                v2x, v2z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
+            )
         k2px = v2x - V
         k2pz = v2z
         v3x = vx + 0.5 * h * a2x
         v3z = vz + 0.5 * h * a2z
+        q3 = q + 0.5 * h * qd2
         if turbulent:
-            k, f = _gust_pos(px + 0.5 * h * k2px + V * (t + 0.5 * h), dxg)
-            if nbuf[0] <= k + 1:
-                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
-            i0 = k & _GUST_MASK
-            i1 = (k + 1) & _GUST_MASK
-            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
-            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-        a3x, a3z, f3 = _accel(
-            v3x, v3z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
-        )
+            ug, wg = _gust_at(
+                px + 0.5 * h * k2px + V * (t + 0.5 * h),
+                dxg,
+                bufs,
+                nbuf,
+                gust_table,
+                row,
+                rngs,
+                gst,
+                Z,
+            )
+        if free:
+            a3x, a3z, qd3, f3 = _accel_free(
+                v3x, v3z, ug, wg, th + 0.5 * h * q2, q3, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
+            )
+        else:
+            a3x, a3z, f3 = _accel(
+                v3x, v3z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
+            )
         k3px = v3x - V
         k3pz = v3z
         v4x = vx + h * a3x
         v4z = vz + h * a3z
+        q4 = q + h * qd3
         if turbulent:
-            k, f = _gust_pos(px + h * k3px + V * (t + h), dxg)
-            if nbuf[0] <= k + 1:
-                _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
-            i0 = k & _GUST_MASK
-            i1 = (k + 1) & _GUST_MASK
-            ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
-            wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-        a4x, a4z, f4 = _accel(
-            v4x, v4z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
-        )
+            ug, wg = _gust_at(
+                px + h * k3px + V * (t + h), dxg, bufs, nbuf, gust_table, row, rngs, gst, Z
+            )
+        if free:
+            a4x, a4z, qd4, f4 = _accel_free(
+                v4x, v4z, ug, wg, th + h * q3, q4, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
+            )
+        else:
+            a4x, a4z, f4 = _accel(
+                v4x, v4z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
+            )
         k4px = v4x - V
         k4pz = v4z
         flags |= f1 | f2 | f3 | f4
@@ -523,6 +685,10 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         p1z = pz + h6 * (k1pz + 2.0 * k2pz + 2.0 * k3pz + k4pz)
         v1x = vx + h6 * (a1x + 2.0 * a2x + 2.0 * a3x + a4x)
         v1z = vz + h6 * (a1z + 2.0 * a2z + 2.0 * a3z + a4z)
+        th1 = th
+        if free:
+            th1 = th + h6 * (q + 2.0 * q2 + 2.0 * q3 + q4)
+            q = q + h6 * (qd1 + 2.0 * qd2 + 2.0 * qd3 + qd4)
         q0x = vx - V
         q0z = vz
         q1x = v1x - V
@@ -534,49 +700,50 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             tbest = t + h
             bpx = p1x
             bpz = p1z
+            bth = th1
         if n0x * q0x + n0z * q0z < 0.0 and n1x * q1x + n1z * q1z > 0.0:
-            # the distance has an interior minimum: bisect on the sign of its derivative
+            # the distance has an interior minimum: safeguarded Newton on its derivative
             dm, sm, x, z = _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
             if dm < best:
                 best = dm
                 tbest = t + sm * h
                 bpx = x
                 bpz = z
+                bth = th + sm * (th1 - th)  # (linear in the step: the attitude's output only)
         t += h
         steps += 1
         px = p1x
         pz = p1z
         vx = v1x
         vz = v1z
+        th = th1
         n0x = n1x
         n0z = n1z
         if nrec > 0 and steps < nrec:
-            rec[steps, 0] = t
-            rec[steps, 1] = px
-            rec[steps, 2] = pz
-            rec[steps, 3] = vx
-            rec[steps, 4] = vz
+            rec[steps, R_T] = t
+            rec[steps, R_X] = px
+            rec[steps, R_Z] = pz
+            rec[steps, R_VX] = vx
+            rec[steps, R_VZ] = vz
             if turbulent:
-                k, f = _gust_pos(px + V * t, dxg)
-                if nbuf[0] <= k + 1:
-                    _gust_fill_one(bufs, nbuf, k + 1 + _GUST_AHEAD, gust_table, row, rngs, gst, Z)
-                i0 = k & _GUST_MASK
-                i1 = (k + 1) & _GUST_MASK
-                ug = buf[i0, 0] + f * (buf[i1, 0] - buf[i0, 0])
-                wg = buf[i0, 1] + f * (buf[i1, 1] - buf[i0, 1])
-            rec[steps, 5] = ug if turbulent else 0.0
-            rec[steps, 6] = wg if turbulent else 0.0
-            rec[steps, 7] = math.sqrt(d1) - reach
+                ug, wg = _gust_at(px + V * t, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+            rec[steps, R_UG] = ug if turbulent else 0.0
+            rec[steps, R_WG] = wg if turbulent else 0.0
+            rec[steps, R_CLEARANCE] = math.sqrt(d1) - reach
+            if rec.shape[1] >= NREC:
+                rec[steps, R_THETA] = th
+                rec[steps, R_Q] = q
         # --- termination: aft of the trailing edge by more than R + 1 m ---
         if ca * px + sa * pz < x_lim:
             break
     best = math.sqrt(best)
-    out[0] = best - reach
-    out[1] = tbest
-    out[2] = ca * bpx + sa * bpz
-    out[3] = -sa * bpx + ca * bpz
-    out[4] = t
-    out[5] = steps
+    out[O_CLEARANCE] = best - reach
+    out[O_T] = tbest
+    out[O_X] = ca * bpx + sa * bpz
+    out[O_Z] = -sa * bpx + ca * bpz
+    out[O_T_END] = t
+    out[O_STEPS] = steps
+    out[O_THETA] = bth
     if best <= reach:
         flags |= FLAG_IMPACT
     return flags
@@ -597,7 +764,7 @@ def workspace():
         np.zeros(4, np.uint64),
         np.zeros((1, 4), np.uint64),
         np.zeros(4, np.uint32),
-        np.zeros(NP),
+        np.zeros(NP_FREE),
         np.zeros(NI, np.int64),
         np.zeros(NOUT),
         np.zeros((0, 3)),
@@ -613,7 +780,7 @@ def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     prow = ws[6]
     irow = ws[7]
     orow = ws[8]
-    for k in range(NP):
+    for k in range(P.shape[0]):
         prow[k] = P[k, i]
     for k in range(NI):
         irow[k] = I[k, i]
@@ -703,8 +870,9 @@ def _lane_h(F, l, G):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_finish(F, L, l, out, flags):
+def _lane_finish(F, L, l, out, flags, P):
     i = L[_ROW * LANES + l]
+    out[O_THETA, i] = P[P_THETA, i]
     best = math.sqrt(F[_BEST * LANES + l])
     reach = F[_REACH * LANES + l]
     ca = F[_CA * LANES + l]
@@ -729,7 +897,7 @@ def _lane_eligible(I, i, t_max):
     start, so that the lane loader holds no call: a call site passing a dozen arrays costs
     hundreds of nanoseconds per load in reference counting even when its branch is not taken.
     """
-    return I[0, i] != 2 and 0.0 < t_max - 1e-12
+    return I[0, i] <= MODE_HOERNER and 0.0 < t_max - 1e-12
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -1657,7 +1825,7 @@ def _lanes_variant(TURB, GENERAL):
                         F[_BPX * LANES + l] = x
                         F[_BPZ * LANES + l] = z
                 if F[_DONE * LANES + l] != 0.0:
-                    _lane_finish(F, L, l, out, flags)
+                    _lane_finish(F, L, l, out, flags, P)
                     if nxt < hi:
                         _lane_load(F, L, l, nxt, P, I, G)
                         if GENERAL:
@@ -1853,7 +2021,7 @@ def _blocks(I, G, lo, hi):
     has an aerodynamic mode other than 0, else turbulent where a row has turbulence, else plain.
     """
     mode = I[0, lo:hi]
-    off = np.flatnonzero((mode == 2) | (not (0.0 < G[1] - 1e-12))).astype(np.int64) + lo
+    off = np.flatnonzero((mode >= MODE_TABLE) | (not (0.0 < G[1] - 1e-12))).astype(np.int64) + lo
     starts = np.arange(lo, hi, COLS, dtype=np.int64)
     nb = starts.size
     pad = nb * COLS - (hi - lo)

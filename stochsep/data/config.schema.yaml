@@ -84,7 +84,17 @@ properties:
         type: [string, "null"]
         default: null
         description: "CSV or NetCDF table of cl, cd over alpha (deg); required by model tabulated"
-      hold: {enum: [angle_of_attack, pitch_attitude], default: angle_of_attack}
+      hold: {enum: [angle_of_attack, pitch_attitude, free], default: angle_of_attack}
+      moment:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "the pitching model of aero.hold free (MODEL.md 8a)"
+        properties:
+          munk_factor: {type: number, minimum: 0, maximum: 1, default: 0.5, description: "fraction of the potential-flow Munk couple that survives separation (1)"}
+          cg_offset: {type: number, minimum: -10, maximum: 10, default: 0.0, description: "CG ahead of the store's mid-length (m); |cg_offset| < L/2"}
+          pitch_damping: {type: [number, "null"], minimum: -100, maximum: 0, default: null, description: "C_mq (1); null = crossflow strip theory, -k |sin alpha| (1 + 12 (cg_offset/L)^2) / 3"}
+          inertia: {type: [number, "null"], exclusiveMinimum: 0, maximum: 100000, default: null, description: "I_yy about the CG (kg m^2); null = uniform solid cylinder m (L^2/12 + D^2/16)"}
   release:
     type: object
     default: {}
@@ -104,6 +114,7 @@ properties:
         maxItems: 2
         default: [0.0, 0.0]
         description: "ejection velocity added to (V, 0), earth axes (m/s)"
+      pitch_rate: {type: number, minimum: -1000, maximum: 1000, default: 0.0, description: "initial pitch rate, nose up (deg/s); aero.hold free only"}
   integration:
     type: object
     default: {}
@@ -111,6 +122,7 @@ properties:
     properties:
       dt: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.2, description: "RK4 step (s)"}
       t_max: {type: number, exclusiveMinimum: 0, maximum: 60, default: 5.0, description: "longest trajectory (s)"}
+      pitch_dt: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.02, description: "RK4 step with aero.hold free (s); the pitch motion is ~10x faster than the flight (0.02 s: within 1.1e-4 m of DOP853, benchmarks/README.md)"}
   turbulence:
     type: object
     default: {}
@@ -293,6 +305,46 @@ properties:
           n_per_level: {type: integer, minimum: 10, default: 1000, description: "samples per subset level"}
           p0: {type: number, default: 0.1, description: "level probability, in (0, 0.5]"}
           max_levels: {type: [integer, "null"], minimum: 1, default: null, description: "null = enough levels to reach a tenth of the smallest target"}
+  free_pitch:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "the envelope with the store's attitude free (aero.hold free) beside the angle of attack held (rule free_pitch)"
+    properties:
+      enabled: {type: boolean, default: true, description: "run the free_pitch rule"}
+      stores:
+        type: [array, "null"]
+        items: {type: string}
+        minItems: 1
+        default: null
+        description: "stores to evaluate; null = every store"
+      level: {enum: [none, weak, moderate, strong], default: none, description: "turbulence level (one realisation per grid point, the same stream in both runs)"}
+      munk_factor:
+        type: array
+        items: {type: number, minimum: 0, maximum: 1}
+        minItems: 1
+        default: [0.0, 0.25, 0.5, 0.75, 1.0]
+        description: "aero.moment.munk_factor values (1)"
+      pitch_rate:
+        type: array
+        items: {type: number, minimum: -1000, maximum: 1000}
+        minItems: 1
+        default: [-30.0, 0.0, 30.0]
+        description: "initial pitch rates, nose up (deg/s)"
+      cg_offset: {type: number, minimum: -10, maximum: 10, default: 0.0, description: "CG ahead of mid-length (m), for every case"}
+      grid:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          airspeed: {type: integer, minimum: 2, maximum: 1001, default: 31}
+          alpha: {type: integer, minimum: 2, maximum: 1001, default: 46}
+      targets:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+        minItems: 1
+        default: [0.01]
+        description: "risk targets of the release limits (1)"
   temperature:
     type: object
     default: {}

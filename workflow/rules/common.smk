@@ -30,6 +30,7 @@ SENSITIVITY = STUDY_CONFIG["sensitivity"]["enabled"]
 CALIBRATE = STUDY_CONFIG["calibrate"]["enabled"]
 RELEASE = STUDY_CONFIG["release_limit"]["enabled"]
 TEMPERATURE = STUDY_CONFIG["temperature"]["enabled"]
+FREE_PITCH = STUDY_CONFIG["free_pitch"]["enabled"]
 # Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
 KERNELS = f"{R}/logs/compile_kernels.txt"
 # Runs whose per-trajectory records are kept (config section `records`).
@@ -98,6 +99,13 @@ def final_outputs():
             f"{R}/figures/temperature.png",
             f"{R}/figures/temperature.svg",
         ]
+    if FREE_PITCH:
+        out += [
+            f"{R}/free_pitch/free_pitch.nc",
+            f"{R}/tables/free_pitch.csv",
+            f"{R}/figures/free_pitch.png",
+            f"{R}/figures/free_pitch.svg",
+        ]
     if RELEASE:
         out += [
             f"{R}/release/release_limit.nc",
@@ -159,6 +167,8 @@ def summary_inputs(wildcards):
         inputs["release"] = f"{R}/release/release_limit.nc"
     if TEMPERATURE:
         inputs["temperature"] = f"{R}/temperature/temperature.nc"
+    if FREE_PITCH:
+        inputs["free_pitch"] = f"{R}/free_pitch/free_pitch.nc"
     return inputs
 
 

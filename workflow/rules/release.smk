@@ -51,3 +51,31 @@ rule temperature:
         *config_params("temperature"),
     script:
         "../scripts/temperature.py"
+
+
+rule free_pitch:
+    input:
+        KERNELS,
+    output:
+        nc=f"{R}/free_pitch/free_pitch.nc",
+        csv=f"{R}/tables/free_pitch.csv",
+        png=report(
+            f"{R}/figures/free_pitch.png",
+            caption="../report/free_pitch.rst",
+            category="Free pitch",
+        ),
+        svg=f"{R}/figures/free_pitch.svg",
+    log:
+        f"{R}/logs/free_pitch.log",
+    benchmark:
+        f"{R}/benchmarks/free_pitch.tsv"
+    conda:
+        "../envs/stochsep.yaml"
+    threads: 2
+    resources:
+        mem_mb=attempt_scaled(1000),
+        runtime=attempt_scaled(30),
+    params:
+        *config_params("free_pitch"),
+    script:
+        "../scripts/free_pitch.py"

@@ -13,4 +13,5 @@ step_summary(
     statistics=snakemake.input.statistics,
     release=snakemake.input.get("release"),
     temperature=snakemake.input.get("temperature"),
+    free_pitch=snakemake.input.get("free_pitch"),
 )

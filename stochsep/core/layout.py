@@ -1,0 +1,84 @@
+"""The named layout of the kernel's arrays: what crosses the boundary with :mod:`stochsep.engine`.
+
+Every row of the per-trajectory parameter columns ``P``, the integer columns ``I``, the globals
+``G``, the outputs ``out`` and the recorded state ``rec`` has a name here; the kernel and the
+engine index them by these names (numba folds the module-level integers to constants). Units
+are SI and angles radians.
+"""
+
+from __future__ import annotations
+
+# --- P: float64 (NP, n) or (NP_FREE, n), one column per trajectory -------------------------
+P_V = 0  #: aircraft true airspeed (m/s)
+P_KK = 1  #: rho S / (2 m) (1/m)
+P_CL = 2  #: lift coefficient (angle of attack held) (1)
+P_CD = 3  #: drag coefficient (angle of attack held) (1)
+P_THETA = 4  #: store attitude (attitude held, or its initial value when free) or alpha (rad)
+P_REACH = 5  #: R + tail thickness / 2: contact distance from the chord (m)
+P_R = 6  #: store bounding radius (m)
+P_AX = 7  #: tail leading edge x, door-relative earth axes (m)
+P_AZ = 8  #: tail leading edge z (m)
+P_BX = 9  #: tail trailing edge x (m)
+P_BZ = 10  #: tail trailing edge z (m)
+P_COS_A = 11  #: cos of the aircraft pitch attitude
+P_SIN_A = 12  #: sin of the aircraft pitch attitude
+P_XLIM = 13  #: aft limit in aircraft axes: trailing-edge x_A - R - 1 m (m)
+P_X0 = 14  #: initial door-relative x (m)
+P_Z0 = 15  #: initial door-relative z (m)
+P_VX0 = 16  #: initial earth-frame velocity x (m/s)
+P_VZ0 = 17  #: initial earth-frame velocity z (m/s)
+#: rows of every trajectory
+NP = 18
+# rows read only when the attitude is free (aero.hold: free; MODEL.md §8a)
+P_KM = 18  #: rho S L / (2 I_yy) (1/m^2): q' = P_KM |w|^2 (C_m + C_mq q L / (2 |w|))
+P_DL = 19  #: cg_offset / L (1): static moment -C_N(alpha) cg_offset / L
+P_MUNK = 20  #: munk_factor (k2 - k1) Vol / (S L) (1): Munk couple P_MUNK sin 2 alpha
+P_CMQ = 21  #: constant pitch damping C_mq (1)
+P_CS = 22  #: strip-theory damping: C_mq -= P_CS |sin alpha| (1)
+P_LH = 23  #: L / 2 (m)
+P_Q0 = 24  #: initial pitch rate (rad/s)
+#: rows of a free-attitude batch
+NP_FREE = 25
+
+# --- I: int64 (NI, n) ------------------------------------------------------------------------
+I_MODE = 0  #: aerodynamic mode (:data:`MODE_CONSTANT` ...)
+I_LEVEL = 1  #: turbulence row in the gust table, -1 none
+I_KEY = 2  #: first of the four 32-bit spawn-key words of the trajectory's random stream
+NI = 6
+
+#: coefficients constant along the trajectory, taken from P (angle of attack held)
+MODE_CONSTANT = 0
+#: Hoerner's model at the instantaneous angle of attack, attitude held
+MODE_HOERNER = 1
+#: the aerodynamic table at the instantaneous angle of attack, attitude held
+MODE_TABLE = 2
+#: Hoerner's model, attitude free (pitching dynamics)
+MODE_FREE_HOERNER = 3
+#: the aerodynamic table, attitude free
+MODE_FREE_TABLE = 4
+
+# --- G: float64 globals ----------------------------------------------------------------------
+G_DT = 0  #: RK4 step (s)
+G_TMAX = 1  #: end time (s)
+G_G = 2  #: gravity (m/s^2)
+G_HK = 3  #: Hoerner k (1)
+G_HCD0 = 4  #: cd0 + delta_cd0 (1)
+G_PITCH_DT = 5  #: RK4 step of free-attitude trajectories (s)
+NG = 6
+
+# --- out: float64 (NOUT, n) ------------------------------------------------------------------
+O_CLEARANCE = 0  #: min distance to the chord minus reach = min clearance (m)
+O_T = 1  #: time of the closest approach (s)
+O_X = 2  #: x of the closest approach, aircraft axes (m)
+O_Z = 3  #: z of the closest approach, aircraft axes (m)
+O_T_END = 4  #: end time (s)
+O_STEPS = 5  #: steps taken
+O_THETA = 6  #: store attitude at the closest approach (rad; free attitude only)
+NOUT = 7
+#: the evaluation outputs by kernel output row (the engine's names)
+OUTPUT_NAMES = ("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")
+
+# --- rec: float64 (n_rec, NREC) state after each step (trajectory records) ------------------
+R_T, R_X, R_Z, R_VX, R_VZ, R_UG, R_WG, R_CLEARANCE, R_THETA, R_Q = range(10)
+#: columns of a record with the attitude (a record of 8 columns leaves out theta and q)
+NREC = 10
