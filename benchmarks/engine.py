@@ -87,6 +87,96 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def free_pitch(quick: bool, threads: int) -> None:
+    """aero.hold: free against the constant angle: rates, and the step's error against DOP853.
+
+    The error is that of the minimum clearance over random free releases (Munk factor
+    uniform 0-1, CG offset +-0.1 m, initial pitch rate +-60 deg/s) against
+    :func:`stochsep.reference.reference_free_trajectory` (rtol = atol = 1e-10).
+    """
+    import numpy as np
+
+    import stochsep
+    from stochsep.engine import aircraft_pitch, spheroid_added_mass
+    from stochsep.reference import reference_free_trajectory
+
+    base = stochsep.load_config()
+
+    def cfg(hold: str, pitch_dt: float = 0.02) -> dict:
+        integ = {**base["integration"], "pitch_dt": pitch_dt}
+        return stochsep.load_config(
+            {**base, "aero": {**base["aero"], "hold": hold}, "integration": integ}
+        )
+
+    n = 20_000 if quick else 100_000
+    ds = samples(n)
+    steps = (0.01, 0.02, 0.03, 0.05)
+    print(f"== aero.hold: free (pitching dynamics), no turbulence, N = {n:,d}, best of 3")
+    ref_rate = None
+    for label, c in [
+        ("angle_of_attack (dt 0.2 s)", cfg("angle_of_attack")),
+        ("pitch_attitude (dt 0.2 s)", cfg("pitch_attitude")),
+    ] + [(f"free, pitch_dt {h:g} s", cfg("free", h)) for h in steps]:
+        stochsep.evaluate(ds.isel(sample=slice(0, 64)), c)
+        rate = n / _best(3, stochsep.evaluate, ds, c)
+        ref_rate = ref_rate or rate
+        print(f"{label:>28s}: {rate:12,.0f} /s  ({rate / ref_rate:.3f} of the constant angle)")
+    m = 60 if quick else 200
+    rng = np.random.default_rng(17)
+    mld = np.array(list(PAPER_STORES.values()))[rng.integers(0, 3, m)]
+    V, A = rng.uniform(50, 80, m), rng.uniform(0, 90, m)
+    f_m, cg, q0 = rng.uniform(0, 1, m), rng.uniform(-0.1, 0.1, m), rng.uniform(-60, 60, m)
+    import xarray as xr
+
+    rel = xr.Dataset(
+        {
+            "mass": ("sample", mld[:, 0]),
+            "length": ("sample", mld[:, 1]),
+            "diameter": ("sample", mld[:, 2]),
+            "airspeed": ("sample", V),
+            "alpha": ("sample", A),
+            "aero.moment.munk_factor": ("sample", f_m),
+            "aero.moment.cg_offset": ("sample", cg),
+            "release.pitch_rate": ("sample", q0),
+        }
+    )
+    pitch = aircraft_pitch(V, base, float(base["atmosphere"]["density"]))
+    le, te = (
+        tuple(base["aircraft"]["tail"]["leading_edge"]),
+        tuple(base["aircraft"]["tail"]["trailing_edge"]),
+    )
+    ref = np.empty(m)
+    for i in range(m):
+        k1, k2 = spheroid_added_mass(mld[i, 1] / mld[i, 2])
+        ref[i] = reference_free_trajectory(
+            mass=mld[i, 0],
+            length=mld[i, 1],
+            diameter=mld[i, 2],
+            airspeed=V[i],
+            theta_deg=A[i],
+            rho=float(base["atmosphere"]["density"]),
+            pitch=pitch[i],
+            leading_edge=le,
+            trailing_edge=te,
+            thickness=float(base["aircraft"]["tail"]["thickness"]),
+            k=float(base["aero"]["k"]),
+            cd0=float(base["aero"]["cd0"] + base["aero"]["delta_cd0"]),
+            added_mass_difference=float(k2 - k1),
+            munk_factor=f_m[i],
+            cg_offset=cg[i],
+            pitch_rate_deg=q0[i],
+        ).min_clearance
+    print(
+        f"min_clearance error against DOP853, {m} random free releases ({(ref <= 0).mean():.1%} impacts):"
+    )
+    for h in (0.005, *steps, 0.1):
+        d = np.abs(stochsep.evaluate(rel, cfg("free", h))["min_clearance"].values - ref)
+        print(
+            f"  pitch_dt {h:<5g} s: max {d.max():.2e} m, 99th percentile {np.quantile(d, 0.99):.2e} m, median {np.median(d):.2e} m"
+        )
+    _ = threads
+
+
 # ------------------------------------------------------------------ subprocess workers
 def _child_compile() -> None:
     t0 = time.perf_counter()
@@ -271,6 +361,24 @@ def main() -> None:
         f"(import {cold['import']:.1f} s; a second call takes {cold['second']:.3f} s)"
     )
     print(f"cached: first calls {warm['first']:.2f} s (loading the on-disk cache)")
+    with tempfile.TemporaryDirectory() as cache:
+        t0 = time.perf_counter()
+        code = (
+            "import sys; from stochsep.pipeline import step_compile; step_compile(sys.argv[1], 2)"
+        )
+        record = Path(cache) / "compile.txt"
+        subprocess.run(
+            [sys.executable, "-c", code, str(record)],
+            env={**os.environ, "NUMBA_CACHE_DIR": cache},
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+        )
+        wall = time.perf_counter() - t0
+        per_path = "; ".join(record.read_text().splitlines()[1:-1])
+    print(
+        f"compile_kernels (every kernel path, 2 processes), empty cache: {wall:.1f} s wall ({per_path})"
+    )
 
     import stochsep
     from stochsep import engine
@@ -328,6 +436,8 @@ def main() -> None:
         f"stores only {n_row / t_plain:12,.0f} /s;  with 4 config keys per row "
         f"{n_row / t_rows:12,.0f} /s  (ratio {t_plain / t_rows:.2f})"
     )
+
+    free_pitch(a.quick, threads)
 
     print(f"== scipy solve_ivp loop (RK45, rtol = atol = 1e-8, leave-tail event), {n_ivp} cases")
     ivp = scipy_loop(n_ivp)

@@ -690,7 +690,7 @@ def _check_gust_buffer(P: np.ndarray, cfg: Mapping[str, Any], turbulent: bool) -
     """InputError when one step could outrun the kernel's gust ring buffer."""
     spacing = _gust_spacing(cfg)
     dt = cfg["integration"]["dt"]
-    vmax = float(np.max(np.abs(P[16]))) if P.shape[1] else 0.0
+    vmax = float(np.max(np.abs(P[layout.P_VX0]))) if P.shape[1] else 0.0
     if turbulent and 2.0 * vmax * dt > 0.9 * kernel._GUST_BUF * spacing:
         raise InputError(
             f"config key 'turbulence.spacing': {spacing} m is too fine for dt = "
@@ -1026,7 +1026,7 @@ def evaluate(
             "sample", arrays["rows"][name], {"long_name": f"config key {name}"}
         )
     values = {"impact": (flags & kernel.FLAG_IMPACT) != 0}
-    for j, name in enumerate(("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")):
+    for j, name in enumerate(layout.OUTPUT_NAMES):
         values[name] = out[j]
     for name, attrs in OUTPUT_ATTRS.items():
         data[name] = xr.Variable("sample", values[name], dict(attrs))
@@ -1109,7 +1109,7 @@ def trajectory(
         rec,
         kernel.workspace(),
     )
-    m = int(out[5]) + 1
+    m = int(out[layout.O_STEPS]) + 1
     rec = rec[:m]
     c, s = math.cos(arrays["pitch"][0]), math.sin(arrays["pitch"][0])
     t = rec[:, 0]
@@ -1136,17 +1136,14 @@ def trajectory(
     res.attrs.update(
         {
             "impact": int(bool(flags & kernel.FLAG_IMPACT)),
-            "min_clearance": out[0],
-            "t_closest": out[1],
-            "x_closest": out[2],
-            "z_closest": out[3],
-            "t_end": out[4],
+            **{name: out[j] for j, name in enumerate(layout.OUTPUT_NAMES)},
             "pitch_attitude_deg": math.degrees(arrays["pitch"][0]),
             "hold": cfg["aero"]["hold"],
+            **({"theta_closest_deg": math.degrees(out[layout.O_THETA])} if free else {}),
             "tail_leading_edge": list(tail["leading_edge"]),
             "tail_trailing_edge": list(tail["trailing_edge"]),
             "tail_thickness": tail["thickness"],
-            "store_radius": float(arrays["P"][6, 0]),
+            "store_radius": float(arrays["P"][layout.P_R, 0]),
             "mass": mass,
             "length": length,
             "diameter": diameter,

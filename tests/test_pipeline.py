@@ -298,6 +298,7 @@ EVALUATIONS = {
     "calibrate",
     "release_limit",
     "temperature",
+    "free_pitch",
 }
 
 
@@ -353,6 +354,16 @@ def test_release_and_temperature_stages_reach_the_summary(tiny_run):
     assert (r / "figures/temperature.png").read_bytes()[:4] == b"\x89PNG"
     assert pd.read_csv(r / "tables/temperature.csv").shape == (13, 5)
     assert "## Temperature" in summary and "points (least-squares slope)" in summary
+    from stochsep.free_pitch import free_pitch_study
+
+    free = open_dataset(r / "free_pitch/free_pitch.nc")
+    ref_free = free_pitch_study(TINY, threads=2)
+    np.testing.assert_array_equal(
+        free["impact_probability"].values, ref_free["impact_probability"].values
+    )
+    assert pd.read_csv(r / "tables/free_pitch.csv").shape[0] == 2
+    assert (r / "figures/free_pitch.png").read_bytes()[:4] == b"\x89PNG"
+    assert "## Pitching dynamics" in summary
     for lv in ("none", "strong"):
         lim = float(got["release_limit"].sel(store="II", turbulence=lv, target=0.01))
         cell = f"{lim:g} m/s ({lim / 0.514444:.0f} KTAS)" if np.isfinite(lim) else "none"

@@ -18,33 +18,13 @@ constant attitude) is minimised over it whenever the distance has an interior mi
 step (its derivative changes sign from negative to positive). That is a continuous check: a
 store that crosses the tail between two steps is caught.
 
-Per-trajectory parameter columns ``P[:, i]`` (float64; P has shape (NP, n)), by row index:
-
-====  ==========  ====================================================================
-  0   V           aircraft true airspeed (m/s)
-  1   kk          rho S / (2 m) (1/m)
-  2   cl          lift coefficient (hold = angle of attack) (1)
-  3   cd          drag coefficient (hold = angle of attack) (1)
-  4   theta       store pitch attitude (hold = pitch attitude) (rad)
-  5   reach       R + tail thickness / 2: contact distance from the chord (m)
-  6   R           store bounding radius (m)
-  7   ax, 8 az    tail leading edge, door-relative earth axes (m)
-  9   bx, 10 bz   tail trailing edge, door-relative earth axes (m)
- 11   cos_a       cos(alpha_A), aircraft pitch attitude
- 12   sin_a       sin(alpha_A)
- 13   x_lim       aft limit in aircraft axes: trailing-edge x_A - R - 1 m (m)
- 14   x0, 15 z0   initial door-relative position (m)
- 16   vx0, 17 vz0 initial earth-frame velocity (m/s)
-====  ==========  ====================================================================
-
-Integer columns ``I[:, i]`` (shape (NI, n)): 0 aero mode (0 constant coefficients, 1 Hoerner with the attitude
-held, 2 tabulated with the attitude held), 1 turbulence level row in ``gust_table``
-(-1 none), 2..5 the four 32-bit spawn-key words of the trajectory's random stream.
-
-Globals ``G``: 0 dt (s), 1 t_max (s), 2 g (m/s^2), 3 Hoerner k, 4 cd0 + delta_cd0.
-
-Outputs ``out[:, i]`` (shape (NOUT, n)): 0 min distance to the chord minus reach = min clearance (m),
-1 t_closest (s), 2 x_closest, 3 z_closest (aircraft axes, m), 4 t_end (s), 5 steps taken.
+The arrays that cross the boundary with :mod:`stochsep.engine` are laid out by name in
+:mod:`stochsep.core.layout`: the per-trajectory parameter columns ``P[:, i]`` (float64, shape
+(NP, n), or (NP_FREE, n) with the pitching model's rows), the integer columns ``I[:, i]``
+(shape (NI, n): aerodynamic mode, turbulence row in ``gust_table`` or -1, the four 32-bit
+spawn-key words of the trajectory's random stream), the globals ``G`` and the outputs
+``out[:, i]`` (shape (NOUT, n): min clearance, t_closest, x_closest, z_closest in aircraft
+axes, t_end, steps, theta at the closest approach).
 ``flags[i]``: bit 0 impact, bit 1 angle of attack left the aerodynamic table.
 """
 
@@ -109,6 +89,7 @@ from stochsep.core.layout import (
     P_LH,
     P_MUNK,
     P_Q0,
+    P_R,
     P_REACH,
     P_SIN_A,
     P_THETA,
@@ -859,8 +840,8 @@ def _accel01(vx, vz, ug, wg, kk, cl, cd, m1, st, ct, g, hk, hcd0):
 @njit(cache=True, inline="always", error_model="numpy")
 def _lane_h(F, l, G):
     """Step size (and h/6) of lane l's next step, exactly as run_one computes them."""
-    dt = G[0]
-    t_max = G[1]
+    dt = G[G_DT]
+    t_max = G[G_TMAX]
     t = F[_T * LANES + l]
     h = dt
     if t + h > t_max:
@@ -877,12 +858,12 @@ def _lane_finish(F, L, l, out, flags, P):
     reach = F[_REACH * LANES + l]
     ca = F[_CA * LANES + l]
     sa = F[_SA * LANES + l]
-    out[0, i] = best - reach
-    out[1, i] = F[_TBEST * LANES + l]
-    out[2, i] = ca * F[_BPX * LANES + l] + sa * F[_BPZ * LANES + l]
-    out[3, i] = -sa * F[_BPX * LANES + l] + ca * F[_BPZ * LANES + l]
-    out[4, i] = F[_T * LANES + l]
-    out[5, i] = F[_STEPS * LANES + l]
+    out[O_CLEARANCE, i] = best - reach
+    out[O_T, i] = F[_TBEST * LANES + l]
+    out[O_X, i] = ca * F[_BPX * LANES + l] + sa * F[_BPZ * LANES + l]
+    out[O_Z, i] = -sa * F[_BPX * LANES + l] + ca * F[_BPZ * LANES + l]
+    out[O_T_END, i] = F[_T * LANES + l]
+    out[O_STEPS, i] = F[_STEPS * LANES + l]
     fl = L[_FLG * LANES + l]
     if best <= reach:
         fl |= FLAG_IMPACT
@@ -897,7 +878,7 @@ def _lane_eligible(I, i, t_max):
     start, so that the lane loader holds no call: a call site passing a dozen arrays costs
     hundreds of nanoseconds per load in reference counting even when its branch is not taken.
     """
-    return I[0, i] <= MODE_HOERNER and 0.0 < t_max - 1e-12
+    return I[I_MODE, i] <= MODE_HOERNER and 0.0 < t_max - 1e-12
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -911,41 +892,41 @@ def _lane_next(I, nxt, hi, t_max):
 @njit(cache=True, inline="always", error_model="numpy")
 def _lane_load(F, L, l, i, P, I, G):
     """Load trajectory i (lane-eligible) into lane l. Gusts are started by the caller."""
-    level = I[1, i]
+    level = I[I_LEVEL, i]
     L[_ROW * LANES + l] = i
     L[_ACTIVE * LANES + l] = 1
-    L[_MODE * LANES + l] = I[0, i]
+    L[_MODE * LANES + l] = I[I_MODE, i]
     L[_TURB * LANES + l] = 1 if level >= 0 else 0
     L[_GLEV * LANES + l] = max(level, 0)
     L[_FLG * LANES + l] = 0
-    F[_V * LANES + l] = P[0, i]
-    F[_KK * LANES + l] = P[1, i]
-    F[_CL * LANES + l] = P[2, i]
-    F[_CD * LANES + l] = P[3, i]
-    if I[0, i] != 0:
-        F[_STH * LANES + l] = math.sin(P[4, i])
-        F[_CTH * LANES + l] = math.cos(P[4, i])
-    F[_REACH * LANES + l] = P[5, i]
-    F[_AX * LANES + l] = P[7, i]
-    F[_AZ * LANES + l] = P[8, i]
-    ex = P[9, i] - P[7, i]
-    ez = P[10, i] - P[8, i]
+    F[_V * LANES + l] = P[P_V, i]
+    F[_KK * LANES + l] = P[P_KK, i]
+    F[_CL * LANES + l] = P[P_CL, i]
+    F[_CD * LANES + l] = P[P_CD, i]
+    if I[I_MODE, i] != 0:
+        F[_STH * LANES + l] = math.sin(P[P_THETA, i])
+        F[_CTH * LANES + l] = math.cos(P[P_THETA, i])
+    F[_REACH * LANES + l] = P[P_REACH, i]
+    F[_AX * LANES + l] = P[P_AX, i]
+    F[_AZ * LANES + l] = P[P_AZ, i]
+    ex = P[P_BX, i] - P[P_AX, i]
+    ez = P[P_BZ, i] - P[P_AZ, i]
     iee = 1.0 / (ex * ex + ez * ez)
     F[_EX * LANES + l] = ex
     F[_EZ * LANES + l] = ez
     F[_IEE * LANES + l] = iee
-    F[_CA * LANES + l] = P[11, i]
-    F[_SA * LANES + l] = P[12, i]
-    F[_XLIM * LANES + l] = P[13, i]
-    px = P[14, i]
-    pz = P[15, i]
+    F[_CA * LANES + l] = P[P_COS_A, i]
+    F[_SA * LANES + l] = P[P_SIN_A, i]
+    F[_XLIM * LANES + l] = P[P_XLIM, i]
+    px = P[P_X0, i]
+    pz = P[P_Z0, i]
     F[_PX * LANES + l] = px
     F[_PZ * LANES + l] = pz
-    F[_VX * LANES + l] = P[16, i]
-    F[_VZ * LANES + l] = P[17, i]
+    F[_VX * LANES + l] = P[P_VX0, i]
+    F[_VZ * LANES + l] = P[P_VZ0, i]
     F[_T * LANES + l] = 0.0
     F[_STEPS * LANES + l] = 0.0
-    d0, n0x, n0z = _seg_d2(px, pz, P[7, i], P[8, i], ex, ez, iee)
+    d0, n0x, n0z = _seg_d2(px, pz, P[P_AX, i], P[P_AZ, i], ex, ez, iee)
     F[_BEST * LANES + l] = d0
     F[_TBEST * LANES + l] = 0.0
     F[_BPX * LANES + l] = px
@@ -976,9 +957,9 @@ def _points_hint(P, i, dx, t_max):
     are generated when a row needs them), never a result: on the paper stores it is within
     -3.2 .. +2.4 points of the points read for 90 % of the rows.
     """
-    b = P[1, i] * P[3, i]
-    d = max(P[14, i] - P[13, i], 1.0)
-    xmax = abs(P[14, i]) + (abs(P[16, i]) + abs(P[17, i])) * max(t_max, 0.0)
+    b = P[P_KK, i] * P[P_CD, i]
+    d = max(P[P_X0, i] - P[P_XLIM, i], 1.0)
+    xmax = abs(P[P_X0, i]) + (abs(P[P_VX0, i]) + abs(P[P_VZ0, i])) * max(t_max, 0.0)
     if not b > 0.0:
         return int(xmax / dx) + 2
     c = b * d
@@ -1007,8 +988,8 @@ def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof):
     cnt = np.zeros(kmax + 2, np.int64)
     for i in range(lo, hi):
         k = _WIN
-        if I[1, i] >= 0:
-            k = _points_hint(P, i, gust_table[I[1, i], 0], t_max) + _K_MARGIN
+        if I[I_LEVEL, i] >= 0:
+            k = _points_hint(P, i, gust_table[I[I_LEVEL, i], 0], t_max) + _K_MARGIN
             k = min(max(k, _WIN), kmax)
         need[i - lo] = k
         cnt[k] += 1
@@ -1060,10 +1041,10 @@ def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, colof, rngs, gst,
     point a column), or, without turbulence, point the lane at the zero buffer row with a grid
     that never runs out.
     """
-    if I[1, i] >= 0:
+    if I[I_LEVEL, i] >= 0:
         L[_GROW * LANES + l] = l
         j = colof[i - lo]
-        F[_GDX * LANES + l] = gust_table[I[1, i], 0]
+        F[_GDX * LANES + l] = gust_table[I[I_LEVEL, i], 0]
         for q in range(4):
             rngs[l, q] = U[q * COLS + j]
         for q in range(3):
@@ -1087,8 +1068,8 @@ def _lane_cols_load(F, L, l, i, lo, I, gust_table, ncol, colof):
     """
     j = colof[i - lo]
     L[_GROW * LANES + l] = j
-    if I[1, i] >= 0:
-        F[_GDX * LANES + l] = gust_table[I[1, i], 0]
+    if I[I_LEVEL, i] >= 0:
+        F[_GDX * LANES + l] = gust_table[I[I_LEVEL, i], 0]
         F[_NBF * LANES + l] = ncol[j]
     else:
         F[_GDX * LANES + l] = 1e300
@@ -1328,10 +1309,10 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
     x0 = 0.0
     dx = 1e300
     for i in range(lo, hi):
-        if I[1, i] >= 0:
-            vmax = max(vmax, abs(P[16, i]) + abs(P[17, i]))
-            x0 = max(x0, abs(P[14, i]))
-            dx = min(dx, gust_table[I[1, i], 0])
+        if I[I_LEVEL, i] >= 0:
+            vmax = max(vmax, abs(P[P_VX0, i]) + abs(P[P_VZ0, i]))
+            x0 = max(x0, abs(P[P_X0, i]))
+            dx = min(dx, gust_table[I[I_LEVEL, i], 0])
     if dx == 1e300:
         return _STEP_AHEAD + 3 * _WIN
     span = max(x0 + max(t_max, 0.0) * (1.25 * (1.5 * vmax + 30.0) + slack), 0.0)
@@ -1363,11 +1344,11 @@ def _lanes_variant(TURB, GENERAL):
         """Run rows [lo, hi), hi - lo <= COLS, on LANES lanes (see :func:`_lanes_variant`)."""
         if hi - lo > COLS:
             raise ValueError("lane kernel: more rows than a column block holds (COLS)")
-        dt = G[0]
-        t_max = G[1]
-        g = G[2]
-        hk = G[3]
-        hcd0 = G[4]
+        dt = G[G_DT]
+        t_max = G[G_TMAX]
+        g = G[G_G]
+        hk = G[G_HK]
+        hcd0 = G[G_HCD0]
         F = np.zeros(_NF * LANES)  # flat: row k of lane l at k * LANES + l
         L = np.zeros(_NIL * LANES, np.int64)
         # the general path's gust ring buffers (row LANES: zeros, for its calm lanes)
@@ -1899,29 +1880,29 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         R = 0.5 * math.hypot(L[i], D[i])
         c = math.cos(pitch[i])
         s = math.sin(pitch[i])
-        P[0, i] = V[i]
-        P[1, i] = rho * (L[i] * D[i]) / (2.0 * m[i])
+        P[P_V, i] = V[i]
+        P[P_KK, i] = rho * (L[i] * D[i]) / (2.0 * m[i])
         if hoerner:
-            P[2, i], P[3, i] = _hoerner(
+            P[P_CL, i], P[P_CD, i] = _hoerner(
                 math.sin(alpha[i]), math.cos(alpha[i]), consts[10, j], consts[11, j]
             )
         else:
-            P[2, i] = cl[i]
-            P[3, i] = cd[i]
-        P[4, i] = alpha[i]
-        P[5, i] = R + half_t
-        P[6, i] = R
-        P[7, i] = c * lex - s * lez
-        P[8, i] = s * lex + c * lez
-        P[9, i] = c * tex - s * tez
-        P[10, i] = s * tex + c * tez
-        P[11, i] = c
-        P[12, i] = s
-        P[13, i] = tex - R - 1.0
-        P[14, i] = consts[6, j]
-        P[15, i] = consts[7, j]
-        P[16, i] = V[i] + consts[8, j]
-        P[17, i] = consts[9, j]
+            P[P_CL, i] = cl[i]
+            P[P_CD, i] = cd[i]
+        P[P_THETA, i] = alpha[i]
+        P[P_REACH, i] = R + half_t
+        P[P_R, i] = R
+        P[P_AX, i] = c * lex - s * lez
+        P[P_AZ, i] = s * lex + c * lez
+        P[P_BX, i] = c * tex - s * tez
+        P[P_BZ, i] = s * tex + c * tez
+        P[P_COS_A, i] = c
+        P[P_SIN_A, i] = s
+        P[P_XLIM, i] = tex - R - 1.0
+        P[P_X0, i] = consts[6, j]
+        P[P_Z0, i] = consts[7, j]
+        P[P_VX0, i] = V[i] + consts[8, j]
+        P[P_VZ0, i] = consts[9, j]
 
 
 #: trajectories per parallel work item (many small items: costs vary with airspeed and alpha;
@@ -2002,7 +1983,7 @@ def _drive_columns(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, ro
             nbuf[0] = 0
             fl = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, wsi)
             if steered:
-                need[i] = nbuf[0] if I[1, i] >= 0 else 0
+                need[i] = nbuf[0] if I[I_LEVEL, i] >= 0 else 0
                 if need[i] > K:
                     fl |= FLAG_SHORT
             flags[i] = fl
@@ -2020,13 +2001,17 @@ def _blocks(I, G, lo, hi):
     from lo for the plain, turbulent and general variants: general where a row of the block
     has an aerodynamic mode other than 0, else turbulent where a row has turbulence, else plain.
     """
-    mode = I[0, lo:hi]
-    off = np.flatnonzero((mode >= MODE_TABLE) | (not (0.0 < G[1] - 1e-12))).astype(np.int64) + lo
+    mode = I[I_MODE, lo:hi]
+    off = (
+        np.flatnonzero((mode >= MODE_TABLE) | (not (0.0 < G[G_TMAX] - 1e-12))).astype(np.int64) + lo
+    )
     starts = np.arange(lo, hi, COLS, dtype=np.int64)
     nb = starts.size
     pad = nb * COLS - (hi - lo)
     general = np.concatenate((mode != 0, np.zeros(pad, bool))).reshape(nb, COLS).any(axis=1)
-    turb = np.concatenate((I[1, lo:hi] >= 0, np.zeros(pad, bool))).reshape(nb, COLS).any(axis=1)
+    turb = (
+        np.concatenate((I[I_LEVEL, lo:hi] >= 0, np.zeros(pad, bool))).reshape(nb, COLS).any(axis=1)
+    )
     return off, starts[~general & ~turb], starts[~general & turb], starts[general]
 
 
@@ -2074,7 +2059,7 @@ def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
 
 def calm_batch(I, G):
     """Whether :func:`run_batch_calm` may run the batch: mode 0, no turbulence, t_max > 0."""
-    return bool(np.all(I[0] == 0) and np.all(I[1] < 0) and G[1] - 1e-12 > 0.0)
+    return bool(np.all(I[I_MODE] == 0) and np.all(I[I_LEVEL] < 0) and G[G_TMAX] - 1e-12 > 0.0)
 
 
 def run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
@@ -2131,7 +2116,7 @@ def draw_innovations(I, gust_table, seed_words, Z):
     pool = np.zeros(4, np.uint64)
     rng = np.zeros(4, np.uint64)
     for i in range(Z.shape[0]):
-        level = I[1, i]
+        level = I[I_LEVEL, i]
         if level < 0 or gust_table[level, P_ZERO] != 0.0:
             for k in range(Z.shape[1]):
                 Z[i, k, 0] = 0.0

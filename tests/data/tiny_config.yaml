@@ -27,3 +27,4 @@ release_limit:
   levels: [none, strong]
   stores: [II]
   monte_carlo: {budget: 8192}
+free_pitch: {stores: [II], munk_factor: [0.0, 1.0], pitch_rate: [0.0], grid: {airspeed: 5, alpha: 7}}
