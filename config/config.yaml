@@ -74,8 +74,8 @@ fields:
   confidence: 0.95
 
 scatter:                  # chunks per run; on a laptop few large chunks, on a cluster many
-  evaluate: 4             # envelope runs (override: --set-scatter evaluate=N)
-  sensitivity: 2          # each sensitivity design (override: --set-scatter sensitivity=N)
+  evaluate: 2             # envelope runs (override: --set-scatter evaluate=N)
+  sensitivity: 1          # each sensitivity design (override: --set-scatter sensitivity=N)
 
 cfd_paper: {store: II, level: strong}   # the Figure 5 run (the default `variants`)
 

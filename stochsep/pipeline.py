@@ -22,6 +22,7 @@ import numpy as np
 import xarray as xr
 
 from stochsep import paper
+from stochsep.engine import KERNEL_PATHS
 from stochsep.errors import InputError
 from stochsep.fields import (
     gather,
@@ -526,6 +527,31 @@ def step_free_pitch(
 _WARM_GROUPS = (("calm", "turbulent"), ("general", "trajectory", "steered"))
 
 
+def _holds(node: Any, hold: str) -> bool:
+    """Whether any ``aero.hold`` in a config tree (runs, variants, design overrides) is ``hold``."""
+    if isinstance(node, Mapping):
+        aero = node.get("aero")
+        if isinstance(aero, Mapping) and aero.get("hold") == hold:
+            return True
+        return any(_holds(v, hold) for v in node.values())
+    if isinstance(node, list | tuple):
+        return any(_holds(v, hold) for v in node)
+    return False
+
+
+def warm_paths(cfg: Mapping[str, Any] | None) -> tuple[str, ...]:
+    """The kernel paths a study's compile step warms: every one but those it cannot use.
+
+    The general lane variant (about half of the compile time) runs only rows with the attitude
+    held (``aero.hold: pitch_attitude``, anywhere in the config: the study, a variant, a design's
+    overrides) and, rarely, a turbulent column block whose fast path gives up; without such a
+    hold it is left to compile on first use. ``None``: every path.
+    """
+    if cfg is None or _holds(cfg, "pitch_attitude"):
+        return KERNEL_PATHS
+    return tuple(p for p in KERNEL_PATHS if p != "general")
+
+
 def _warm(paths: str) -> list[str]:
     """Compile (or load) the comma-separated kernel paths; one line of seconds per path."""
     import numba
@@ -536,12 +562,13 @@ def _warm(paths: str) -> list[str]:
     return [f"{path}: {sec:.1f} s" for path, sec in warm(paths.split(",")).items()]
 
 
-def step_compile(output: str, workers: int = 2) -> None:
+def step_compile(output: str, workers: int = 2, config: Mapping[str, Any] | None = None) -> None:
     """Compile (or load from numba's cache) every kernel path once, before the scattered jobs.
 
     Without this, the first jobs that start in parallel would each compile the same kernels.
     The kernel paths compile in two processes at once (each numba compilation is
-    single-threaded; :data:`_WARM_GROUPS`) when ``workers`` >= 2. Writes a short record of what was
+    single-threaded; :data:`_WARM_GROUPS`) when ``workers`` >= 2; ``config`` (the study's)
+    selects them (:func:`warm_paths`). Writes a short record of what was
     compiled and how long it took.
     """
     import subprocess
@@ -552,7 +579,9 @@ def step_compile(output: str, workers: int = 2) -> None:
 
     lines = [f"stochsep {stochsep.__version__}, numba {numba.__version__}"]
     t0 = time.perf_counter()
-    groups = [",".join(g) for g in _WARM_GROUPS]
+    paths = warm_paths(config)
+    groups = [",".join(p for p in g if p in paths) for g in _WARM_GROUPS]
+    groups = [g for g in groups if g]
     if workers >= 2:
         code = "import json, sys; from stochsep.pipeline import _warm; print(json.dumps(_warm(sys.argv[1])))"
         procs = [

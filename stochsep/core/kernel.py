@@ -778,8 +778,9 @@ def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
 # (no fastmath, no reassociation): its outputs are bit-identical to run_one's. The per-step
 # arithmetic of all lanes sits in straight loops over the lane index that LLVM vectorises
 # (and that the core overlaps): one trajectory's RK4 is a chain of dependent sqrt and divides,
-# LANES independent trajectories fill the pipeline. Rare work (the bisection refinement, gust
-# grid generation, loading a new trajectory into a lane whose trajectory ended) is scalar.
+# LANES independent trajectories fill the pipeline. Rare work (the safeguarded Newton
+# refinement, gust grid generation, loading a new trajectory into a lane whose trajectory
+# ended) is scalar.
 #
 # Three variants (run_batch picks one per column block): plain (mode 0, no turbulence: the whole RK4
 # step in one lane loop); turbulent (mode 0, with or without turbulence: the chunk's streams
