@@ -14,19 +14,19 @@ STUDY   = $(shell $(BIN)/python -c "import sys, yaml; c = {}; [c.update(yaml.saf
 .PHONY: run test report lint bench bench-scale clean-results
 
 # `make run` installs the package and what it runs on; `make test` adds the dev tools
-# (test runner, linters, type checker, CF checker, Slurm plugin) on top. --no-compile: pip
+# (test runner, linters, type checker, CF checker, Slurm plugin) on top.: pip
 # byte-compiles no installed module (a minute of the install here); Python writes the .pyc of
 # the modules a run imports on first import instead.
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet --no-compile -e .
+	$(BIN)/python -m pip install --quiet -e .
 	touch $(STAMP)
 
 $(DEVSTAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet --no-compile -e ".[dev]"
+	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	touch $(STAMP) $(DEVSTAMP)
 
 run: $(STAMP)
