@@ -357,7 +357,7 @@ def main() -> None:
         warm = _run_child(["--child", "compile"], env)
     print(
         f"cold: first evaluate() of a calm study {cold['calm']:.1f} s; with a strong-turbulence "
-        f"one after it (every lane variant) {cold['first']:.1f} s "
+        f"one after it (the turbulent lane driver) {cold['first']:.1f} s "
         f"(import {cold['import']:.1f} s; a second call takes {cold['second']:.3f} s)"
     )
     print(f"cached: first calls {warm['first']:.2f} s (loading the on-disk cache)")
