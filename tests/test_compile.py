@@ -34,3 +34,28 @@ def test_an_attitude_hold_anywhere_warms_the_general_variant(where):
 def test_warm_refuses_an_unknown_path():
     with pytest.raises(ValueError, match="unknown kernel paths"):
         warm(["calm", "fast"])
+
+
+def test_rows_no_lane_takes_reach_no_lane_variant():
+    import numpy as np
+
+    from stochsep.core import kernel, layout
+
+    n = kernel.COLS + 5  # two column blocks
+    ints = np.zeros((layout.NI, n), np.int64)
+    ints[layout.I_LEVEL] = -1
+    G = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02])
+    ints[layout.I_MODE] = layout.MODE_FREE_HOERNER  # every row free: the reference driver only
+    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
+    assert off.tolist() == list(range(n)) and plain.size == turb.size == general.size == 0
+    ints[layout.I_MODE, 3] = layout.MODE_CONSTANT  # one calm lane row in the first block
+    ints[layout.I_LEVEL, 4] = 2  # a turbulent free row beside it does not make the block turbulent
+    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
+    assert plain.tolist() == [0] and turb.size == general.size == 0 and 3 not in off
+    ints[layout.I_MODE, kernel.COLS + 1] = layout.MODE_HOERNER  # the attitude held: general
+    ints[layout.I_LEVEL, 3] = 0
+    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
+    assert turb.tolist() == [0] and general.tolist() == [kernel.COLS] and plain.size == 0
+    G[layout.G_TMAX] = 0.0  # no step to take: every row on the reference driver
+    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
+    assert off.size == n and plain.size == turb.size == general.size == 0

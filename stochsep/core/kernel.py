@@ -61,7 +61,6 @@ from stochsep.core.layout import (
     I_MODE,
     MODE_FREE_HOERNER,
     MODE_HOERNER,
-    MODE_TABLE,
     NI,
     NOUT,
     NP,
@@ -1998,22 +1997,28 @@ _NO_NEED = np.zeros(0, np.int64)
 def _blocks(I, G, lo, hi):
     """The routing of rows [lo, hi) (see :func:`run_batch`).
 
-    Returns the rows no lane takes, and the starts (int64) of the column blocks of COLS rows
-    from lo for the plain, turbulent and general variants: general where a row of the block
-    has an aerodynamic mode other than 0, else turbulent where a row has turbulence, else plain.
+    Returns the rows no lane takes (:func:`_lane_eligible`: tabulated or free-attitude modes,
+    or no step to take), and the starts (int64) of the column blocks of COLS rows from lo that
+    hold a lane row, for the plain, turbulent and general variants: general where a lane row of
+    the block has the Hoerner mode with the attitude held, else turbulent where a lane row has
+    turbulence, else plain. A block without lane rows goes to no variant, so that a batch of
+    free-attitude rows compiles and runs none.
     """
     mode = I[I_MODE, lo:hi]
-    off = (
-        np.flatnonzero((mode >= MODE_TABLE) | (not (0.0 < G[G_TMAX] - 1e-12))).astype(np.int64) + lo
-    )
+    lane = (mode <= MODE_HOERNER) & (0.0 < G[G_TMAX] - 1e-12)
+    off = np.flatnonzero(~lane).astype(np.int64) + lo
     starts = np.arange(lo, hi, COLS, dtype=np.int64)
     nb = starts.size
-    pad = nb * COLS - (hi - lo)
-    general = np.concatenate((mode != 0, np.zeros(pad, bool))).reshape(nb, COLS).any(axis=1)
-    turb = (
-        np.concatenate((I[I_LEVEL, lo:hi] >= 0, np.zeros(pad, bool))).reshape(nb, COLS).any(axis=1)
-    )
-    return off, starts[~general & ~turb], starts[~general & turb], starts[general]
+    pad = np.zeros(nb * COLS - (hi - lo), bool)
+
+    def any_in_block(rows):
+        return np.concatenate((rows, pad)).reshape(nb, COLS).any(axis=1)
+
+    used = any_in_block(lane)
+    general = any_in_block(lane & (mode == MODE_HOERNER))
+    turb = any_in_block(lane & (I[I_LEVEL, lo:hi] >= 0))
+    plain = used & ~general & ~turb
+    return off, starts[plain], starts[used & ~general & turb], starts[used & general]
 
 
 def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
