@@ -36,6 +36,7 @@ __all__ = [
     "evaluate",
     "gust_points",
     "innovations",
+    "spheroid_added_mass",
     "stream_key",
     "tail_segment",
     "trajectory",
