@@ -414,6 +414,12 @@ def _row_values(ds: xr.Dataset, cfg: Mapping[str, Any]) -> dict[str, np.ndarray]
         keys whose combination with the config is ambiguous; each names the variable.
     """
     rows: dict[str, np.ndarray] = {}
+    if "pitch_rate" in ds.data_vars:  # the samples' own name for release.pitch_rate
+        if "release.pitch_rate" in ds.data_vars:
+            raise InputError(
+                "samples variable 'pitch_rate': given together with 'release.pitch_rate'; give one"
+            )
+        ds = ds.rename({"pitch_rate": "release.pitch_rate"})
     for name in ds.data_vars:
         name = str(name)
         if "." not in name:

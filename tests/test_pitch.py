@@ -359,3 +359,20 @@ def test_cli_trajectory_plots_the_attitude(tmp_path):
 
     img = imread(png)
     assert img.shape[0] > img.shape[1] * 0.8  # two panels, stacked: the path and theta(t)
+
+
+def test_a_pitch_rate_samples_variable_sets_the_initial_rate():
+    cfg = _free_config(munk_factor=0.3)
+    ds = make_samples(33.0, 0.9, 0.3, np.array([60.0, 70.0]), 40.0)
+    a = stochsep.evaluate(ds.assign(pitch_rate=("sample", np.array([-20.0, 45.0]))), cfg)
+    b = stochsep.evaluate(
+        ds.assign({"release.pitch_rate": ("sample", np.array([-20.0, 45.0]))}), cfg
+    )
+    c = stochsep.evaluate(ds, cfg)
+    np.testing.assert_array_equal(a["min_clearance"].values, b["min_clearance"].values)
+    assert np.all(a["theta_closest"].values != c["theta_closest"].values)
+    assert "release.pitch_rate" in a  # reported under its config key
+    both = ds.assign(pitch_rate=("sample", [0.0, 0.0]))
+    both["release.pitch_rate"] = ("sample", [0.0, 0.0])
+    with pytest.raises(InputError, match="pitch_rate"):
+        stochsep.evaluate(both, cfg)
