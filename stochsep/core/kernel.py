@@ -26,6 +26,16 @@ spawn-key words of the trajectory's random stream), the globals ``G`` and the ou
 ``out[:, i]`` (shape (NOUT, n): min clearance, t_closest, x_closest, z_closest in aircraft
 axes, t_end, steps, theta at the closest approach).
 ``flags[i]``: bit 0 impact, bit 1 angle of attack left the aerodynamic table.
+
+Each equation is written once, as an inlined function that every variant calls: the
+translation's right-hand side :func:`_rhs` (held angle, Hoerner or tabulated coefficients),
+the pitch acceleration :func:`_pitch_rhs`, an RK4 stage's state :func:`_stage` and earth x
+:func:`_stage_x`, and the combination :func:`_rk4_sum` / :func:`_rk4_acc`. The stage sequence
+is a loop over the four stages in :func:`run_one` (the reference), one stage function called
+per stage on the general lane path (:func:`_general_stage`, one lane loop per stage because
+its gusts are generated stage by stage), and the straight-line :func:`_lane_step` of the plain
+and turbulent lane paths (the whole step in registers, one lane loop). A new state is added to
+:func:`run_one`'s loop and, if the lanes carry it, to those two.
 """
 
 from __future__ import annotations
@@ -193,32 +203,91 @@ def _hoerner(sa, ca, k, cd0):
     return k * sa * a * ca, k * (a * a * a) + cd0
 
 
+@njit(cache=True, error_model="numpy")
+def _table_coefficients(sa, ca, tb, tcl, tcd):
+    """C_L, C_D from the tabulated aerodynamics at alpha = atan2(sa, ca), and a range flag.
+
+    Out of line: only the reference kernel runs tabulated rows, and the lanes' calls of
+    :func:`_rhs` (with the Hoerner model, a constant) then hold no table code.
+    """
+    a = math.atan2(sa, ca)
+    flag = 0
+    if a < tb[0]:
+        a = tb[0]
+        flag = FLAG_TABLE
+    elif a > tb[tb.shape[0] - 1]:
+        a = tb[tb.shape[0] - 1]
+        flag = FLAG_TABLE
+    return _pchip_eval(a, tb, tcl), _pchip_eval(a, tb, tcd), flag
+
+
 @njit(cache=True, inline="always", error_model="numpy")
-def _accel(vx, vz, ug, wg, kk, cl, cd, mode, st, ct, g, hk, hcd0, tb, tcl, tcd):
-    """Earth-frame acceleration (m/s^2) and a table-range flag (st, ct: sin, cos of theta)."""
+def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, tcd):
+    """The translation's right-hand side: earth-frame acceleration (m/s^2) of the store.
+
+    MODEL.md §5: a = kk |w| (-C_D w + C_L w_perp) - g e_z with the relative wind w = v - u_g.
+    With ``held`` the coefficients follow the attitude (st, ct: sin, cos of theta; the angle of
+    attack is theta - gamma_w): ``cmode`` MODE_HOERNER, Hoerner's crossflow model, otherwise the
+    table; without it they are the row's constants ``cl``, ``cd`` (the angle of attack held).
+    Every kernel variant calls this one function.
+
+    Returns
+    -------
+    ax, az : float
+        Acceleration (m/s^2).
+    sa, ca : float
+        sin and cos of the angle of attack (0, 1 when not ``held`` or |w| = 0).
+    cl, cd : float
+        The coefficients used.
+    wn : float
+        |w| (m/s).
+    flag : int
+        FLAG_TABLE when the angle of attack left the table (clamped), else 0.
+    """
     wx = vx - ug
     wz = vz - wg
     wn = math.sqrt(wx * wx + wz * wz)
     flag = 0
-    if mode != 0 and wn > 0.0:
+    sa = 0.0
+    ca = 1.0
+    if held and wn > 0.0:
         cg = wx / wn
         sg = wz / wn
         sa = st * cg - ct * sg  # sin(theta - gamma)
         ca = ct * cg + st * sg  # cos(theta - gamma)
-        if mode == 1:
+        if cmode == MODE_HOERNER:
             cl, cd = _hoerner(sa, ca, hk, hcd0)
         else:
-            a = math.atan2(sa, ca)
-            if a < tb[0]:
-                a = tb[0]
-                flag = FLAG_TABLE
-            elif a > tb[tb.shape[0] - 1]:
-                a = tb[tb.shape[0] - 1]
-                flag = FLAG_TABLE
-            cl = _pchip_eval(a, tb, tcl)
-            cd = _pchip_eval(a, tb, tcd)
+            cl, cd, flag = _table_coefficients(sa, ca, tb, tcl, tcd)
     f = kk * wn
-    return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, flag
+    return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, sa, ca, cl, cd, wn, flag
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _stage(y, ch, dy):
+    """An RK4 stage's state: y + ch dy (ch = h/2 or h; the same arithmetic for every state)."""
+    return y + ch * dy
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _stage_x(px, t, V, ch, kx):
+    """Earth x (m) of the store at an RK4 stage (door-relative px, the door at V t): its gusts."""
+    return px + ch * kx + V * (t + ch)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _rk4_sum(y, h6, k1, k2, k3, k4):
+    """The RK4 combination y + h/6 (k1 + 2 k2 + 2 k3 + k4), in this order."""
+    return y + h6 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _rk4_acc(acc, s, k):
+    """Running RK4 sum after stage s (0-3) of k: k1, then + 2 k2, + 2 k3, + k4.
+
+    The same additions in the same order as :func:`_rk4_sum` (1.0 * k is k exactly).
+    """
+    return k if s == 0 else acc + (1.0 if s == 3 else 2.0) * k
 
 
 #: gust grid points generated per refill beyond the one needed (amortises the call)
@@ -422,46 +491,19 @@ def _gust_at(xe, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _accel_free(vx, vz, ug, wg, th, q, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p):
-    """Acceleration (m/s^2), pitch acceleration (rad/s^2) and a table flag, attitude ``th`` free.
+def _pitch_rhs(sa, ca, cl, cd, wn, q, p):
+    """Pitch acceleration q' (rad/s^2) of a free attitude, from :func:`_rhs`'s outputs.
 
-    MODEL.md §8a: the coefficients at alpha = th - gamma_w; ``q' = P_KM |w|^2 (C_m + C_mq q L /
-    (2 |w|))`` with ``C_m = -C_N P_DL + P_MUNK sin 2 alpha`` and ``C_mq = P_CMQ - P_CS |sin
-    alpha|``. The translation is :func:`_accel`'s arithmetic, operation for operation, with the
-    attitude's sine and cosine: a constant attitude gives its results bit for bit.
+    MODEL.md §8a: ``q' = P_KM |w| (|w| C_m + C_mq q L / 2)`` with ``C_m = -C_N P_DL + P_MUNK sin
+    2 alpha`` (C_N = C_L cos alpha + C_D sin alpha, the normal-force coefficient) and ``C_mq =
+    P_CMQ - P_CS |sin alpha|``; 0 when |w| = 0.
     """
-    wx = vx - ug
-    wz = vz - wg
-    wn = math.sqrt(wx * wx + wz * wz)
-    st = math.sin(th)
-    ct = math.cos(th)
-    flag = 0
-    cl = 0.0
-    cd = 0.0
-    qd = 0.0
     if wn > 0.0:
-        cg = wx / wn
-        sg = wz / wn
-        sa = st * cg - ct * sg  # sin(theta - gamma)
-        ca = ct * cg + st * sg  # cos(theta - gamma)
-        if cmode == MODE_HOERNER:
-            cl, cd = _hoerner(sa, ca, hk, hcd0)
-        else:
-            a = math.atan2(sa, ca)
-            if a < tb[0]:
-                a = tb[0]
-                flag = FLAG_TABLE
-            elif a > tb[tb.shape[0] - 1]:
-                a = tb[tb.shape[0] - 1]
-                flag = FLAG_TABLE
-            cl = _pchip_eval(a, tb, tcl)
-            cd = _pchip_eval(a, tb, tcd)
         cn = cl * ca + cd * sa  # normal-force coefficient
         cm = -cn * p[P_DL] + p[P_MUNK] * (2.0 * sa * ca)
         cmq = p[P_CMQ] - p[P_CS] * abs(sa)
-        qd = p[P_KM] * wn * (wn * cm + cmq * q * p[P_LH])
-    f = kk * wn
-    return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, qd, flag
+        return p[P_KM] * wn * (wn * cm + cmq * q * p[P_LH])
+    return 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -532,7 +574,6 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         dt = G[G_PITCH_DT]
         q = p[P_Q0]
     th = theta
-    qd1 = qd2 = qd3 = qd4 = 0.0
 
     turbulent = level >= 0
     bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o, Z = ws
@@ -579,96 +620,55 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         h = dt
         if t + h > t_max:
             h = t_max - t
-        # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x ---
-        if turbulent:
-            ug, wg = _gust_at(px + V * t, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
-        if free:
-            a1x, a1z, qd1, f1 = _accel_free(
-                vx, vz, ug, wg, th, q, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
-            )
-        else:
-            a1x, a1z, f1 = _accel(
-                vx, vz, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
-            )
-        k1px = vx - V
-        k1pz = vz
-        v2x = vx + 0.5 * h * a1x
-        v2z = vz + 0.5 * h * a1z
-        q2 = q + 0.5 * h * qd1
-        if turbulent:
-            ug, wg = _gust_at(
-                px + 0.5 * h * k1px + V * (t + 0.5 * h),
-                dxg,
-                bufs,
-                nbuf,
-                gust_table,
-                row,
-                rngs,
-                gst,
-                Z,
-            )
-        if free:
-            a2x, a2z, qd2, f2 = _accel_free(
-                v2x, v2z, ug, wg, th + 0.5 * h * q, q2, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
-            )
-        else:
-            a2x, a2z, f2 = _accel(
-                v2x, v2z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
-            )
-        k2px = v2x - V
-        k2pz = v2z
-        v3x = vx + 0.5 * h * a2x
-        v3z = vz + 0.5 * h * a2z
-        q3 = q + 0.5 * h * qd2
-        if turbulent:
-            ug, wg = _gust_at(
-                px + 0.5 * h * k2px + V * (t + 0.5 * h),
-                dxg,
-                bufs,
-                nbuf,
-                gust_table,
-                row,
-                rngs,
-                gst,
-                Z,
-            )
-        if free:
-            a3x, a3z, qd3, f3 = _accel_free(
-                v3x, v3z, ug, wg, th + 0.5 * h * q2, q3, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
-            )
-        else:
-            a3x, a3z, f3 = _accel(
-                v3x, v3z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
-            )
-        k3px = v3x - V
-        k3pz = v3z
-        v4x = vx + h * a3x
-        v4z = vz + h * a3z
-        q4 = q + h * qd3
-        if turbulent:
-            ug, wg = _gust_at(
-                px + h * k3px + V * (t + h), dxg, bufs, nbuf, gust_table, row, rngs, gst, Z
-            )
-        if free:
-            a4x, a4z, qd4, f4 = _accel_free(
-                v4x, v4z, ug, wg, th + h * q3, q4, kk, cmode, g, hk, hcd0, tb, tcl, tcd, p
-            )
-        else:
-            a4x, a4z, f4 = _accel(
-                v4x, v4z, ug, wg, kk, cl, cd, mode, sth, cth, g, hk, hcd0, tb, tcl, tcd
-            )
-        k4px = v4x - V
-        k4pz = v4z
-        flags |= f1 | f2 | f3 | f4
+        # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x.
+        # Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the
+        # previous stage's rates; the sums accumulate k1 + 2 k2 + 2 k3 + k4 as _rk4_sum does.
+        a_x = a_z = kx = ths = qs = qd = 0.0
+        skx = skz = sax = saz = sq = sqd = 0.0
+        for s in range(4):
+            ch = h if s == 3 else 0.5 * h
+            if s == 0:
+                vsx = vx
+                vsz = vz
+                xs = px + V * t
+                ths = th
+                qs = q
+            else:
+                vsx = _stage(vx, ch, a_x)
+                vsz = _stage(vz, ch, a_z)
+                xs = _stage_x(px, t, V, ch, kx)
+                ths = _stage(th, ch, qs)
+                qs = _stage(q, ch, qd)
+            if turbulent:
+                ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+            if free:
+                a_x, a_z, sa_, ca_, cl_, cd_, wn, f = _rhs(
+                    vsx, vsz, ug, wg, kk, 0.0, 0.0, True, cmode,
+                    math.sin(ths), math.cos(ths), g, hk, hcd0, tb, tcl, tcd,
+                )  # fmt: skip
+                qd = _pitch_rhs(sa_, ca_, cl_, cd_, wn, qs, p)
+            else:
+                a_x, a_z, sa_, ca_, cl_, cd_, wn, f = _rhs(
+                    vsx, vsz, ug, wg, kk, cl, cd, mode != 0, mode,
+                    sth, cth, g, hk, hcd0, tb, tcl, tcd,
+                )  # fmt: skip
+            flags |= f
+            kx = vsx - V
+            skx = _rk4_acc(skx, s, kx)
+            skz = _rk4_acc(skz, s, vsz)
+            sax = _rk4_acc(sax, s, a_x)
+            saz = _rk4_acc(saz, s, a_z)
+            sq = _rk4_acc(sq, s, qs)
+            sqd = _rk4_acc(sqd, s, qd)
         h6 = h / 6.0
-        p1x = px + h6 * (k1px + 2.0 * k2px + 2.0 * k3px + k4px)
-        p1z = pz + h6 * (k1pz + 2.0 * k2pz + 2.0 * k3pz + k4pz)
-        v1x = vx + h6 * (a1x + 2.0 * a2x + 2.0 * a3x + a4x)
-        v1z = vz + h6 * (a1z + 2.0 * a2z + 2.0 * a3z + a4z)
+        p1x = px + h6 * skx
+        p1z = pz + h6 * skz
+        v1x = vx + h6 * sax
+        v1z = vz + h6 * saz
         th1 = th
         if free:
-            th1 = th + h6 * (q + 2.0 * q2 + 2.0 * q3 + q4)
-            q = q + h6 * (qd1 + 2.0 * qd2 + 2.0 * qd3 + qd4)
+            th1 = th + h6 * sq
+            q = q + h6 * sqd
         q0x = vx - V
         q0z = vz
         q1x = v1x - V
@@ -799,12 +799,12 @@ LANES = 8
 _PX, _PZ, _VX, _VZ, _T, _STEPS, _BEST, _TBEST, _BPX, _BPZ, _N0X, _N0Z = range(12)
 _V, _KK, _CL, _CD, _REACH, _AX, _AZ, _EX, _EZ, _CA, _SA, _XLIM, _STH, _CTH = range(12, 26)
 _OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE, _H6 = range(26, 39)
-_A1X, _A1Z, _A2X, _A2Z, _A3X, _A3Z, _A4X, _A4Z = range(39, 47)
-_K1PX, _K2PX, _K3PX, _K4PX, _V2X, _V2Z, _V3X, _V3Z, _V4X, _V4Z = range(47, 57)
-_GK, _GF, _KB, _NBF = range(57, 61)
+#: the general path's previous RK stage (acceleration, x rate) and running RK4 sums
+_PAX, _PAZ, _PKX, _SKX, _SKZ, _SAX, _SAZ = range(39, 46)
+_GK, _GF, _KB, _NBF = range(46, 50)
 #: the turbulent path's gust window: grid points kb .. kb + _WIN - 1 of each lane, u then w
 _WIN = 8
-_WU = 61
+_WU = 50
 _WW = _WU + _WIN
 #: the turbulent path's 1 / spacing (1/m), for its bound on a step's cells (a bound needs no
 #: exact division; the stages' cells and fractions are run_one's, by division)
@@ -819,22 +819,6 @@ _NO_END = 1 << 60
 _STEP_AHEAD = 4
 #: the turbulent path's bound on a step's earth-x advance is h (1.25 |vx| + |vz| + slack)
 _SLACK = 10.0
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _accel01(vx, vz, ug, wg, kk, cl, cd, m1, st, ct, g, hk, hcd0):
-    """:func:`_accel` for modes 0 and 1 (m1: mode 1), the same operations in the same order."""
-    wx = vx - ug
-    wz = vz - wg
-    wn = math.sqrt(wx * wx + wz * wz)
-    if m1 and wn > 0.0:
-        cg = wx / wn
-        sg = wz / wn
-        sa = st * cg - ct * sg  # sin(theta - gamma)
-        ca = ct * cg + st * sg  # cos(theta - gamma)
-        cl, cd = _hoerner(sa, ca, hk, hcd0)
-    f = kk * wn
-    return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -1189,12 +1173,8 @@ def _lane_gusts(F, L, stage, nl, gust_table, gbuf, nbuf, gst, rngs):
         h = F[_H * LANES + l]
         if stage == 0:
             xe = px + V * t
-        elif stage == 1:
-            xe = px + 0.5 * h * F[_K1PX * LANES + l] + V * (t + 0.5 * h)
-        elif stage == 2:
-            xe = px + 0.5 * h * F[_K2PX * LANES + l] + V * (t + 0.5 * h)
         else:
-            xe = px + h * F[_K3PX * LANES + l] + V * (t + h)
+            xe = _stage_x(px, t, V, h if stage == 3 else 0.5 * h, F[_PKX * LANES + l])
         k, f = _gust_pos(xe, F[_GDX * LANES + l])
         F[_GK * LANES + l] = k
         F[_GF * LANES + l] = f
@@ -1212,44 +1192,11 @@ def _lane_gusts(F, L, stage, nl, gust_table, gbuf, nbuf, gst, rngs):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_close_step(
-    F,
-    l,
-    px,
-    pz,
-    vx,
-    vz,
-    t,
-    h,
-    h6,
-    V,
-    k1px,
-    k2px,
-    k3px,
-    k4px,
-    k1pz,
-    k2pz,
-    k3pz,
-    k4pz,
-    a1x,
-    a2x,
-    a3x,
-    a4x,
-    a1z,
-    a2z,
-    a3z,
-    a4z,
-    t_max,
-    dt,
-):
-    """RK4 combination, end-point clearance and the refinement / termination tests of a step.
+def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt):
+    """End-point clearance and the refinement / termination tests of a step to (p1, v1).
 
     Also the size of the lane's next step (as :func:`_lane_h`).
     """
-    p1x = px + h6 * (k1px + 2.0 * k2px + 2.0 * k3px + k4px)
-    p1z = pz + h6 * (k1pz + 2.0 * k2pz + 2.0 * k3pz + k4pz)
-    v1x = vx + h6 * (a1x + 2.0 * a2x + 2.0 * a3x + a4x)
-    v1z = vz + h6 * (a1z + 2.0 * a2z + 2.0 * a3z + a4z)
     q0x = vx - V
     q0z = vz
     q1x = v1x - V
@@ -1294,6 +1241,161 @@ def _lane_close_step(
     hn = t_max - tn if tn + dt > t_max else dt
     F[_H * LANES + l] = hn
     F[_H6 * LANES + l] = hn / 6.0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_step(px, pz, vx, vz, t, h, h6, V, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win):
+    """One RK4 step of a constant-coefficient lane: :func:`run_one`'s stages, straight-line.
+
+    ``gusty`` (a constant of the caller): the gusts from the lane's window ``win`` = (dxg, kb,
+    f, u0..u7, w0..w7), stage 1 in window cell 0 at fraction f (:func:`_win_gust`); otherwise
+    calm. Returns the end state p1x, p1z, v1x, v1z and the lowest and highest window cell the
+    stages used (0, 0 when calm).
+    """
+    dxg, kb, f, u0, u1, u2, u3, u4, u5, u6, u7, w0, w1, w2, w3, w4, w5, w6, w7 = win
+    ug = 0.0
+    wg = 0.0
+    jmin = 0.0
+    jmax = 0.0
+    if gusty:
+        ug = u0 + f * (u1 - u0)
+        wg = w0 + f * (w1 - w0)
+    a1x, a1z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
+        vx, vz, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
+    )
+    k1px = vx - V
+    ch = 0.5 * h
+    v2x = _stage(vx, ch, a1x)
+    v2z = _stage(vz, ch, a1z)
+    if gusty:
+        j, ug, wg = _win_gust(
+            _stage_x(px, t, V, ch, k1px),
+            dxg,
+            kb,
+            u0,
+            u1,
+            u2,
+            u3,
+            u4,
+            u5,
+            u6,
+            u7,
+            w0,
+            w1,
+            w2,
+            w3,
+            w4,
+            w5,
+            w6,
+            w7,
+        )
+        jmin = min(jmin, j)
+        jmax = max(jmax, j)
+    a2x, a2z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
+        v2x, v2z, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
+    )
+    k2px = v2x - V
+    v3x = _stage(vx, ch, a2x)
+    v3z = _stage(vz, ch, a2z)
+    if gusty:
+        j, ug, wg = _win_gust(
+            _stage_x(px, t, V, ch, k2px),
+            dxg,
+            kb,
+            u0,
+            u1,
+            u2,
+            u3,
+            u4,
+            u5,
+            u6,
+            u7,
+            w0,
+            w1,
+            w2,
+            w3,
+            w4,
+            w5,
+            w6,
+            w7,
+        )
+        jmin = min(jmin, j)
+        jmax = max(jmax, j)
+    a3x, a3z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
+        v3x, v3z, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
+    )
+    k3px = v3x - V
+    v4x = _stage(vx, h, a3x)
+    v4z = _stage(vz, h, a3z)
+    if gusty:
+        j, ug, wg = _win_gust(
+            _stage_x(px, t, V, h, k3px),
+            dxg,
+            kb,
+            u0,
+            u1,
+            u2,
+            u3,
+            u4,
+            u5,
+            u6,
+            u7,
+            w0,
+            w1,
+            w2,
+            w3,
+            w4,
+            w5,
+            w6,
+            w7,
+        )
+        jmin = min(jmin, j)
+        jmax = max(jmax, j)
+    a4x, a4z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
+        v4x, v4z, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
+    )
+    k4px = v4x - V
+    return (
+        _rk4_sum(px, h6, k1px, k2px, k3px, k4px),
+        _rk4_sum(pz, h6, vz, v2z, v3z, v4z),
+        _rk4_sum(vx, h6, a1x, a2x, a3x, a4x),
+        _rk4_sum(vz, h6, a1z, a2z, a3z, a4z),
+        jmin,
+        jmax,
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _general_stage(F, L, s, nl, g, hk, hcd0, tb, tcl, tcd):
+    """RK4 stage s (0-3) of the general path's lanes, their gusts at the stage in F[_UG, _WG].
+
+    Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the previous
+    stage's acceleration; it leaves its own acceleration and x rate for the next stage and
+    adds its rates to the running RK4 sums (:func:`_rk4_acc`).
+    """
+    for l in range(nl):
+        vx = F[_VX * LANES + l]
+        vz = F[_VZ * LANES + l]
+        h = F[_H * LANES + l]
+        ch = h if s == 3 else 0.5 * h
+        pax = F[_PAX * LANES + l]
+        paz = F[_PAZ * LANES + l]
+        vsx = vx if s == 0 else _stage(vx, ch, pax)
+        vsz = vz if s == 0 else _stage(vz, ch, paz)
+        a_x, a_z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
+            vsx, vsz, F[_UG * LANES + l], F[_WG * LANES + l],
+            F[_KK * LANES + l], F[_CL * LANES + l], F[_CD * LANES + l],
+            L[_MODE * LANES + l] != 0, MODE_HOERNER,
+            F[_STH * LANES + l], F[_CTH * LANES + l], g, hk, hcd0, tb, tcl, tcd,
+        )  # fmt: skip
+        kx = vsx - F[_V * LANES + l]
+        F[_PAX * LANES + l] = a_x
+        F[_PAZ * LANES + l] = a_z
+        F[_PKX * LANES + l] = kx
+        F[_SKX * LANES + l] = _rk4_acc(F[_SKX * LANES + l], s, kx)
+        F[_SKZ * LANES + l] = _rk4_acc(F[_SKZ * LANES + l], s, vsz)
+        F[_SAX * LANES + l] = _rk4_acc(F[_SAX * LANES + l], s, a_x)
+        F[_SAZ * LANES + l] = _rk4_acc(F[_SAZ * LANES + l], s, a_z)
 
 
 @njit(cache=True, error_model="numpy")
@@ -1455,133 +1557,18 @@ def _lanes_variant(TURB, GENERAL):
                     w6 = F[(_WW + 6) * LANES + l]
                     w7 = F[(_WW + 7) * LANES + l]
                     # stage 1 is in window cell 0 by the window's construction
-                    f = F[_GF * LANES + l]
-                    ug = u0 + f * (u1 - u0)
-                    wg = w0 + f * (w1 - w0)
-                    jmin = 0.0
-                    jmax = 0.0
-                    a1x, a1z = _accel01(vx, vz, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                    k1px = vx - V
-                    k1pz = vz
-                    v2x = vx + 0.5 * h * a1x
-                    v2z = vz + 0.5 * h * a1z
-                    j, ug, wg = _win_gust(
-                        px + 0.5 * h * k1px + V * (t + 0.5 * h),
-                        dxg,
-                        kb,
-                        u0,
-                        u1,
-                        u2,
-                        u3,
-                        u4,
-                        u5,
-                        u6,
-                        u7,
-                        w0,
-                        w1,
-                        w2,
-                        w3,
-                        w4,
-                        w5,
-                        w6,
-                        w7,
-                    )
-                    jmin = min(jmin, j)
-                    jmax = max(jmax, j)
-                    a2x, a2z = _accel01(v2x, v2z, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                    k2px = v2x - V
-                    k2pz = v2z
-                    v3x = vx + 0.5 * h * a2x
-                    v3z = vz + 0.5 * h * a2z
-                    j, ug, wg = _win_gust(
-                        px + 0.5 * h * k2px + V * (t + 0.5 * h),
-                        dxg,
-                        kb,
-                        u0,
-                        u1,
-                        u2,
-                        u3,
-                        u4,
-                        u5,
-                        u6,
-                        u7,
-                        w0,
-                        w1,
-                        w2,
-                        w3,
-                        w4,
-                        w5,
-                        w6,
-                        w7,
-                    )
-                    jmin = min(jmin, j)
-                    jmax = max(jmax, j)
-                    a3x, a3z = _accel01(v3x, v3z, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                    k3px = v3x - V
-                    k3pz = v3z
-                    v4x = vx + h * a3x
-                    v4z = vz + h * a3z
-                    j, ug, wg = _win_gust(
-                        px + h * k3px + V * (t + h),
-                        dxg,
-                        kb,
-                        u0,
-                        u1,
-                        u2,
-                        u3,
-                        u4,
-                        u5,
-                        u6,
-                        u7,
-                        w0,
-                        w1,
-                        w2,
-                        w3,
-                        w4,
-                        w5,
-                        w6,
-                        w7,
-                    )
-                    jmin = min(jmin, j)
-                    jmax = max(jmax, j)
-                    a4x, a4z = _accel01(v4x, v4z, ug, wg, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                    k4px = v4x - V
-                    k4pz = v4z
+                    p1x, p1z, v1x, v1z, jmin, jmax = _lane_step(
+                        px, pz, vx, vz, t, h, F[_H6 * LANES + l], V, kk, cl, cd, g, hk, hcd0,
+                        tb, tcl, tcd, True,
+                        (dxg, kb, F[_GF * LANES + l], u0, u1, u2, u3, u4, u5, u6, u7,
+                         w0, w1, w2, w3, w4, w5, w6, w7),
+                    )  # fmt: skip
                     miss += (
                         (jmin < 0.0)
                         | (jmax > _WIN - 2.0)
                         | (kb + jmax + 1.0 >= F[_NBF * LANES + l])
                     )
-                    _lane_close_step(
-                        F,
-                        l,
-                        px,
-                        pz,
-                        vx,
-                        vz,
-                        t,
-                        h,
-                        F[_H6 * LANES + l],
-                        V,
-                        k1px,
-                        k2px,
-                        k3px,
-                        k4px,
-                        k1pz,
-                        k2pz,
-                        k3pz,
-                        k4pz,
-                        a1x,
-                        a2x,
-                        a3x,
-                        a4x,
-                        a1z,
-                        a2z,
-                        a3z,
-                        a4z,
-                        t_max,
-                        dt,
-                    )
+                    _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
                 if miss > 0:
                     return steps
             elif not GENERAL:
@@ -1596,188 +1583,36 @@ def _lanes_variant(TURB, GENERAL):
                     cl = F[_CL * LANES + l]
                     cd = F[_CD * LANES + l]
                     h = F[_H * LANES + l]
-                    a1x, a1z = _accel01(vx, vz, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0)
-                    k1px = vx - V
-                    k1pz = vz
-                    v2x = vx + 0.5 * h * a1x
-                    v2z = vz + 0.5 * h * a1z
-                    a2x, a2z = _accel01(
-                        v2x, v2z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0
-                    )
-                    k2px = v2x - V
-                    k2pz = v2z
-                    v3x = vx + 0.5 * h * a2x
-                    v3z = vz + 0.5 * h * a2z
-                    a3x, a3z = _accel01(
-                        v3x, v3z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0
-                    )
-                    k3px = v3x - V
-                    k3pz = v3z
-                    v4x = vx + h * a3x
-                    v4z = vz + h * a3z
-                    a4x, a4z = _accel01(
-                        v4x, v4z, 0.0, 0.0, kk, cl, cd, False, 0.0, 0.0, g, hk, hcd0
-                    )
-                    k4px = v4x - V
-                    k4pz = v4z
-                    _lane_close_step(
-                        F,
-                        l,
-                        px,
-                        pz,
-                        vx,
-                        vz,
-                        t,
-                        h,
-                        F[_H6 * LANES + l],
-                        V,
-                        k1px,
-                        k2px,
-                        k3px,
-                        k4px,
-                        k1pz,
-                        k2pz,
-                        k3pz,
-                        k4pz,
-                        a1x,
-                        a2x,
-                        a3x,
-                        a4x,
-                        a1z,
-                        a2z,
-                        a3z,
-                        a4z,
-                        t_max,
-                        dt,
-                    )
+                    p1x, p1z, v1x, v1z, _jmin, _jmax = _lane_step(
+                        px, pz, vx, vz, t, h, F[_H6 * LANES + l], V, kk, cl, cd, g, hk, hcd0,
+                        tb, tcl, tcd, False,
+                        (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+                    )  # fmt: skip
+                    _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
             else:
+                # one lane loop per RK stage, the gust points generated stage by stage (the
+                # stage a constant at each call: its branches fold, the loops vectorise)
                 _lane_gusts(F, L, 0, nl, gust_table, gbuf, nbuf, gst, rngs)
-                for l in range(nl):
-                    vx = F[_VX * LANES + l]
-                    vz = F[_VZ * LANES + l]
-                    h = F[_H * LANES + l]
-                    a1x, a1z = _accel01(
-                        vx,
-                        vz,
-                        F[_UG * LANES + l],
-                        F[_WG * LANES + l],
-                        F[_KK * LANES + l],
-                        F[_CL * LANES + l],
-                        F[_CD * LANES + l],
-                        L[_MODE * LANES + l] != 0,
-                        F[_STH * LANES + l],
-                        F[_CTH * LANES + l],
-                        g,
-                        hk,
-                        hcd0,
-                    )
-                    F[_A1X * LANES + l] = a1x
-                    F[_A1Z * LANES + l] = a1z
-                    F[_K1PX * LANES + l] = vx - F[_V * LANES + l]
-                    F[_V2X * LANES + l] = vx + 0.5 * h * a1x
-                    F[_V2Z * LANES + l] = vz + 0.5 * h * a1z
+                _general_stage(F, L, 0, nl, g, hk, hcd0, tb, tcl, tcd)
                 _lane_gusts(F, L, 1, nl, gust_table, gbuf, nbuf, gst, rngs)
-                for l in range(nl):
-                    vx = F[_VX * LANES + l]
-                    vz = F[_VZ * LANES + l]
-                    h = F[_H * LANES + l]
-                    v2x = F[_V2X * LANES + l]
-                    a2x, a2z = _accel01(
-                        v2x,
-                        F[_V2Z * LANES + l],
-                        F[_UG * LANES + l],
-                        F[_WG * LANES + l],
-                        F[_KK * LANES + l],
-                        F[_CL * LANES + l],
-                        F[_CD * LANES + l],
-                        L[_MODE * LANES + l] != 0,
-                        F[_STH * LANES + l],
-                        F[_CTH * LANES + l],
-                        g,
-                        hk,
-                        hcd0,
-                    )
-                    F[_A2X * LANES + l] = a2x
-                    F[_A2Z * LANES + l] = a2z
-                    F[_K2PX * LANES + l] = v2x - F[_V * LANES + l]
-                    F[_V3X * LANES + l] = vx + 0.5 * h * a2x
-                    F[_V3Z * LANES + l] = vz + 0.5 * h * a2z
+                _general_stage(F, L, 1, nl, g, hk, hcd0, tb, tcl, tcd)
                 _lane_gusts(F, L, 2, nl, gust_table, gbuf, nbuf, gst, rngs)
+                _general_stage(F, L, 2, nl, g, hk, hcd0, tb, tcl, tcd)
+                _lane_gusts(F, L, 3, nl, gust_table, gbuf, nbuf, gst, rngs)
+                _general_stage(F, L, 3, nl, g, hk, hcd0, tb, tcl, tcd)
                 for l in range(nl):
+                    px = F[_PX * LANES + l]
+                    pz = F[_PZ * LANES + l]
                     vx = F[_VX * LANES + l]
                     vz = F[_VZ * LANES + l]
-                    h = F[_H * LANES + l]
-                    v3x = F[_V3X * LANES + l]
-                    a3x, a3z = _accel01(
-                        v3x,
-                        F[_V3Z * LANES + l],
-                        F[_UG * LANES + l],
-                        F[_WG * LANES + l],
-                        F[_KK * LANES + l],
-                        F[_CL * LANES + l],
-                        F[_CD * LANES + l],
-                        L[_MODE * LANES + l] != 0,
-                        F[_STH * LANES + l],
-                        F[_CTH * LANES + l],
-                        g,
-                        hk,
-                        hcd0,
-                    )
-                    F[_A3X * LANES + l] = a3x
-                    F[_A3Z * LANES + l] = a3z
-                    F[_K3PX * LANES + l] = v3x - F[_V * LANES + l]
-                    F[_V4X * LANES + l] = vx + h * a3x
-                    F[_V4Z * LANES + l] = vz + h * a3z
-                _lane_gusts(F, L, 3, nl, gust_table, gbuf, nbuf, gst, rngs)
-                for l in range(nl):
-                    v4x = F[_V4X * LANES + l]
-                    v4z = F[_V4Z * LANES + l]
-                    a4x, a4z = _accel01(
-                        v4x,
-                        v4z,
-                        F[_UG * LANES + l],
-                        F[_WG * LANES + l],
-                        F[_KK * LANES + l],
-                        F[_CL * LANES + l],
-                        F[_CD * LANES + l],
-                        L[_MODE * LANES + l] != 0,
-                        F[_STH * LANES + l],
-                        F[_CTH * LANES + l],
-                        g,
-                        hk,
-                        hcd0,
-                    )
-                    V = F[_V * LANES + l]
+                    h6 = F[_H6 * LANES + l]
                     _lane_close_step(
-                        F,
-                        l,
-                        F[_PX * LANES + l],
-                        F[_PZ * LANES + l],
-                        F[_VX * LANES + l],
-                        F[_VZ * LANES + l],
-                        F[_T * LANES + l],
-                        F[_H * LANES + l],
-                        F[_H6 * LANES + l],
-                        V,
-                        F[_K1PX * LANES + l],
-                        F[_K2PX * LANES + l],
-                        F[_K3PX * LANES + l],
-                        v4x - V,
-                        F[_VZ * LANES + l],
-                        F[_V2Z * LANES + l],
-                        F[_V3Z * LANES + l],
-                        v4z,
-                        F[_A1X * LANES + l],
-                        F[_A2X * LANES + l],
-                        F[_A3X * LANES + l],
-                        a4x,
-                        F[_A1Z * LANES + l],
-                        F[_A2Z * LANES + l],
-                        F[_A3Z * LANES + l],
-                        a4z,
-                        t_max,
-                        dt,
-                    )
+                        F, l, px, pz, vx, vz,
+                        px + h6 * F[_SKX * LANES + l], pz + h6 * F[_SKZ * LANES + l],
+                        vx + h6 * F[_SAX * LANES + l], vz + h6 * F[_SAZ * LANES + l],
+                        F[_T * LANES + l], F[_H * LANES + l], F[_V * LANES + l], t_max, dt,
+                    )  # fmt: skip
             # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
             for l in range(LANES):
                 if L[_ACTIVE * LANES + l] == 0:
