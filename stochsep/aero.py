@@ -33,9 +33,11 @@ from stochsep.errors import ConfigError, InputError
 __all__ = [
     "CD_CFD_PAPER",
     "AeroTable",
+    "MomentTable",
     "body_drag_coefficient",
     "cfd_paper_coefficients",
     "hoerner_coefficients",
+    "load_moment_table",
     "load_table",
     "pchip_pieces",
     "sectional_drag_coefficient",
@@ -47,6 +49,7 @@ CD_CFD_PAPER: float = 1.2
 """Drag coefficient of the ``cfd-paper`` model (Hoerner's experimental cylinder value)."""
 
 TABLE_KEY = "aero.table"
+MOMENT_TABLE_KEY = "aero.moment.table"
 _ANGLE_UNITS = ("degree", "degrees", "deg")
 _NETCDF_MAGIC = (b"CDF\x01", b"CDF\x02", b"CDF\x05", b"\x89HDF\r\n\x1a\n")
 # Round-off allowed when a caller's radians land a hair outside the table (e.g. deg2rad(90)).
@@ -137,9 +140,62 @@ def cfd_paper_coefficients(alpha: ArrayLike) -> tuple[FloatOrArray, FloatOrArray
 # --------------------------------------------------------------------------------------------
 
 
-def _table_error(source: str | None, message: str) -> ConfigError:
+def _table_error(source: str | None, message: str, key: str = TABLE_KEY) -> ConfigError:
     where = f" ({source})" if source else ""
-    return ConfigError(f"{TABLE_KEY}{where}: {message}")
+    return ConfigError(f"{key}{where}: {message}")
+
+
+def _validated_columns(
+    source: str | None, key: str, columns: dict[str, ArrayLike]
+) -> dict[str, NDArray[np.float64]]:
+    """Read-only float copies of a table's columns, ``alpha_deg`` first, validated.
+
+    At least 2 rows, 1-D columns of one length, finite values, ``alpha_deg`` strictly increasing
+    within [-180, 180] degree. ConfigError naming ``key``, the source, the row and the value.
+    """
+    arrays = {}
+    for name, value in columns.items():
+        try:
+            arr = np.array(value, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise _table_error(source, f"column {name} is not numeric ({exc})", key) from exc
+        if arr.ndim != 1:
+            raise _table_error(source, f"column {name} must be 1-D, got shape {arr.shape}", key)
+        arrays[name] = arr
+    n = arrays["alpha_deg"].size
+    for name, arr in arrays.items():
+        if arr.size != n:
+            raise _table_error(source, f"column {name} has {arr.size} rows, alpha_deg has {n}", key)
+    if n < 2:
+        raise _table_error(source, f"the table has {n} row(s); at least 2 are required", key)
+    for name, arr in arrays.items():
+        bad = np.flatnonzero(~np.isfinite(arr))
+        if bad.size:
+            raise _table_error(
+                source,
+                f"{name} in row {bad[0]} is {float(arr[bad[0]])!r}; all values must be finite",
+                key,
+            )
+    alpha = arrays["alpha_deg"]
+    bad = np.flatnonzero(np.diff(alpha) <= 0.0)
+    if bad.size:
+        i = int(bad[0])
+        raise _table_error(
+            source,
+            f"alpha_deg must be strictly increasing; row {i + 1} ({float(alpha[i + 1])!r}) "
+            f"follows row {i} ({float(alpha[i])!r})",
+            key,
+        )
+    if alpha[0] < -180.0 or alpha[-1] > 180.0:
+        raise _table_error(
+            source,
+            f"alpha_deg spans [{float(alpha[0])!r}, {float(alpha[-1])!r}]; "
+            "allowed is [-180, 180] degree",
+            key,
+        )
+    for arr in arrays.values():
+        arr.setflags(write=False)
+    return arrays
 
 
 @dataclass(frozen=True, eq=False)
@@ -180,46 +236,10 @@ class AeroTable:
         ConfigError
             If the table is invalid (see the class docstring).
         """
-        arrays = {}
-        for name in ("alpha_deg", "cl", "cd"):
-            try:
-                arr = np.array(getattr(self, name), dtype=float)
-            except (TypeError, ValueError) as exc:
-                raise _table_error(self.source, f"column {name} is not numeric ({exc})") from exc
-            if arr.ndim != 1:
-                raise _table_error(self.source, f"column {name} must be 1-D, got shape {arr.shape}")
-            arrays[name] = arr
-        n = arrays["alpha_deg"].size
-        for name, arr in arrays.items():
-            if arr.size != n:
-                raise _table_error(
-                    self.source, f"column {name} has {arr.size} rows, alpha_deg has {n}"
-                )
-        if n < 2:
-            raise _table_error(self.source, f"the table has {n} row(s); at least 2 are required")
-        for name, arr in arrays.items():
-            bad = np.flatnonzero(~np.isfinite(arr))
-            if bad.size:
-                raise _table_error(
-                    self.source,
-                    f"{name} in row {bad[0]} is {float(arr[bad[0]])!r}; all values must be finite",
-                )
+        arrays = _validated_columns(
+            self.source, TABLE_KEY, {n: getattr(self, n) for n in ("alpha_deg", "cl", "cd")}
+        )
         alpha = arrays["alpha_deg"]
-        steps = np.diff(alpha)
-        bad = np.flatnonzero(steps <= 0.0)
-        if bad.size:
-            i = int(bad[0])
-            raise _table_error(
-                self.source,
-                f"alpha_deg must be strictly increasing; row {i + 1} ({float(alpha[i + 1])!r}) "
-                f"follows row {i} ({float(alpha[i])!r})",
-            )
-        if alpha[0] < -180.0 or alpha[-1] > 180.0:
-            raise _table_error(
-                self.source,
-                f"alpha_deg spans [{float(alpha[0])!r}, {float(alpha[-1])!r}]; "
-                "allowed is [-180, 180] degree",
-            )
         bad = np.flatnonzero(arrays["cd"] < 0.0)
         if bad.size:
             raise _table_error(
@@ -227,7 +247,6 @@ class AeroTable:
                 f"cd in row {bad[0]} is {float(arrays['cd'][bad[0]])!r}; cd must be >= 0",
             )
         for name, arr in arrays.items():
-            arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         alpha_rad = np.deg2rad(alpha)
         object.__setattr__(self, "_cl_interp", PchipInterpolator(alpha_rad, arrays["cl"]))
@@ -307,65 +326,82 @@ def _sniff_netcdf(path: Path) -> bool:
     return any(head.startswith(magic) for magic in _NETCDF_MAGIC)
 
 
-def _read_csv(path: Path) -> AeroTable:
+def _read_csv(path: Path, key: str, names: tuple[str, ...]) -> dict[str, NDArray[np.float64]]:
+    """Columns ``alpha_deg`` and ``names`` of a CSV table (ConfigError naming ``key``)."""
     import pandas as pd
 
     source = str(path)
+    wanted = ("alpha_deg", *names)
     try:
         frame = pd.read_csv(path, comment="#", skipinitialspace=True)
     except (UnicodeDecodeError, ValueError, pd.errors.EmptyDataError) as exc:
         raise _table_error(
             source,
-            f"not a readable CSV table with columns alpha_deg, cl, cd, nor NetCDF ({exc})",
+            f"not a readable CSV table with columns {', '.join(wanted)}, nor NetCDF ({exc})",
+            key,
         ) from exc
     frame.columns = [str(c).strip() for c in frame.columns]
-    missing = [c for c in ("alpha_deg", "cl", "cd") if c not in frame.columns]
+    missing = [c for c in wanted if c not in frame.columns]
     if missing:
         raise _table_error(
             source,
-            f"CSV columns are {list(frame.columns)!r}; required are alpha_deg, cl, cd "
+            f"CSV columns are {list(frame.columns)!r}; required are {', '.join(wanted)} "
             f"(missing {missing}); the file is neither such a CSV nor NetCDF",
+            key,
         )
     columns = {}
-    for name in ("alpha_deg", "cl", "cd"):
+    for name in wanted:
         values = pd.to_numeric(frame[name], errors="coerce").to_numpy(dtype=float)
         bad = np.flatnonzero(np.isnan(values) & frame[name].notna().to_numpy())
         if bad.size:
             raise _table_error(
-                source, f"{name} in row {bad[0]} is {frame[name].iloc[bad[0]]!r}; not a number"
+                source, f"{name} in row {bad[0]} is {frame[name].iloc[bad[0]]!r}; not a number", key
             )
         columns[name] = values
-    return AeroTable(source=source, **columns)
+    return columns
 
 
-def _read_netcdf(path: Path) -> AeroTable:
+def _read_netcdf(path: Path, key: str, names: tuple[str, ...]) -> dict[str, NDArray[np.float64]]:
+    """Variables ``names`` over the coordinate ``alpha`` (degree) of a NetCDF table."""
     import xarray as xr
 
     source = str(path)
     try:
         ds = xr.open_dataset(path)
     except (OSError, ValueError) as exc:
-        raise _table_error(source, f"cannot be read as NetCDF ({exc})") from exc
+        raise _table_error(source, f"cannot be read as NetCDF ({exc})", key) from exc
     with ds:
         if "alpha" not in ds.coords:
-            raise _table_error(source, "NetCDF table has no coordinate 'alpha' (degree)")
+            raise _table_error(source, "NetCDF table has no coordinate 'alpha' (degree)", key)
         units = str(ds["alpha"].attrs.get("units", "")).strip().lower()
         if units not in _ANGLE_UNITS:
             raise _table_error(
                 source,
                 f"coordinate alpha has units {ds['alpha'].attrs.get('units')!r}; "
                 f"allowed are {', '.join(_ANGLE_UNITS)}",
+                key,
             )
         columns = {"alpha_deg": ds["alpha"].to_numpy()}
-        for name in ("cl", "cd"):
+        for name in names:
             if name not in ds.data_vars:
-                raise _table_error(source, f"NetCDF table has no variable {name!r}")
+                raise _table_error(source, f"NetCDF table has no variable {name!r}", key)
             if ds[name].dims != ("alpha",):
                 raise _table_error(
-                    source, f"variable {name} has dims {ds[name].dims}; required is ('alpha',)"
+                    source, f"variable {name} has dims {ds[name].dims}; required is ('alpha',)", key
                 )
             columns[name] = ds[name].to_numpy()
-    return AeroTable(source=source, **columns)
+    return columns
+
+
+def _read_table(
+    path: str | os.PathLike[str], key: str, names: tuple[str, ...]
+) -> tuple[str, dict[str, NDArray[np.float64]]]:
+    """The source and the columns of a CSV or NetCDF table file (ConfigError naming ``key``)."""
+    p = Path(path)
+    if not p.is_file():
+        raise _table_error(str(p), "file not found", key)
+    read = _read_netcdf if _sniff_netcdf(p) else _read_csv
+    return str(p), read(p, key, names)
 
 
 def load_table(path: str | os.PathLike[str]) -> AeroTable:
@@ -392,12 +428,103 @@ def load_table(path: str | os.PathLike[str]) -> AeroTable:
         If the file is missing, is neither a readable CSV nor NetCDF table, or fails
         validation (see :class:`AeroTable`); the message names ``aero.table`` and the path.
     """
-    p = Path(path)
-    if not p.is_file():
-        raise _table_error(str(p), "file not found")
-    if _sniff_netcdf(p):
-        return _read_netcdf(p)
-    return _read_csv(p)
+    source, columns = _read_table(path, TABLE_KEY, ("cl", "cd"))
+    return AeroTable(source=source, **columns)
+
+
+@dataclass(frozen=True, eq=False)
+class MomentTable:
+    """A tabulated pitching-moment coefficient C_m(alpha) about the CG, PCHIP-interpolated.
+
+    The coefficient is referred to the planform area S = L D and the length L, as the
+    model's moment (MODEL.md §8a): ``I_yy q' = 1/2 rho |w|^2 S L [C_m(alpha) + C_mq q L /
+    (2 |w|)]``, positive nose up (towards larger alpha). Validated on construction as
+    :class:`AeroTable` (at least 2 rows, strictly increasing finite alpha within [-180, 180]
+    degree, finite ``cm``).
+
+    Parameters
+    ----------
+    alpha_deg : ndarray, shape (n,)
+        Angle-of-attack breakpoints (degree), strictly increasing.
+    cm : ndarray, shape (n,)
+        Pitching-moment coefficient (1) at ``alpha_deg``.
+    source : str or None, optional
+        Where the table came from (a path), quoted in error messages.
+
+    Raises
+    ------
+    ConfigError
+        If the table is invalid; the message names ``aero.moment.table``, the source, the
+        row and the bad value.
+    """
+
+    alpha_deg: NDArray[np.float64]
+    cm: NDArray[np.float64]
+    source: str | None = None
+    _interp: PchipInterpolator = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        """Validate the columns, freeze them and build the interpolant.
+
+        Raises
+        ------
+        ConfigError
+            If the table is invalid (see the class docstring).
+        """
+        arrays = _validated_columns(
+            self.source, MOMENT_TABLE_KEY, {"alpha_deg": self.alpha_deg, "cm": self.cm}
+        )
+        for name, arr in arrays.items():
+            object.__setattr__(self, name, arr)
+        alpha_rad = np.deg2rad(arrays["alpha_deg"])
+        object.__setattr__(self, "_interp", PchipInterpolator(alpha_rad, arrays["cm"]))
+
+    @property
+    def alpha_range_deg(self) -> tuple[float, float]:
+        """The table's angle-of-attack range (degree)."""
+        return float(self.alpha_deg[0]), float(self.alpha_deg[-1])
+
+    def coefficient(self, alpha_rad: ArrayLike) -> FloatOrArray:
+        """C_m (1) at ``alpha_rad`` (rad, any shape), clamped to the table's range.
+
+        The kernel clamps the same way and flags the trajectory
+        (:data:`stochsep.core.layout.FLAG_CM_TABLE`), which :func:`stochsep.evaluate` reports.
+        """
+        a = _as_float_array(alpha_rad, "alpha")
+        x = np.clip(a, self._interp.x[0], self._interp.x[-1])
+        return _scalar_or_array(np.asarray(self._interp(x)))
+
+    def pieces(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Breakpoints (rad, shape (n,)) and PCHIP coefficients (shape (4, n - 1)).
+
+        The layout of :func:`pchip_pieces`: the kernel evaluates exactly :meth:`coefficient`.
+        """
+        return np.array(self._interp.x, dtype=float), np.array(self._interp.c, dtype=float)
+
+
+def load_moment_table(path: str | os.PathLike[str]) -> MomentTable:
+    """Read a pitching-moment table from CSV (``alpha_deg, cm``) or NetCDF (``cm`` over alpha).
+
+    The formats of :func:`load_table` with the column ``cm`` (1) instead of ``cl, cd``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The table file (config key ``aero.moment.table``).
+
+    Returns
+    -------
+    MomentTable
+        The validated table.
+
+    Raises
+    ------
+    ConfigError
+        If the file is missing, unreadable or invalid; the message names
+        ``aero.moment.table`` and the path.
+    """
+    source, columns = _read_table(path, MOMENT_TABLE_KEY, ("cm",))
+    return MomentTable(source=source, **columns)
 
 
 # --------------------------------------------------------------------------------------------

@@ -179,15 +179,32 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
                 "config key 'aero.table': null is not allowed with aero.model 'tabulated'; "
                 "expected the path of a CSV or NetCDF table of cl, cd over alpha (deg)"
             )
-        path = Path(aero["table"])
-        if not path.is_absolute() and base is not None and not path.exists():
-            if (base / path).exists():
-                path = base / path
-        if not path.exists():
+        aero["table"] = _resolved_path("aero.table", aero["table"], base)
+    if aero["moment"].get("table"):
+        aero["moment"]["table"] = _resolved_path("aero.moment.table", aero["moment"]["table"], base)
+        if cfg["free_pitch"]["enabled"]:
             raise ConfigError(
-                f"config key 'aero.table': file {str(aero['table'])!r} does not exist"
+                "config key 'free_pitch.enabled': true, but the free_pitch stage sweeps "
+                "aero.moment.munk_factor, which aero.moment.table replaces; allowed: false when "
+                "aero.moment.table is set (the study itself runs the table with aero.hold: free)"
             )
-        aero["table"] = str(path.resolve())
+
+
+def _resolved_path(key: str, value: str, base: Path | None) -> str:
+    """The absolute path of a table file named by config ``key``, tried from ``base`` too.
+
+    Raises
+    ------
+    ConfigError
+        If the file does not exist; the message names ``key``.
+    """
+    path = Path(value)
+    if not path.is_absolute() and base is not None and not path.exists():
+        if (base / path).exists():
+            path = base / path
+    if not path.exists():
+        raise ConfigError(f"config key {key!r}: file {str(value)!r} does not exist")
+    return str(path.resolve())
 
 
 #: Config sections that a variant may override (everything a trajectory depends on).

@@ -632,8 +632,18 @@ def _free_rows(P: np.ndarray, v: Mapping[str, Any], cfg: Mapping[str, Any], rho:
     f_m = rows.get("aero.moment.munk_factor", mom["munk_factor"])
     dl = cg / L
     P[layout.P_KM] = rho * (L * D) * L / (2.0 * I_yy)
-    P[layout.P_DL] = dl
-    P[layout.P_MUNK] = f_m * (k2 - k1) * (math.pi * D**2 * L / 4.0) / (L * D * L)
+    if mom.get("table"):  # the tabulated C_m(alpha) is the whole static moment
+        if "aero.moment.munk_factor" in rows:
+            raise InputError(
+                "samples variable 'aero.moment.munk_factor': has no effect with "
+                "aero.moment.table (the table is the whole static moment C_m(alpha)); "
+                "allowed: leave it out, or set aero.moment.table to null"
+            )
+        P[layout.P_DL] = 0.0
+        P[layout.P_MUNK] = 0.0
+    else:
+        P[layout.P_DL] = dl
+        P[layout.P_MUNK] = f_m * (k2 - k1) * (math.pi * D**2 * L / 4.0) / (L * D * L)
     if mom["pitch_damping"] is None:  # crossflow strip theory about the CG
         P[layout.P_CMQ] = 0.0
         P[layout.P_CS] = aero["k"] / 3.0 * (1.0 + 12.0 * dl**2)
@@ -706,22 +716,39 @@ def _check_gust_buffer(P: np.ndarray, cfg: Mapping[str, Any], turbulent: bool) -
         )
 
 
-def _globals(cfg: Mapping[str, Any]) -> np.ndarray:
+def _globals(cfg: Mapping[str, Any], moment_table: Any = None) -> np.ndarray:
     """The kernel's globals G (:mod:`stochsep.core.layout`).
 
-    dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0, the free attitude's step (s).
+    dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0, the free attitude's step (s), the
+    number n of breakpoints of the C_m table (0 without one), and with a table
+    (:class:`stochsep.aero.MomentTable`) its breakpoints (rad) and PCHIP pieces (4, n - 1).
     """
     aero = cfg["aero"]
-    return np.array(
-        [
-            cfg["integration"]["dt"],
-            cfg["integration"]["t_max"],
-            G0,
-            aero["k"],
-            aero["cd0"] + aero["delta_cd0"],
-            cfg["integration"]["pitch_dt"],
-        ]
-    )
+    head = [
+        cfg["integration"]["dt"],
+        cfg["integration"]["t_max"],
+        G0,
+        aero["k"],
+        aero["cd0"] + aero["delta_cd0"],
+        cfg["integration"]["pitch_dt"],
+        0.0,
+    ]
+    if moment_table is None:
+        return np.array(head)
+    breaks, coef = moment_table.pieces()
+    head[layout.G_CM_N] = float(breaks.size)
+    return np.concatenate([head, breaks, coef.ravel()])
+
+
+def _check_release_range(table: Any, key: str, alpha_deg: np.ndarray) -> None:
+    """ConfigError unless a table spans every release angle of attack (a free attitude)."""
+    lo, hi = float(np.min(alpha_deg)), float(np.max(alpha_deg))
+    if lo < table.alpha_deg[0] - 1e-9 or hi > table.alpha_deg[-1] + 1e-9:
+        raise ConfigError(
+            f"config key {key!r}: spans [{table.alpha_deg[0]:g}, "
+            f"{table.alpha_deg[-1]:g}] degree, but the free rotation starts at alpha "
+            f"[{lo:g}, {hi:g}] degree; allowed: a table over every angle the rotation reaches"
+        )
 
 
 def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
@@ -737,14 +764,13 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     gust_table, row_of_code = _gust_rows(v["codes"], cfg)
     ints = _int_columns(v, cfg, row_of_code)
     _check_gust_buffer(P, cfg, turbulent=bool(np.any(row_of_code >= 0)))
-    if table is not None and aero["hold"] == "free":
-        lo, hi = float(np.min(v["alpha"])), float(np.max(v["alpha"]))
-        if lo < table.alpha_deg[0] - 1e-9 or hi > table.alpha_deg[-1] + 1e-9:
-            raise ConfigError(
-                f"config key 'aero.table': spans [{table.alpha_deg[0]:g}, "
-                f"{table.alpha_deg[-1]:g}] degree, but the free rotation starts at alpha "
-                f"[{lo:g}, {hi:g}] degree; allowed: a table over every angle the rotation reaches"
-            )
+    free = aero["hold"] == "free"
+    moment_table = None
+    if free and aero["moment"].get("table"):
+        moment_table = aero_mod.load_moment_table(aero["moment"]["table"])
+        _check_release_range(moment_table, "aero.moment.table", v["alpha"])
+    if table is not None and free:
+        _check_release_range(table, "aero.table", v["alpha"])
     if table is not None:
         tb, tcl, tcd = aero_mod.pchip_pieces(table)
     else:
@@ -752,7 +778,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     return {
         "P": P,
         "I": ints,
-        "G": _globals(cfg),
+        "G": _globals(cfg, moment_table),
         "tb": tb,
         "tcl": tcl,
         "tcd": tcd,
@@ -763,6 +789,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
         "levels": v["codes"],
         "stores": v["stores"],
         "table": table,
+        "moment_table": moment_table,
         "pitch": pitch,
     }
 
@@ -1011,15 +1038,7 @@ def evaluate(
     else:
         Z = _innovation_array(innovations, arrays["P"].shape[1])
         out, flags = _run_steered(arrays, Z, threads)
-    bad = (flags & kernel.FLAG_TABLE) != 0
-    if bad.any():
-        i = int(np.argmax(bad))
-        t = arrays["table"]
-        raise InputError(
-            f"samples variable 'alpha': at sample index {i} the store's angle of attack left the "
-            f"aerodynamic table's range [{t.alpha_deg[0]:g}, {t.alpha_deg[-1]:g}] degree during "
-            f"flight (aero.hold: {cfg['aero']['hold']} needs a table over all angles reached)"
-        )
+    _check_table_flags(flags, arrays, cfg)
     # one Dataset constructor (a merge per assigned variable costs more than a small batch)
     data: dict[str, xr.Variable] = {}
     for name in (*REQUIRED, "turbulence", "store"):
@@ -1043,6 +1062,29 @@ def evaluate(
         )
     index = xr.Variable("sample", arrays["index"], {"long_name": "global sample index"})
     return xr.Dataset(data, coords={"sample": index})
+
+
+def _check_table_flags(
+    flags: np.ndarray | int, arrays: Mapping[str, Any], cfg: Mapping[str, Any]
+) -> None:
+    """InputError where a trajectory's angle of attack left the aerodynamic or the C_m table.
+
+    Names the first such sample position and the table's range (``flags`` as the kernel's).
+    """
+    flags = np.atleast_1d(np.asarray(flags))
+    for bit, name, key in (
+        (kernel.FLAG_TABLE, "table", "aerodynamic table"),
+        (kernel.FLAG_CM_TABLE, "moment_table", "C_m table (aero.moment.table)"),
+    ):
+        bad = (flags & bit) != 0
+        if bad.any():
+            i = int(np.argmax(bad))
+            t = arrays[name]
+            raise InputError(
+                f"samples variable 'alpha': at sample index {i} the store's angle of attack left "
+                f"the {key}'s range [{t.alpha_deg[0]:g}, {t.alpha_deg[-1]:g}] degree during "
+                f"flight (aero.hold: {cfg['aero']['hold']} needs a table over all angles reached)"
+            )
 
 
 def trajectory(
@@ -1116,6 +1158,7 @@ def trajectory(
         rec,
         kernel.workspace(),
     )
+    _check_table_flags(flags, arrays, cfg)
     m = int(out[layout.O_STEPS]) + 1
     rec = rec[:m]
     c, s = math.cos(arrays["pitch"][0]), math.sin(arrays["pitch"][0])

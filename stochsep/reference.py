@@ -8,6 +8,7 @@ is found on the solver's dense output. Turbulence is not modelled here (no gusts
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -181,6 +182,7 @@ def reference_free_trajectory(
     pitch_damping: float | None = None,
     inertia: float | None = None,
     pitch_rate_deg: float = 0.0,
+    cm_table: Callable[[float], float] | None = None,
     t_max: float = 5.0,
     method: str = "DOP853",
     rtol: float = 1e-10,
@@ -206,6 +208,9 @@ def reference_free_trajectory(
     munk_factor, cg_offset, pitch_damping, inertia, pitch_rate_deg
         As the config keys ``aero.moment.*`` and ``release.pitch_rate`` (1, m, 1 or None,
         kg m^2 or None, degree/s).
+    cm_table : callable or None
+        A tabulated static moment C_m(alpha) (alpha in rad, wrapped to [-pi, pi]) that replaces
+        the Munk couple and the normal-force arm, as ``aero.moment.table``.
     Others
         As :func:`reference_trajectory`.
 
@@ -232,7 +237,10 @@ def reference_free_trajectory(
         cl = k * sa * abs(sa) * ca
         cd = k * abs(sa) ** 3 + cd0
         cn = cl * ca + cd * sa
-        cm = -cn * d + munk * math.sin(2.0 * al)
+        if cm_table is None:
+            cm = -cn * d + munk * math.sin(2.0 * al)
+        else:
+            cm = float(cm_table(math.atan2(sa, ca)))
         cmq = -k * abs(sa) * (1.0 + 12.0 * d * d) / 3.0 if pitch_damping is None else pitch_damping
         qd = km * wn * wn * (cm + cmq * q * L / (2.0 * wn))
         return [

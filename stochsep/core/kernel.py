@@ -25,7 +25,8 @@ The arrays that cross the boundary with :mod:`stochsep.engine` are laid out by n
 spawn-key words of the trajectory's random stream), the globals ``G`` and the outputs
 ``out[:, i]`` (shape (NOUT, n): min clearance, t_closest, x_closest, z_closest in aircraft
 axes, t_end, steps, theta at the closest approach).
-``flags[i]``: bit 0 impact, bit 1 angle of attack left the aerodynamic table.
+``flags[i]``: bit 0 impact, bit 1 angle of attack left the aerodynamic table, bit 3 it left
+the C_m table (FLAG_IMPACT, FLAG_TABLE, FLAG_CM_TABLE).
 
 Each equation is written once, as an inlined function that every variant calls: the
 translation's right-hand side :func:`_rhs` (held angle, Hoerner or tabulated coefficients),
@@ -61,6 +62,7 @@ from stochsep.core.gusts import (
     gust_start_uw_given,
 )
 from stochsep.core.layout import (
+    G_CM_N,
     G_DT,
     G_G,
     G_HCD0,
@@ -71,6 +73,7 @@ from stochsep.core.layout import (
     I_MODE,
     MODE_FREE_HOERNER,
     MODE_HOERNER,
+    NG,
     NI,
     NOUT,
     NP,
@@ -123,6 +126,7 @@ from stochsep.core.rng import COLS, init_stream_into, streams_into_cols
 
 __all__ = [
     "COLS",
+    "FLAG_CM_TABLE",
     "FLAG_IMPACT",
     "FLAG_SHORT",
     "FLAG_TABLE",
@@ -145,6 +149,8 @@ __all__ = [
 
 FLAG_IMPACT = 1
 FLAG_TABLE = 2
+#: flag bit: the angle of attack left the tabulated C_m(alpha) (aero.moment.table; clamped)
+FLAG_CM_TABLE = 8
 #: (steered runs) the trajectory needed more gust grid points than its innovations hold
 FLAG_SHORT = 4
 #: gust ring-buffer length (grid points); points are generated lazily as the store advances
@@ -491,19 +497,31 @@ def _gust_at(xe, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _pitch_rhs(sa, ca, cl, cd, wn, q, p):
-    """Pitch acceleration q' (rad/s^2) of a free attitude, from :func:`_rhs`'s outputs.
+def _pitch_rhs(sa, ca, cl, cd, wn, q, p, cmt, cmb, cmc):
+    """Pitch acceleration q' (rad/s^2) of a free attitude, from :func:`_rhs`'s outputs, and a flag.
 
     MODEL.md §8a: ``q' = P_KM |w| (|w| C_m + C_mq q L / 2)`` with ``C_m = -C_N P_DL + P_MUNK sin
-    2 alpha`` (C_N = C_L cos alpha + C_D sin alpha, the normal-force coefficient) and ``C_mq =
-    P_CMQ - P_CS |sin alpha|``; 0 when |w| = 0.
+    2 alpha`` (C_N = C_L cos alpha + C_D sin alpha, the normal-force coefficient), plus with
+    ``cmt`` the tabulated C_m(alpha) (breaks ``cmb``, pieces ``cmc``; the engine then sets
+    P_DL = P_MUNK = 0), and ``C_mq = P_CMQ - P_CS |sin alpha|``; 0 when |w| = 0. The flag is
+    FLAG_CM_TABLE when alpha left the C_m table (clamped to its range), else 0.
     """
+    flag = 0
     if wn > 0.0:
         cn = cl * ca + cd * sa  # normal-force coefficient
         cm = -cn * p[P_DL] + p[P_MUNK] * (2.0 * sa * ca)
+        if cmt:
+            a = math.atan2(sa, ca)
+            if a < cmb[0]:
+                a = cmb[0]
+                flag = FLAG_CM_TABLE
+            elif a > cmb[cmb.shape[0] - 1]:
+                a = cmb[cmb.shape[0] - 1]
+                flag = FLAG_CM_TABLE
+            cm = cm + _pchip_eval(a, cmb, cmc)
         cmq = p[P_CMQ] - p[P_CS] * abs(sa)
-        return p[P_KM] * wn * (wn * cm + cmq * q * p[P_LH])
-    return 0.0
+        return p[P_KM] * wn * (wn * cm + cmq * q * p[P_LH]), flag
+    return 0.0, flag
 
 
 @njit(cache=True, error_model="numpy")
@@ -516,8 +534,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         Parameter row (:mod:`stochsep.core.layout`; NP_FREE rows for a free attitude).
     ip : int64 array, shape (NI,)
         Integer row.
-    G : float64 array, shape (NG,)
-        Globals (the pitch step only read for a free attitude).
+    G : float64 array, shape (NG,) or (NG + 5 n - 4,)
+        Globals (the pitch step only read for a free attitude), followed by a tabulated
+        C_m(alpha) of n breakpoints when ``G[G_CM_N]`` = n > 0 (:mod:`stochsep.core.layout`).
     tb, tcl, tcd : float64 arrays, shapes (m,), (4, m-1), (4, m-1)
         Aerodynamic table as piecewise cubics over alpha (rad); unused unless a table mode.
     gust_table : float64 array, shape (n_levels, n_gust_params)
@@ -538,7 +557,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     Returns
     -------
     int
-        Flags: bit 0 impact, bit 1 the angle of attack left the aerodynamic table.
+        Flags: bit 0 impact, bit 1 the angle of attack left the aerodynamic table, bit 3 it
+        left the C_m table.
     """
     V = p[P_V]
     kk = p[P_KK]
@@ -615,6 +635,14 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if rec.shape[1] >= NREC:
             rec[0, R_THETA] = th
             rec[0, R_Q] = q
+    # the tabulated C_m(alpha) of a free attitude, from G's tail (layout.G_CM_N)
+    ncm = int(G[G_CM_N]) if free else 0
+    cmt = ncm > 0
+    cmb = tb
+    cmc = tcl
+    if cmt:
+        cmb = G[NG : NG + ncm]
+        cmc = G[NG + ncm : NG + ncm + 4 * (ncm - 1)].reshape((4, ncm - 1))
     steps = 0
     while t < t_max - 1e-12:
         h = dt
@@ -646,7 +674,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                     vsx, vsz, ug, wg, kk, 0.0, 0.0, True, cmode,
                     math.sin(ths), math.cos(ths), g, hk, hcd0, tb, tcl, tcd,
                 )  # fmt: skip
-                qd = _pitch_rhs(sa_, ca_, cl_, cd_, wn, qs, p)
+                qd, fm = _pitch_rhs(sa_, ca_, cl_, cd_, wn, qs, p, cmt, cmb, cmc)
+                f |= fm
             else:
                 a_x, a_z, sa_, ca_, cl_, cd_, wn, f = _rhs(
                     vsx, vsz, ug, wg, kk, cl, cd, mode != 0, mode,

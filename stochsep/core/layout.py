@@ -64,7 +64,10 @@ G_G = 2  #: gravity (m/s^2)
 G_HK = 3  #: Hoerner k (1)
 G_HCD0 = 4  #: cd0 + delta_cd0 (1)
 G_PITCH_DT = 5  #: RK4 step of free-attitude trajectories (s)
-NG = 6
+G_CM_N = 6  #: breakpoints of the tabulated C_m(alpha) (aero.moment.table); 0 without a table
+NG = 7
+#: with a C_m table, ``G[NG:]`` holds its breakpoints (rad, ``G[G_CM_N]`` of them), then its
+#: piecewise-cubic coefficients (shape (4, n - 1), scipy PPoly layout) row by row
 
 # --- out: float64 (NOUT, n) ------------------------------------------------------------------
 O_CLEARANCE = 0  #: min distance to the chord minus reach = min clearance (m)

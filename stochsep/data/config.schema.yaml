@@ -95,6 +95,7 @@ properties:
           cg_offset: {type: number, minimum: -10, maximum: 10, default: 0.0, description: "CG ahead of the store's mid-length (m); |cg_offset| < L/2"}
           pitch_damping: {type: [number, "null"], minimum: -100, maximum: 0, default: null, description: "C_mq (1); null = crossflow strip theory, -k |sin alpha| (1 + 12 (cg_offset/L)^2) / 3"}
           inertia: {type: [number, "null"], exclusiveMinimum: 0, maximum: 100000, default: null, description: "I_yy about the CG (kg m^2); null = uniform solid cylinder m (L^2/12 + D^2/16)"}
+          table: {type: [string, "null"], default: null, description: "CSV (alpha_deg, cm) or NetCDF (cm over alpha, degree) table of the static C_m(alpha) about the CG on S = L D and L; replaces the Munk couple and the normal-force arm (munk_factor, and cg_offset except in the default damping)"}
   release:
     type: object
     default: {}
