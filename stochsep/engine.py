@@ -1069,7 +1069,8 @@ def _check_table_flags(
 ) -> None:
     """InputError where a trajectory's angle of attack left the aerodynamic or the C_m table.
 
-    Names the first such sample position and the table's range (``flags`` as the kernel's).
+    Names the first such sample (its ``sample`` coordinate and position) and the table's range
+    (``flags`` as the kernel's).
     """
     flags = np.atleast_1d(np.asarray(flags))
     for bit, name, key in (
@@ -1081,7 +1082,8 @@ def _check_table_flags(
             i = int(np.argmax(bad))
             t = arrays[name]
             raise InputError(
-                f"samples variable 'alpha': at sample index {i} the store's angle of attack left "
+                f"samples variable 'alpha': at sample index {int(arrays['index'][i])} (position "
+                f"{i}) the store's angle of attack left "
                 f"the {key}'s range [{t.alpha_deg[0]:g}, {t.alpha_deg[-1]:g}] degree during "
                 f"flight (aero.hold: {cfg['aero']['hold']} needs a table over all angles reached)"
             )

@@ -88,9 +88,7 @@ def reference_trajectory(
     R = 0.5 * math.hypot(length, diameter)
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
-        vx, vz = y[2], y[3]
-        wn = math.hypot(vx, vz)
-        return [vx - V, vz, k * wn * (-cd * vx - cl * vz), k * wn * (-cd * vz + cl * vx) - g]
+        return _translation(y[2], y[3], V, k, cl, cd, g)
 
     return _closest(
         rhs,
@@ -105,6 +103,17 @@ def reference_trajectory(
         rtol,
         atol,
     )
+
+
+def _translation(
+    vx: float, vz: float, V: float, k: float, cl: float, cd: float, g: float
+) -> list[float]:
+    """MODEL.md §5 in calm air: (p_x', p_z', v_x', v_z') of the door-relative state (SI units).
+
+    ``k`` is rho S / (2 m) (1/m); ``cl``, ``cd`` the coefficients at the current angle of attack.
+    """
+    wn = math.hypot(vx, vz)
+    return [vx - V, vz, k * wn * (-cd * vx - cl * vz), k * wn * (-cd * vz + cl * vx) - g]
 
 
 def _closest(
@@ -243,14 +252,7 @@ def reference_free_trajectory(
             cm = float(cm_table(math.atan2(sa, ca)))
         cmq = -k * abs(sa) * (1.0 + 12.0 * d * d) / 3.0 if pitch_damping is None else pitch_damping
         qd = km * wn * wn * (cm + cmq * q * L / (2.0 * wn))
-        return [
-            vx - V,
-            vz,
-            kk * wn * (-cd * vx - cl * vz),
-            kk * wn * (-cd * vz + cl * vx) - g,
-            q,
-            qd,
-        ]
+        return [*_translation(vx, vz, V, kk, cl, cd, g), q, qd]
 
     y0 = [0.0, 0.0, V, 0.0, math.radians(theta_deg), math.radians(pitch_rate_deg)]
     return _closest(

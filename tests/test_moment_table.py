@@ -158,6 +158,10 @@ def test_the_table_must_span_the_flight_and_replaces_the_munk_factor(tmp_path):
         stochsep.evaluate(make_samples(33.0, 0.9, 0.3, 60.0, 70.0), cfg)
     with pytest.raises(InputError, match=r"sample index 0 .*left the C_m table"):
         stochsep.evaluate(make_samples(33.0, 0.9, 0.3, 75.0, 40.0), cfg)
+    # the message names the sample coordinate, and the position beside it
+    ds = make_samples(33.0, 0.9, 0.3, [75.0, 75.0], 40.0).assign_coords(sample=[42, 7])
+    with pytest.raises(InputError, match=r"sample index 42 \(position 0\) .*left the C_m"):
+        stochsep.evaluate(ds, cfg)
     with pytest.raises(InputError, match=r"aero\.moment\.munk_factor.*no effect"):
         stochsep.evaluate(
             make_samples(33.0, 0.9, 0.3, 75.0, 40.0, **{"aero.moment.munk_factor": 0.2}), cfg
