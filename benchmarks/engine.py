@@ -92,13 +92,12 @@ def free_pitch(quick: bool, threads: int) -> None:
 
     The error is that of the minimum clearance over random free releases (Munk factor
     uniform 0-1, CG offset +-0.1 m, initial pitch rate +-60 deg/s) against
-    :func:`stochsep.reference.reference_free_trajectory` (rtol = atol = 1e-10).
+    :func:`stochsep.reference.reference_free_clearances` (DOP853, rtol = atol = 1e-10).
     """
     import numpy as np
 
     import stochsep
-    from stochsep.engine import aircraft_pitch, spheroid_added_mass
-    from stochsep.reference import reference_free_trajectory
+    from stochsep.reference import reference_free_clearances
 
     base = stochsep.load_config()
 
@@ -140,32 +139,7 @@ def free_pitch(quick: bool, threads: int) -> None:
             "release.pitch_rate": ("sample", q0),
         }
     )
-    pitch = aircraft_pitch(V, base, float(base["atmosphere"]["density"]))
-    le, te = (
-        tuple(base["aircraft"]["tail"]["leading_edge"]),
-        tuple(base["aircraft"]["tail"]["trailing_edge"]),
-    )
-    ref = np.empty(m)
-    for i in range(m):
-        k1, k2 = spheroid_added_mass(mld[i, 1] / mld[i, 2])
-        ref[i] = reference_free_trajectory(
-            mass=mld[i, 0],
-            length=mld[i, 1],
-            diameter=mld[i, 2],
-            airspeed=V[i],
-            theta_deg=A[i],
-            rho=float(base["atmosphere"]["density"]),
-            pitch=pitch[i],
-            leading_edge=le,
-            trailing_edge=te,
-            thickness=float(base["aircraft"]["tail"]["thickness"]),
-            k=float(base["aero"]["k"]),
-            cd0=float(base["aero"]["cd0"] + base["aero"]["delta_cd0"]),
-            added_mass_difference=float(k2 - k1),
-            munk_factor=f_m[i],
-            cg_offset=cg[i],
-            pitch_rate_deg=q0[i],
-        ).min_clearance
+    ref = reference_free_clearances(base, rel)
     print(
         f"min_clearance error against DOP853, {m} random free releases ({(ref <= 0).mean():.1%} impacts):"
     )

@@ -198,8 +198,19 @@ def _validated_columns(
     return arrays
 
 
+class _AlphaRange:
+    """The angle-of-attack range of a table whose breakpoints are ``alpha_deg``."""
+
+    alpha_deg: NDArray[np.float64]
+
+    @property
+    def alpha_range_deg(self) -> tuple[float, float]:
+        """The table's angle-of-attack range (degree)."""
+        return float(self.alpha_deg[0]), float(self.alpha_deg[-1])
+
+
 @dataclass(frozen=True, eq=False)
-class AeroTable:
+class AeroTable(_AlphaRange):
     """Tabulated lift and drag coefficients with monotone (PCHIP) interpolation.
 
     Validated on construction: at least 2 rows, strictly increasing finite α within
@@ -251,11 +262,6 @@ class AeroTable:
         alpha_rad = np.deg2rad(alpha)
         object.__setattr__(self, "_cl_interp", PchipInterpolator(alpha_rad, arrays["cl"]))
         object.__setattr__(self, "_cd_interp", PchipInterpolator(alpha_rad, arrays["cd"]))
-
-    @property
-    def alpha_range_deg(self) -> tuple[float, float]:
-        """The table's angle-of-attack range (degree)."""
-        return float(self.alpha_deg[0]), float(self.alpha_deg[-1])
 
     def coefficients(self, alpha_rad: ArrayLike) -> tuple[FloatOrArray, FloatOrArray]:
         """Interpolated lift and drag coefficients.
@@ -433,7 +439,7 @@ def load_table(path: str | os.PathLike[str]) -> AeroTable:
 
 
 @dataclass(frozen=True, eq=False)
-class MomentTable:
+class MomentTable(_AlphaRange):
     """A tabulated pitching-moment coefficient C_m(alpha) about the CG, PCHIP-interpolated.
 
     The coefficient is referred to the planform area S = L D and the length L, as the
@@ -464,13 +470,7 @@ class MomentTable:
     _interp: PchipInterpolator = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        """Validate the columns, freeze them and build the interpolant.
-
-        Raises
-        ------
-        ConfigError
-            If the table is invalid (see the class docstring).
-        """
+        """Validate and freeze the columns (ConfigError, see above); build the interpolant."""
         arrays = _validated_columns(
             self.source, MOMENT_TABLE_KEY, {"alpha_deg": self.alpha_deg, "cm": self.cm}
         )
@@ -478,11 +478,6 @@ class MomentTable:
             object.__setattr__(self, name, arr)
         alpha_rad = np.deg2rad(arrays["alpha_deg"])
         object.__setattr__(self, "_interp", PchipInterpolator(alpha_rad, arrays["cm"]))
-
-    @property
-    def alpha_range_deg(self) -> tuple[float, float]:
-        """The table's angle-of-attack range (degree)."""
-        return float(self.alpha_deg[0]), float(self.alpha_deg[-1])
 
     def coefficient(self, alpha_rad: ArrayLike) -> FloatOrArray:
         """C_m (1) at ``alpha_rad`` (rad, any shape), clamped to the table's range.

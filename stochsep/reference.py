@@ -8,7 +8,7 @@ is found on the solver's dense output. Turbulence is not modelled here (no gusts
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -257,4 +257,92 @@ def reference_free_trajectory(
     y0 = [0.0, 0.0, V, 0.0, math.radians(theta_deg), math.radians(pitch_rate_deg)]
     return _closest(
         rhs, y0, R, thickness, pitch, leading_edge, trailing_edge, t_max, method, rtol, atol
+    )
+
+
+def reference_free_release(
+    cfg: Mapping[str, Any],
+    *,
+    mass: float,
+    length: float,
+    diameter: float,
+    airspeed: float,
+    alpha_deg: float,
+    munk_factor: float | None = None,
+    cg_offset: float | None = None,
+    pitch_rate_deg: float | None = None,
+    cm_table: Callable[[float], float] | None = None,
+) -> ReferenceResult:
+    """:func:`reference_free_trajectory` for one release of a loaded config (calm air).
+
+    The aircraft's tail, the density (``atmosphere.density``, a number), Hoerner's k and cd0 +
+    delta_cd0, the pitch damping and inertia come from ``cfg``; the Munk factor, CG offset and
+    initial pitch rate from ``cfg`` unless given. The aircraft's attitude is
+    :func:`stochsep.engine.aircraft_pitch` and k2 - k1 Lamb's
+    (:func:`stochsep.engine.spheroid_added_mass`), both checked against closed forms on their
+    own.
+    """
+    from stochsep.engine import aircraft_pitch, spheroid_added_mass
+
+    rho = float(cfg["atmosphere"]["density"])
+    tail, aero = cfg["aircraft"]["tail"], cfg["aero"]
+    mom = aero["moment"]
+    k1, k2 = spheroid_added_mass(length / diameter)
+    return reference_free_trajectory(
+        mass=mass,
+        length=length,
+        diameter=diameter,
+        airspeed=airspeed,
+        theta_deg=alpha_deg,
+        rho=rho,
+        pitch=float(aircraft_pitch(np.asarray([airspeed]), cfg, rho)[0]),
+        leading_edge=tuple(tail["leading_edge"]),
+        trailing_edge=tuple(tail["trailing_edge"]),
+        thickness=float(tail["thickness"]),
+        k=float(aero["k"]),
+        cd0=float(aero["cd0"] + aero["delta_cd0"]),
+        added_mass_difference=float(k2 - k1),
+        munk_factor=mom["munk_factor"] if munk_factor is None else munk_factor,
+        cg_offset=mom["cg_offset"] if cg_offset is None else cg_offset,
+        pitch_damping=mom["pitch_damping"],
+        inertia=mom["inertia"],
+        pitch_rate_deg=cfg["release"]["pitch_rate"] if pitch_rate_deg is None else pitch_rate_deg,
+        cm_table=cm_table,
+    )
+
+
+def reference_free_clearances(
+    cfg: Mapping[str, Any], samples: Any, cm_table: Callable[[float], float] | None = None
+) -> np.ndarray:
+    """Minimum clearance (m) of every calm release of a samples Dataset, by :func:`reference_free_release`.
+
+    ``samples`` holds ``mass``, ``length``, ``diameter``, ``airspeed``, ``alpha`` and optionally
+    the per-sample ``aero.moment.munk_factor``, ``aero.moment.cg_offset`` and
+    ``release.pitch_rate`` (as :func:`stochsep.evaluate` takes them). Returns shape (n,).
+    """
+    n = samples.sizes["sample"]
+
+    def col(name: str) -> np.ndarray | None:
+        return samples[name].values if name in samples else None
+
+    f_m, cg, q0 = (
+        col(k) for k in ("aero.moment.munk_factor", "aero.moment.cg_offset", "release.pitch_rate")
+    )
+    m, L, D, V, A = (samples[k].values for k in ("mass", "length", "diameter", "airspeed", "alpha"))
+    return np.array(
+        [
+            reference_free_release(
+                cfg,
+                mass=float(m[i]),
+                length=float(L[i]),
+                diameter=float(D[i]),
+                airspeed=float(V[i]),
+                alpha_deg=float(A[i]),
+                munk_factor=None if f_m is None else float(f_m[i]),
+                cg_offset=None if cg is None else float(cg[i]),
+                pitch_rate_deg=None if q0 is None else float(q0[i]),
+                cm_table=cm_table,
+            ).min_clearance
+            for i in range(n)
+        ]
     )

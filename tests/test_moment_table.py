@@ -11,9 +11,9 @@ from scipy.interpolate import PchipInterpolator
 
 import stochsep
 from stochsep.aero import load_moment_table
-from stochsep.engine import aircraft_pitch, spheroid_added_mass
+from stochsep.engine import spheroid_added_mass
 from stochsep.errors import ConfigError, InputError
-from stochsep.reference import reference_free_trajectory
+from stochsep.reference import reference_free_clearances
 from tests.conftest import PAPER_STORES, make_samples, random_paper_samples
 
 K, CD0 = 1.1, 0.26  # the default Hoerner k and cd0 + delta_cd0
@@ -76,27 +76,7 @@ def test_a_moment_table_agrees_with_solve_ivp_dop853(tmp_path):
     cfg = _config(table=str(table))
     ds = make_samples(mld[:, 0], mld[:, 1], mld[:, 2], V, A, **{"release.pitch_rate": rate})
     ours = stochsep.evaluate(ds, cfg)["min_clearance"].values
-    pitch = aircraft_pitch(V, cfg, 1.189)
-    ref = np.empty(n)
-    for i in range(n):
-        ref[i] = reference_free_trajectory(
-            mass=mld[i, 0],
-            length=mld[i, 1],
-            diameter=mld[i, 2],
-            airspeed=V[i],
-            theta_deg=A[i],
-            rho=1.189,
-            pitch=pitch[i],
-            leading_edge=(-10.0, -0.85),
-            trailing_edge=(-13.5, -0.85),
-            thickness=0.4,
-            k=K,
-            cd0=CD0,
-            added_mass_difference=0.0,
-            munk_factor=0.0,
-            pitch_rate_deg=rate[i],
-            cm_table=interp,
-        ).min_clearance
+    ref = reference_free_clearances(cfg, ds, cm_table=interp)
     assert np.abs(ours - ref).max() <= 2e-3, np.abs(ours - ref).max()
     assert 0.0 < (ref <= 0).mean() < 1.0  # both outcomes exercised
 

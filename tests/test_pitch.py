@@ -9,10 +9,10 @@ import pytest
 
 import stochsep
 from stochsep.core import kernel, layout
-from stochsep.engine import aircraft_pitch, spheroid_added_mass
+from stochsep.engine import spheroid_added_mass
 from stochsep.errors import ConfigError, InputError
 from stochsep.free_pitch import free_pitch_study, release_limit_from_curve
-from stochsep.reference import reference_free_trajectory
+from stochsep.reference import reference_free_clearances
 from tests.conftest import PAPER_STORES, make_samples, random_paper_samples
 
 
@@ -180,29 +180,7 @@ def test_free_pitch_agrees_with_solve_ivp_dop853():
         **{"aero.moment.munk_factor": f_m, "aero.moment.cg_offset": cg, "release.pitch_rate": rate},
     )
     ours = stochsep.evaluate(ds, cfg)
-    pitch = aircraft_pitch(V, cfg, 1.189)
-    ref = np.empty(n)
-    for i in range(n):
-        k1, k2 = spheroid_added_mass(mld[i, 1] / mld[i, 2])
-        r = reference_free_trajectory(
-            mass=mld[i, 0],
-            length=mld[i, 1],
-            diameter=mld[i, 2],
-            airspeed=V[i],
-            theta_deg=A[i],
-            rho=1.189,
-            pitch=pitch[i],
-            leading_edge=(-10.0, -0.85),
-            trailing_edge=(-13.5, -0.85),
-            thickness=0.4,
-            k=1.1,
-            cd0=0.26,
-            added_mass_difference=float(k2 - k1),
-            munk_factor=f_m[i],
-            cg_offset=cg[i],
-            pitch_rate_deg=rate[i],
-        )
-        ref[i] = r.min_clearance
+    ref = reference_free_clearances(cfg, ds)
     diff = np.abs(ours["min_clearance"].values - ref)
     assert diff.max() <= 2e-3, diff.max()
     decided = np.abs(ref) > 2e-3
