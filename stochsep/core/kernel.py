@@ -209,6 +209,17 @@ def _hoerner(sa, ca, k, cd0):
     return k * sa * a * ca, k * (a * a * a) + cd0
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _table_alpha(sa, ca, breaks, bit):
+    """The angle atan2(sa, ca) (rad) clamped to a table's breakpoints, and ``bit`` if clamped."""
+    a = math.atan2(sa, ca)
+    if a < breaks[0]:
+        return breaks[0], bit
+    if a > breaks[breaks.shape[0] - 1]:
+        return breaks[breaks.shape[0] - 1], bit
+    return a, 0
+
+
 @njit(cache=True, error_model="numpy")
 def _table_coefficients(sa, ca, tb, tcl, tcd):
     """C_L, C_D from the tabulated aerodynamics at alpha = atan2(sa, ca), and a range flag.
@@ -216,14 +227,7 @@ def _table_coefficients(sa, ca, tb, tcl, tcd):
     Out of line: only the reference kernel runs tabulated rows, and the lanes' calls of
     :func:`_rhs` (with the Hoerner model, a constant) then hold no table code.
     """
-    a = math.atan2(sa, ca)
-    flag = 0
-    if a < tb[0]:
-        a = tb[0]
-        flag = FLAG_TABLE
-    elif a > tb[tb.shape[0] - 1]:
-        a = tb[tb.shape[0] - 1]
-        flag = FLAG_TABLE
+    a, flag = _table_alpha(sa, ca, tb, FLAG_TABLE)
     return _pchip_eval(a, tb, tcl), _pchip_eval(a, tb, tcd), flag
 
 
@@ -511,13 +515,7 @@ def _pitch_rhs(sa, ca, cl, cd, wn, q, p, cmt, cmb, cmc):
         cn = cl * ca + cd * sa  # normal-force coefficient
         cm = -cn * p[P_DL] + p[P_MUNK] * (2.0 * sa * ca)
         if cmt:
-            a = math.atan2(sa, ca)
-            if a < cmb[0]:
-                a = cmb[0]
-                flag = FLAG_CM_TABLE
-            elif a > cmb[cmb.shape[0] - 1]:
-                a = cmb[cmb.shape[0] - 1]
-                flag = FLAG_CM_TABLE
+            a, flag = _table_alpha(sa, ca, cmb, FLAG_CM_TABLE)
             cm = cm + _pchip_eval(a, cmb, cmc)
         cmq = p[P_CMQ] - p[P_CS] * abs(sa)
         return p[P_KM] * wn * (wn * cm + cmq * q * p[P_LH]), flag
@@ -1172,12 +1170,14 @@ def _gust_pos_f(xe, dxg):
 
 
 @njit(cache=True, error_model="numpy")
-def _win_gust(xe, dxg, kb, u0, u1, u2, u3, u4, u5, u6, u7, w0, w1, w2, w3, w4, w5, w6, w7):
+def _win_gust(xe, win):
     """Window offset j (a float) of earth x's grid cell and the gust (u_g, w_g) there.
 
-    Interpolated as run_one does from the window (grid points kb .. kb + 7, kb a float) of the
-    lane; valid when 0 <= j <= 6 (the caller checks).
+    ``win`` = (dxg, kb, f, u0..u7, w0..w7) as :func:`_lane_step`'s. Interpolated as run_one
+    does from the window (grid points kb .. kb + 7, kb a float) of the lane; valid when 0 <= j
+    <= 6 (the caller checks).
     """
+    dxg, kb, _f, u0, u1, u2, u3, u4, u5, u6, u7, w0, w1, w2, w3, w4, w5, w6, w7 = win
     kf, f = _gust_pos_f(xe, dxg)
     j = kf - kb
     ua = _sel8(j, u0, u1, u2, u3, u4, u5, u6, u7)
@@ -1273,6 +1273,24 @@ def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, d
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _lane_stage(px, t, V, vx, vz, ch, kx, ax, az, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win):  # fmt: skip
+    """RK4 stage 2-4 of :func:`_lane_step`: velocity v + ch a_prev, gust at its earth x, accel.
+
+    Returns the stage's velocity (m/s), acceleration (m/s^2), the gust (m/s; ``ug``, ``wg``
+    unchanged when not ``gusty``) and its window cell j (0 when not ``gusty``).
+    """
+    vsx = _stage(vx, ch, ax)
+    vsz = _stage(vz, ch, az)
+    j = 0.0
+    if gusty:
+        j, ug, wg = _win_gust(_stage_x(px, t, V, ch, kx), win)
+    a_x, a_z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
+        vsx, vsz, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
+    )
+    return vsx, vsz, a_x, a_z, ug, wg, j
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _lane_step(px, pz, vx, vz, t, h, h6, V, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win):
     """One RK4 step of a constant-coefficient lane: :func:`run_one`'s stages, straight-line.
 
@@ -1281,116 +1299,36 @@ def _lane_step(px, pz, vx, vz, t, h, h6, V, kk, cl, cd, g, hk, hcd0, tb, tcl, tc
     calm. Returns the end state p1x, p1z, v1x, v1z and the lowest and highest window cell the
     stages used (0, 0 when calm).
     """
-    dxg, kb, f, u0, u1, u2, u3, u4, u5, u6, u7, w0, w1, w2, w3, w4, w5, w6, w7 = win
     ug = 0.0
     wg = 0.0
-    jmin = 0.0
-    jmax = 0.0
     if gusty:
-        ug = u0 + f * (u1 - u0)
-        wg = w0 + f * (w1 - w0)
+        f = win[2]
+        ug = win[3] + f * (win[4] - win[3])
+        wg = win[11] + f * (win[12] - win[11])
     a1x, a1z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
         vx, vz, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
     )
     k1px = vx - V
     ch = 0.5 * h
-    v2x = _stage(vx, ch, a1x)
-    v2z = _stage(vz, ch, a1z)
-    if gusty:
-        j, ug, wg = _win_gust(
-            _stage_x(px, t, V, ch, k1px),
-            dxg,
-            kb,
-            u0,
-            u1,
-            u2,
-            u3,
-            u4,
-            u5,
-            u6,
-            u7,
-            w0,
-            w1,
-            w2,
-            w3,
-            w4,
-            w5,
-            w6,
-            w7,
-        )
-        jmin = min(jmin, j)
-        jmax = max(jmax, j)
-    a2x, a2z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-        v2x, v2z, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
-    )
+    v2x, v2z, a2x, a2z, ug, wg, j2 = _lane_stage(
+        px, t, V, vx, vz, ch, k1px, a1x, a1z, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win
+    )  # fmt: skip
     k2px = v2x - V
-    v3x = _stage(vx, ch, a2x)
-    v3z = _stage(vz, ch, a2z)
-    if gusty:
-        j, ug, wg = _win_gust(
-            _stage_x(px, t, V, ch, k2px),
-            dxg,
-            kb,
-            u0,
-            u1,
-            u2,
-            u3,
-            u4,
-            u5,
-            u6,
-            u7,
-            w0,
-            w1,
-            w2,
-            w3,
-            w4,
-            w5,
-            w6,
-            w7,
-        )
-        jmin = min(jmin, j)
-        jmax = max(jmax, j)
-    a3x, a3z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-        v3x, v3z, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
-    )
+    v3x, v3z, a3x, a3z, ug, wg, j3 = _lane_stage(
+        px, t, V, vx, vz, ch, k2px, a2x, a2z, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win
+    )  # fmt: skip
     k3px = v3x - V
-    v4x = _stage(vx, h, a3x)
-    v4z = _stage(vz, h, a3z)
-    if gusty:
-        j, ug, wg = _win_gust(
-            _stage_x(px, t, V, h, k3px),
-            dxg,
-            kb,
-            u0,
-            u1,
-            u2,
-            u3,
-            u4,
-            u5,
-            u6,
-            u7,
-            w0,
-            w1,
-            w2,
-            w3,
-            w4,
-            w5,
-            w6,
-            w7,
-        )
-        jmin = min(jmin, j)
-        jmax = max(jmax, j)
-    a4x, a4z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-        v4x, v4z, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
-    )
+    v4x, v4z, a4x, a4z, ug, wg, j4 = _lane_stage(
+        px, t, V, vx, vz, h, k3px, a3x, a3z, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win
+    )  # fmt: skip
     k4px = v4x - V
     return (
         _rk4_sum(px, h6, k1px, k2px, k3px, k4px),
         _rk4_sum(pz, h6, vz, v2z, v3z, v4z),
         _rk4_sum(vx, h6, a1x, a2x, a3x, a4x),
         _rk4_sum(vz, h6, a1z, a2z, a3z, a4z),
-        jmin,
-        jmax,
+        min(min(min(0.0, j2), j3), j4),
+        max(max(max(0.0, j2), j3), j4),
     )
 
 
