@@ -3,7 +3,7 @@
 # per envelope point at each of the three turbulent levels.
 #   make run CONFIG="config/config.yaml config/scale.yaml"   (Snakemake merges them in order)
 #   .venv/bin/python benchmarks/pipeline_scale.py --config config/scale.yaml
-# 3 stores x 61 x 181 points x (1 + 3 x 10^4) = 993,701,041 trajectories; outputs under
+# 3 stores x 61 x 181 points x (1 + 3 x 10^4) = 993,723,123 trajectories; outputs under
 # results/scale/ (statistics, impact fields, tables, summary; no per-trajectory records).
 study: scale
 envelope:
