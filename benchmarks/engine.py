@@ -1,6 +1,6 @@
 """Throughput benchmark of the trajectory engine; prints its figures.
 
-    .venv/bin/python benchmarks/engine.py [--quick] [--threads N]
+    .venv/bin/python benchmarks/engine.py [--quick] [--threads N] [--compile-profile]
 
 Reports: the machine and its load; numba compilation time (first call in a fresh process with
 an empty, private numba cache, so the shared cache of the tree is neither used nor touched; and
@@ -11,6 +11,10 @@ building (``engine._build``) and the kernel (``engine._run``); a plain scipy ``s
 (RK45, rtol = atol = 1e-8, terminal event when the store leaves the tail region) on 500 cases;
 their ratio; and the peak memory (RSS high-water mark) of an N = 10^6 evaluation measured in a
 fresh subprocess (its VmHWM).
+
+With ``--compile-profile`` it prints only where the compile time of every kernel path goes
+(one fresh process, empty private cache): seconds per path, the share in LLVM, and the
+functions with the most exclusive compile seconds.
 
 Timings are wall-clock, best of a few repetitions after a warm-up call (each figure, the
 build and kernel split too). The machine may be shared:
@@ -172,6 +176,51 @@ def _child_compile() -> None:
     print(json.dumps(out))
 
 
+def _child_compile_profile() -> None:
+    """Warm every kernel path with this process's (empty) cache: where the compile time goes.
+
+    Prints the seconds per path, the time numba held the LLVM lock (LLVM's optimisation and
+    code generation), and the functions with the most exclusive compile seconds: a function's
+    compile span (numba's ``numba:compile`` event) less its callees' spans nested in it. The
+    rest of a span is numba's own front end: bytecode analysis, IR inlining, type inference
+    and lowering to LLVM IR.
+    """
+    from numba.core import event
+
+    spans: list[tuple[str, float, str]] = []
+
+    class _Spans(event.Listener):
+        def on_start(self, ev: event.Event) -> None:
+            fn = ev.data["dispatcher"].py_func
+            spans.append(("start", time.perf_counter(), f"{fn.__module__}.{fn.__qualname__}"))
+
+        def on_end(self, ev: event.Event) -> None:
+            spans.append(("end", time.perf_counter(), ""))
+
+    from stochsep.engine import warm
+
+    llvm: list[float] = []
+    t0 = time.perf_counter()
+    with (
+        event.install_listener("numba:compile", _Spans()),
+        event.install_timer("numba:llvm_lock", llvm.append),
+    ):
+        seconds = warm()
+    total = time.perf_counter() - t0
+    own: dict[str, float] = {}
+    stack: list[list] = []
+    for kind, t, name in spans:
+        if kind == "start":
+            stack.append([name, t, 0.0])
+            continue
+        name, start, inner = stack.pop()
+        own[name] = own.get(name, 0.0) + (t - start) - inner
+        if stack:
+            stack[-1][2] += t - start
+    top = sorted(own.items(), key=lambda kv: -kv[1])[:12]
+    print(json.dumps({"paths": seconds, "total": total, "llvm": sum(llvm), "top": top}))
+
+
 def _child_memory(n: int, threads: int | None, turbulence: str | None) -> None:
     import resource
 
@@ -237,6 +286,24 @@ def _run_child(args: list[str], env: dict[str, str] | None = None) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def compile_profile() -> None:
+    """Print where the compile time of every kernel path goes (:func:`_child_compile_profile`)."""
+    print("== numba compilation of every kernel path, one process, private empty cache")
+    with tempfile.TemporaryDirectory() as cache:
+        prof = _run_child(["--child", "compile-profile"], {"NUMBA_CACHE_DIR": cache})
+    total = prof["total"]
+    paths = ", ".join(f"{k} {v:.1f} s" for k, v in prof["paths"].items())
+    print(f"all paths in one process: {total:.1f} s ({paths})")
+    llvm = prof["llvm"]
+    print(
+        f"LLVM (llvmlite binding calls: parsing, optimising, emitting code): {llvm:.1f} s "
+        f"({llvm / total:.0%}); numba's front end the rest"
+    )
+    print("exclusive compile seconds (a function's span less its callees'), largest first:")
+    for name, sec in prof["top"]:
+        print(f"  {sec:6.1f} s  {sec / total:4.0%}  {name}")
+
+
 # ------------------------------------------------------------------ scipy reference loop
 def scipy_loop(n: int, seed: int = 3) -> float:
     """Plain solve_ivp (RK45, rtol = atol = 1e-8) per case; returns cases/s.
@@ -298,11 +365,18 @@ def main() -> None:
     )
     ap.add_argument("--quick", action="store_true", help="smaller sizes (smoke run)")
     ap.add_argument("--threads", type=int, default=None, help="numba threads (default: all)")
+    ap.add_argument(
+        "--compile-profile",
+        action="store_true",
+        help="only profile the compilation of every kernel path (one process, empty cache)",
+    )
     ap.add_argument("--child", nargs="*", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child is not None:
         if a.child[0] == "compile":
             _child_compile()
+        elif a.child[0] == "compile-profile":
+            _child_compile_profile()
         else:
             th = None if a.child[2] == "none" else int(a.child[2])
             _child_memory(int(a.child[1]), th, None if a.child[3] == "none" else a.child[3])
@@ -323,6 +397,9 @@ def main() -> None:
         f"numba threads {threads} (of {numba.config.NUMBA_NUM_THREADS}), python {platform.python_version()}"
     )
     print(f"start: {load()}")
+    if a.compile_profile:
+        compile_profile()
+        return
 
     print("== numba compilation (fresh process, private empty cache, then cached)")
     with tempfile.TemporaryDirectory() as cache:
