@@ -322,7 +322,9 @@ def _gust_fill_one(bufs, nbuf, kmax, gust_table, row, rngs, gst, Z):
     Out of line: rare. ``Z`` (``float64[K, 3]``) with K = 0 selects the seeded stream.
     """
     if Z.shape[0] == 0:
-        _gust_fill(bufs, nbuf, 0, kmax, gust_table, row, rngs, gst)
+        # (generator 0 as a run-time int64: a literal 0 compiles a second specialisation of
+        # _gust_fill, Literal[int](0), about 4 s)
+        _gust_fill(bufs, nbuf, np.int64(0), kmax, gust_table, row, rngs, gst)
     elif nbuf[0] <= kmax:
         gust_fill_uw_given(gust_table, row, Z, gst, bufs, 0, nbuf[0] - 1, kmax, _GUST_MASK)
         nbuf[0] = kmax + 1
