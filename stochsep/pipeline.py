@@ -522,9 +522,16 @@ def step_free_pitch(
     log(f"free pitch: {n:,} free trajectories in {time.perf_counter() - t0:.1f} s -> {netcdf}")
 
 
-#: the kernel paths (:data:`stochsep.engine.KERNEL_PATHS`) each compile process warms: two
-#: disjoint sets of about the same compile time, so that no function compiles in both
-_WARM_GROUPS = (("calm", "turbulent"), ("general", "trajectory", "steered"))
+#: the kernel paths (:data:`stochsep.engine.KERNEL_PATHS`) each compile process warms, with
+#: and without the general lane variant: two disjoint sets of paths. With it, the general
+#: variant (the longest path) goes with the calm one, whose compiled functions it shares most;
+#: the other split, calm and turbulent against general, trajectory and steered, measured
+#: 88.0-105.0 s wall against 78.0-92.8 s for this one (3 runs each, every path, this 2-core
+#: machine). Leaf functions that two groups share, such as the parameter fill, compile in both.
+_WARM_GROUPS = {
+    True: (("calm", "general"), ("turbulent", "trajectory", "steered")),
+    False: (("calm", "turbulent"), ("trajectory", "steered")),
+}
 
 
 def _holds(node: Any, hold: str) -> bool:
@@ -580,7 +587,7 @@ def step_compile(output: str, workers: int = 2, config: Mapping[str, Any] | None
     lines = [f"stochsep {stochsep.__version__}, numba {numba.__version__}"]
     t0 = time.perf_counter()
     paths = warm_paths(config)
-    groups = [",".join(p for p in g if p in paths) for g in _WARM_GROUPS]
+    groups = [",".join(p for p in g if p in paths) for g in _WARM_GROUPS["general" in paths]]
     groups = [g for g in groups if g]
     if workers >= 2:
         code = "import json, sys; from stochsep.pipeline import _warm; print(json.dumps(_warm(sys.argv[1])))"
