@@ -179,8 +179,9 @@ def _child_compile() -> None:
 def _child_compile_profile() -> None:
     """Warm every kernel path with this process's (empty) cache: where the compile time goes.
 
-    Prints the seconds per path, the time numba held the LLVM lock (LLVM's optimisation and
-    code generation), and the functions with the most exclusive compile seconds: a function's
+    Prints the seconds per path, the time in llvmlite's binding calls (LLVM parsing, optimising
+    and emitting code: numba's ``numba:llvm_lock`` event), and the functions with the most
+    exclusive compile seconds: a function's
     compile span (numba's ``numba:compile`` event) less its callees' spans nested in it. The
     rest of a span is numba's own front end: bytecode analysis, IR inlining, type inference
     and lowering to LLVM IR.
