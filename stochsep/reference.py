@@ -171,7 +171,23 @@ def _closest(
     return ReferenceResult(clearance <= 0.0, float(clearance), float(tbest), t_end, int(sol.nfev))
 
 
-def reference_free_trajectory(
+@dataclass(frozen=True)
+class FreeEquations:
+    """MODEL.md §8a for one calm release with the attitude free, as plain Python callables.
+
+    The state is ``y = (x, z, v_x, v_z, theta, q)``: door-relative position (m), earth-frame
+    velocity (m/s), attitude of the store's axis above the horizon (rad) and pitch rate (rad/s).
+    """
+
+    #: ``rhs(t, y)``: dy/dt (SI units), as :func:`scipy.integrate.solve_ivp` takes it
+    rhs: Callable[[float, np.ndarray], list[float]]
+    #: the state at release, shape (6,)
+    y0: list[float]
+    #: ``alpha(y)``: the angle of attack theta - gamma_w (rad) of a state
+    alpha: Callable[[np.ndarray], float]
+
+
+def free_equations(
     *,
     mass: float,
     length: float,
@@ -179,10 +195,6 @@ def reference_free_trajectory(
     airspeed: float,
     theta_deg: float,
     rho: float,
-    pitch: float,
-    leading_edge: tuple[float, float],
-    trailing_edge: tuple[float, float],
-    thickness: float,
     k: float,
     cd0: float,
     added_mass_difference: float,
@@ -192,24 +204,25 @@ def reference_free_trajectory(
     inertia: float | None = None,
     pitch_rate_deg: float = 0.0,
     cm_table: Callable[[float], float] | None = None,
-    t_max: float = 5.0,
-    method: str = "DOP853",
-    rtol: float = 1e-10,
-    atol: float = 1e-10,
     g: float = 9.80665,
-) -> ReferenceResult:
-    """One release with the store's attitude free (MODEL.md §8a), integrated by scipy.
+) -> FreeEquations:
+    """The equations of one release with the store's attitude free (MODEL.md §8a), calm air.
 
-    The equations are written out again from MODEL.md: Hoerner's coefficients at alpha = theta
-    - atan2(vz, vx) (calm air), ``I q' = rho/2 |w|^2 S L (C_m + C_mq q L / (2 |w|))`` with ``C_m
-    = -C_N cg_offset / L + munk_factor (k2 - k1) Vol sin(2 alpha) / (S L)``, ``Vol = pi D^2 L /
-    4``, ``S = L D`` and, by default, the strip-theory damping ``C_mq = -k |sin alpha| (1 + 12
-    (cg_offset / L)^2) / 3``.
+    Written out again from MODEL.md: Hoerner's coefficients at alpha = theta - atan2(vz, vx),
+    ``I q' = rho/2 |w|^2 S L (C_m + C_mq q L / (2 |w|))`` with ``C_m = -C_N cg_offset / L +
+    munk_factor (k2 - k1) Vol sin(2 alpha) / (S L)``, ``Vol = pi D^2 L / 4``, ``S = L D`` and, by
+    default, the strip-theory damping ``C_mq = -k |sin alpha| (1 + 12 (cg_offset / L)^2) / 3``.
 
     Parameters
     ----------
+    mass, length, diameter : float
+        Store mass (kg), length (m) and diameter (m).
+    airspeed : float
+        Aircraft true airspeed (m/s): the store's initial earth-frame velocity (V, 0).
     theta_deg : float
         Initial attitude of the store's axis above the horizon (degree).
+    rho : float
+        Air density (kg/m^3).
     k, cd0 : float
         Hoerner's crossflow coefficient and the zero-incidence drag with end effects (1).
     added_mass_difference : float
@@ -220,12 +233,12 @@ def reference_free_trajectory(
     cm_table : callable or None
         A tabulated static moment C_m(alpha) (alpha in rad, wrapped to [-pi, pi]) that replaces
         the Munk couple and the normal-force arm, as ``aero.moment.table``.
-    Others
-        As :func:`reference_trajectory`.
+    g : float
+        Gravity (m/s^2).
 
     Returns
     -------
-    ReferenceResult
+    FreeEquations
     """
     V = airspeed
     L, D = length, diameter
@@ -236,12 +249,14 @@ def reference_free_trajectory(
     vol = math.pi * D * D * L / 4.0
     munk = munk_factor * added_mass_difference * vol / (S * L)
     d = cg_offset / L
-    R = 0.5 * math.hypot(L, D)
+
+    def alpha(y: np.ndarray) -> float:
+        return float(y[4] - math.atan2(y[3], y[2]))
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
-        vx, vz, th, q = y[2], y[3], y[4], y[5]
+        vx, vz, q = y[2], y[3], y[5]
         wn = math.hypot(vx, vz)
-        al = th - math.atan2(vz, vx)
+        al = alpha(y)
         sa, ca = math.sin(al), math.cos(al)
         cl = k * sa * abs(sa) * ca
         cd = k * abs(sa) ** 3 + cd0
@@ -255,12 +270,43 @@ def reference_free_trajectory(
         return [*_translation(vx, vz, V, kk, cl, cd, g), q, qd]
 
     y0 = [0.0, 0.0, V, 0.0, math.radians(theta_deg), math.radians(pitch_rate_deg)]
+    return FreeEquations(rhs, y0, alpha)
+
+
+def reference_free_trajectory(
+    *,
+    pitch: float,
+    leading_edge: tuple[float, float],
+    trailing_edge: tuple[float, float],
+    thickness: float,
+    t_max: float = 5.0,
+    method: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float = 1e-10,
+    **release: Any,
+) -> ReferenceResult:
+    """One release with the store's attitude free (MODEL.md §8a), integrated by scipy.
+
+    Parameters
+    ----------
+    pitch, leading_edge, trailing_edge, thickness, t_max, method, rtol, atol
+        As :func:`reference_trajectory`.
+    **release
+        The keyword arguments of :func:`free_equations` (the store, the release and the
+        moment).
+
+    Returns
+    -------
+    ReferenceResult
+    """
+    eq = free_equations(**release)
+    R = 0.5 * math.hypot(release["length"], release["diameter"])
     return _closest(
-        rhs, y0, R, thickness, pitch, leading_edge, trailing_edge, t_max, method, rtol, atol
+        eq.rhs, eq.y0, R, thickness, pitch, leading_edge, trailing_edge, t_max, method, rtol, atol
     )
 
 
-def reference_free_release(
+def free_release_inputs(
     cfg: Mapping[str, Any],
     *,
     mass: float,
@@ -272,8 +318,8 @@ def reference_free_release(
     cg_offset: float | None = None,
     pitch_rate_deg: float | None = None,
     cm_table: Callable[[float], float] | None = None,
-) -> ReferenceResult:
-    """:func:`reference_free_trajectory` for one release of a loaded config (calm air).
+) -> dict[str, Any]:
+    """The keyword arguments of :func:`reference_free_trajectory` for one release of a config.
 
     The aircraft's tail, the density (``atmosphere.density``, a number), Hoerner's k and cd0 +
     delta_cd0, the pitch damping and inertia come from ``cfg``; the Munk factor, CG offset and
@@ -288,7 +334,7 @@ def reference_free_release(
     tail, aero = cfg["aircraft"]["tail"], cfg["aero"]
     mom = aero["moment"]
     k1, k2 = spheroid_added_mass(length / diameter)
-    return reference_free_trajectory(
+    return dict(
         mass=mass,
         length=length,
         diameter=diameter,
@@ -308,6 +354,39 @@ def reference_free_release(
         inertia=mom["inertia"],
         pitch_rate_deg=cfg["release"]["pitch_rate"] if pitch_rate_deg is None else pitch_rate_deg,
         cm_table=cm_table,
+    )
+
+
+def reference_free_release(
+    cfg: Mapping[str, Any],
+    *,
+    mass: float,
+    length: float,
+    diameter: float,
+    airspeed: float,
+    alpha_deg: float,
+    munk_factor: float | None = None,
+    cg_offset: float | None = None,
+    pitch_rate_deg: float | None = None,
+    cm_table: Callable[[float], float] | None = None,
+) -> ReferenceResult:
+    """:func:`reference_free_trajectory` for one release of a loaded config (calm air).
+
+    The arguments are those of :func:`free_release_inputs`.
+    """
+    return reference_free_trajectory(
+        **free_release_inputs(
+            cfg,
+            mass=mass,
+            length=length,
+            diameter=diameter,
+            airspeed=airspeed,
+            alpha_deg=alpha_deg,
+            munk_factor=munk_factor,
+            cg_offset=cg_offset,
+            pitch_rate_deg=pitch_rate_deg,
+            cm_table=cm_table,
+        )
     )
 
 
