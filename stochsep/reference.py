@@ -357,37 +357,13 @@ def free_release_inputs(
     )
 
 
-def reference_free_release(
-    cfg: Mapping[str, Any],
-    *,
-    mass: float,
-    length: float,
-    diameter: float,
-    airspeed: float,
-    alpha_deg: float,
-    munk_factor: float | None = None,
-    cg_offset: float | None = None,
-    pitch_rate_deg: float | None = None,
-    cm_table: Callable[[float], float] | None = None,
-) -> ReferenceResult:
+def reference_free_release(cfg: Mapping[str, Any], **release: Any) -> ReferenceResult:
     """:func:`reference_free_trajectory` for one release of a loaded config (calm air).
 
-    The arguments are those of :func:`free_release_inputs`.
+    ``release`` holds the keyword arguments of :func:`free_release_inputs` (the store, the
+    release and, optionally, the moment's inputs and a C_m table).
     """
-    return reference_free_trajectory(
-        **free_release_inputs(
-            cfg,
-            mass=mass,
-            length=length,
-            diameter=diameter,
-            airspeed=airspeed,
-            alpha_deg=alpha_deg,
-            munk_factor=munk_factor,
-            cg_offset=cg_offset,
-            pitch_rate_deg=pitch_rate_deg,
-            cm_table=cm_table,
-        )
-    )
+    return reference_free_trajectory(**free_release_inputs(cfg, **release))
 
 
 def reference_free_clearances(
