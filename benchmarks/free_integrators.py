@@ -19,6 +19,10 @@ the error of the door-relative position (max |dx|, |dz|) at 1.2 s against scipy'
 DOP853 at rtol = atol = 1e-12: the maximum over the releases, the median, and the maximum over
 the releases whose angle of attack never crosses sin(alpha) = 0. The equations are
 :func:`stochsep.reference.free_equations` (written out apart from the compiled kernel).
+
+It then prints the error of the path between the step ends along the reference paths: the
+cubic Hermite through the ends' positions and velocities that the kernel's clearance search
+follows, and the quintic Hermite that also takes the ends' accelerations.
 """
 
 from __future__ import annotations
@@ -111,24 +115,46 @@ def integrate(eq: FreeEquations, h: float, tableau, stop_at_kink: bool) -> tuple
     return y, steps * tableau[1].size
 
 
-def hermite_error(sol, V: float, h: float) -> float:
-    """Max error (m) of the cubic Hermite through the step ends of a dense solution, steps of h.
+def hermite_errors(eq: FreeEquations, sol, h: float) -> tuple[float, float]:
+    """Max errors (m) of the cubic and the quintic Hermite paths through the step ends, steps of h.
 
-    The kernel's clearance search (``stochsep.core.kernel._hermite``) follows this path between
-    the step ends: door-relative position and velocity ``(v_x - V, v_z)`` at both ends.
+    The kernel's clearance search (``stochsep.core.kernel._hermite``) follows the cubic between
+    the step ends: door-relative position and velocity ``(v_x - V, v_z)`` at both ends. The
+    quintic also takes the accelerations at both ends (the right-hand side there). ``sol`` is a
+    dense solution of ``eq``.
     """
     s = np.linspace(0.0, 1.0, 41)
-    worst = 0.0
+    s2, s3, s4, s5 = s**2, s**3, s**4, s**5
+    worst = [0.0, 0.0]
     for t0 in np.arange(0.0, T_END - 1e-9, h):
         hh = min(h, T_END - t0)
         y0, y1 = sol(t0), sol(t0 + hh)
+        f0, f1 = eq.rhs(t0, y0), eq.rhs(t0 + hh, y1)
         Y = sol(t0 + s * hh)
-        h00, h01 = 2 * s**3 - 3 * s**2 + 1, -2 * s**3 + 3 * s**2
-        h10, h11 = (s**3 - 2 * s**2 + s) * hh, (s**3 - s**2) * hh
-        for c, vc, vf in ((0, 2, V), (1, 3, 0.0)):
-            p = h00 * y0[c] + h10 * (y0[vc] - vf) + h01 * y1[c] + h11 * (y1[vc] - vf)
-            worst = max(worst, float(np.abs(p - Y[c]).max()))
-    return worst
+        cubic = (
+            (2 * s3 - 3 * s2 + 1, (s3 - 2 * s2 + s) * hh, 0.0 * s),
+            (-2 * s3 + 3 * s2, (s3 - s2) * hh, 0.0 * s),
+        )
+        quintic = (
+            (
+                1 - 10 * s3 + 15 * s4 - 6 * s5,
+                (s - 6 * s3 + 8 * s4 - 3 * s5) * hh,
+                (0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5) * hh * hh,
+            ),
+            (
+                10 * s3 - 15 * s4 + 6 * s5,
+                (-4 * s3 + 7 * s4 - 3 * s5) * hh,
+                (0.5 * s3 - s4 + 0.5 * s5) * hh * hh,
+            ),
+        )
+        for c in (0, 1):  # x, z: position, velocity, acceleration at both ends
+            e0 = (y0[c], f0[c], f0[c + 2])
+            e1 = (y1[c], f1[c], f1[c + 2])
+            for i, basis in enumerate((cubic, quintic)):
+                p = sum(b * e for b, e in zip(basis[0], e0, strict=True))
+                p = p + sum(b * e for b, e in zip(basis[1], e1, strict=True))
+                worst[i] = max(worst[i], float(np.abs(p - Y[c]).max()))
+    return worst[0], worst[1]
 
 
 def releases(n: int) -> list[FreeEquations]:
@@ -195,11 +221,17 @@ def main() -> None:
                 print(
                     f"{name:>15s} {('yes' if stop else 'no'):>12s} {h:8.3f} {np.mean(nev):11.1f} {e.max():9.2e} {np.median(e):9.2e} {smooth}"
                 )
-    print("== the clearance search's cubic Hermite path within a step, on the reference paths")
+    print("== the path between the step ends, on the reference paths")
     print("   max position error (m) at 41 points of every step to t = 1.2 s")
+    print(f"{'':>11s} {'all releases':>19s} {'no kink':>19s}")
+    print(f"{'step (s)':>11s} {'cubic':>9s} {'quintic':>9s} {'cubic':>9s} {'quintic':>9s}")
     for h in (0.02, 0.05, 0.08, 0.1, 0.12, 0.15, 0.2):
-        worst = max(hermite_error(sol, eq.y0[2], h) for sol, eq in zip(sols, eqs, strict=True))
-        print(f"   step {h:5.3f} s: {worst:.2e}")
+        e = np.array([hermite_errors(eq, sol, h) for sol, eq in zip(sols, eqs, strict=True)])
+        n = e[~cross] if (~cross).any() else np.full((1, 2), np.nan)
+        print(
+            f"{h:11.3f} {e[:, 0].max():9.2e} {e[:, 1].max():9.2e}"
+            f" {n[:, 0].max():9.2e} {n[:, 1].max():9.2e}"
+        )
     print(f"({time.perf_counter() - t0:.0f} s)")
 
 
