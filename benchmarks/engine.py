@@ -91,6 +91,33 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
+def free_release_samples(m: int):
+    """Random calm free releases as a samples Dataset (seed 17): the free-pitch accuracy draws.
+
+    The paper's stores, airspeed uniform 50-80 m/s, alpha (the initial attitude) 0-90 degree,
+    Munk factor 0-1, CG offset +-0.1 m and initial pitch rate +-60 degree/s.
+    """
+    import numpy as np
+    import xarray as xr
+
+    rng = np.random.default_rng(17)
+    mld = np.array(list(PAPER_STORES.values()))[rng.integers(0, 3, m)]
+    V, A = rng.uniform(50, 80, m), rng.uniform(0, 90, m)
+    f_m, cg, q0 = rng.uniform(0, 1, m), rng.uniform(-0.1, 0.1, m), rng.uniform(-60, 60, m)
+    return xr.Dataset(
+        {
+            "mass": ("sample", mld[:, 0]),
+            "length": ("sample", mld[:, 1]),
+            "diameter": ("sample", mld[:, 2]),
+            "airspeed": ("sample", V),
+            "alpha": ("sample", A),
+            "aero.moment.munk_factor": ("sample", f_m),
+            "aero.moment.cg_offset": ("sample", cg),
+            "release.pitch_rate": ("sample", q0),
+        }
+    )
+
+
 def free_pitch(quick: bool, threads: int) -> None:
     """aero.hold: free against the constant angle: rates, and the step's error against DOP853.
 
@@ -125,24 +152,7 @@ def free_pitch(quick: bool, threads: int) -> None:
         ref_rate = ref_rate or rate
         print(f"{label:>28s}: {rate:12,.0f} /s  ({rate / ref_rate:.3f} of the constant angle)")
     m = 60 if quick else 200
-    rng = np.random.default_rng(17)
-    mld = np.array(list(PAPER_STORES.values()))[rng.integers(0, 3, m)]
-    V, A = rng.uniform(50, 80, m), rng.uniform(0, 90, m)
-    f_m, cg, q0 = rng.uniform(0, 1, m), rng.uniform(-0.1, 0.1, m), rng.uniform(-60, 60, m)
-    import xarray as xr
-
-    rel = xr.Dataset(
-        {
-            "mass": ("sample", mld[:, 0]),
-            "length": ("sample", mld[:, 1]),
-            "diameter": ("sample", mld[:, 2]),
-            "airspeed": ("sample", V),
-            "alpha": ("sample", A),
-            "aero.moment.munk_factor": ("sample", f_m),
-            "aero.moment.cg_offset": ("sample", cg),
-            "release.pitch_rate": ("sample", q0),
-        }
-    )
+    rel = free_release_samples(m)
     ref = reference_free_clearances(base, rel)
     print(
         f"min_clearance error against DOP853, {m} random free releases ({(ref <= 0).mean():.1%} impacts):"

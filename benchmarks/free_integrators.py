@@ -37,10 +37,10 @@ import numpy as np
 from scipy.integrate import DOP853, solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from engine import PAPER_STORES
+from engine import free_release_samples
 
 import stochsep
-from stochsep.reference import FreeEquations, free_equations, free_release_inputs
+from stochsep.reference import FreeEquations, free_equations, free_releases_inputs
 
 #: end time of the comparison (s)
 T_END = 1.2
@@ -160,23 +160,8 @@ def hermite_errors(eq: FreeEquations, sol, h: float) -> tuple[float, float]:
 def releases(n: int) -> list[FreeEquations]:
     """Random calm free releases of the default config, n of them (benchmarks/engine.py's draws)."""
     cfg = stochsep.load_config()
-    rng = np.random.default_rng(17)
-    mld = np.array(list(PAPER_STORES.values()))[rng.integers(0, 3, n)]
-    V, A = rng.uniform(50, 80, n), rng.uniform(0, 90, n)
-    f_m, cg, q0 = rng.uniform(0, 1, n), rng.uniform(-0.1, 0.1, n), rng.uniform(-60, 60, n)
     out = []
-    for i in range(n):
-        kw = free_release_inputs(
-            cfg,
-            mass=float(mld[i, 0]),
-            length=float(mld[i, 1]),
-            diameter=float(mld[i, 2]),
-            airspeed=float(V[i]),
-            alpha_deg=float(A[i]),
-            munk_factor=float(f_m[i]),
-            cg_offset=float(cg[i]),
-            pitch_rate_deg=float(q0[i]),
-        )
+    for kw in free_releases_inputs(cfg, free_release_samples(n)):
         for key in ("pitch", "leading_edge", "trailing_edge", "thickness"):
             kw.pop(key)
         out.append(free_equations(**kw))

@@ -366,14 +366,14 @@ def reference_free_release(cfg: Mapping[str, Any], **release: Any) -> ReferenceR
     return reference_free_trajectory(**free_release_inputs(cfg, **release))
 
 
-def reference_free_clearances(
+def free_releases_inputs(
     cfg: Mapping[str, Any], samples: Any, cm_table: Callable[[float], float] | None = None
-) -> np.ndarray:
-    """Minimum clearance (m) of every calm release of a samples Dataset, by :func:`reference_free_release`.
+) -> list[dict[str, Any]]:
+    """:func:`free_release_inputs` for every calm release of a samples Dataset, in row order.
 
     ``samples`` holds ``mass``, ``length``, ``diameter``, ``airspeed``, ``alpha`` and optionally
     the per-sample ``aero.moment.munk_factor``, ``aero.moment.cg_offset`` and
-    ``release.pitch_rate`` (as :func:`stochsep.evaluate` takes them). Returns shape (n,).
+    ``release.pitch_rate`` (as :func:`stochsep.evaluate` takes them).
     """
     n = samples.sizes["sample"]
 
@@ -384,20 +384,33 @@ def reference_free_clearances(
         col(k) for k in ("aero.moment.munk_factor", "aero.moment.cg_offset", "release.pitch_rate")
     )
     m, L, D, V, A = (samples[k].values for k in ("mass", "length", "diameter", "airspeed", "alpha"))
+    return [
+        free_release_inputs(
+            cfg,
+            mass=float(m[i]),
+            length=float(L[i]),
+            diameter=float(D[i]),
+            airspeed=float(V[i]),
+            alpha_deg=float(A[i]),
+            munk_factor=None if f_m is None else float(f_m[i]),
+            cg_offset=None if cg is None else float(cg[i]),
+            pitch_rate_deg=None if q0 is None else float(q0[i]),
+            cm_table=cm_table,
+        )
+        for i in range(n)
+    ]
+
+
+def reference_free_clearances(
+    cfg: Mapping[str, Any], samples: Any, cm_table: Callable[[float], float] | None = None
+) -> np.ndarray:
+    """Minimum clearance (m) of every calm release of a samples Dataset (:func:`reference_free_release`).
+
+    ``samples`` is as for :func:`free_releases_inputs`. Returns shape (n,).
+    """
     return np.array(
         [
-            reference_free_release(
-                cfg,
-                mass=float(m[i]),
-                length=float(L[i]),
-                diameter=float(D[i]),
-                airspeed=float(V[i]),
-                alpha_deg=float(A[i]),
-                munk_factor=None if f_m is None else float(f_m[i]),
-                cg_offset=None if cg is None else float(cg[i]),
-                pitch_rate_deg=None if q0 is None else float(q0[i]),
-                cm_table=cm_table,
-            ).min_clearance
-            for i in range(n)
+            reference_free_trajectory(**kw).min_clearance
+            for kw in free_releases_inputs(cfg, samples, cm_table)
         ]
     )
