@@ -23,6 +23,11 @@ the releases whose angle of attack never crosses sin(alpha) = 0. The equations a
 It then prints the error of the path between the step ends along the reference paths: the
 cubic Hermite through the ends' positions and velocities that the kernel's clearance search
 follows, and the quintic Hermite that also takes the ends' accelerations.
+
+Last, the same errors for scipy's adaptive embedded pairs (:func:`scipy.integrate.solve_ivp`
+with RK23, RK45 and DOP853 at rtol = atol = tol), with their evaluations per release (mean,
+90th percentile, maximum; the count includes rejected steps and the initial step selection)
+and the Hermite paths over the steps they took.
 """
 
 from __future__ import annotations
@@ -31,6 +36,7 @@ import argparse
 import math
 import sys
 import time
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -72,6 +78,12 @@ METHODS = {
     "RK4": (RK4, (0.02, 0.03, 0.04, 0.05, 0.06, 0.08)),
     "Butcher RK6": (RK6, (0.03, 0.04, 0.06, 0.08, 0.1, 0.12, 0.15)),
     "DOP853 tableau": (DOP8, (0.04, 0.06, 0.08, 0.1, 0.12, 0.15, 0.2)),
+}
+#: scipy's adaptive embedded pairs and their tolerances (rtol = atol, SI units of the state)
+ADAPTIVE = {
+    "RK23": (1e-5, 1e-6),
+    "RK45": (1e-4, 1e-5, 1e-6, 1e-7),
+    "DOP853": (1e-4, 1e-5, 1e-6, 1e-7),
 }
 
 
@@ -115,20 +127,20 @@ def integrate(eq: FreeEquations, h: float, tableau, stop_at_kink: bool) -> tuple
     return y, steps * tableau[1].size
 
 
-def hermite_errors(eq: FreeEquations, sol, h: float) -> tuple[float, float]:
-    """Max errors (m) of the cubic and the quintic Hermite paths through the step ends, steps of h.
+def hermite_errors(eq: FreeEquations, sol, ends: np.ndarray) -> tuple[float, float]:
+    """Max errors (m) of the cubic and the quintic Hermite paths through the step ends.
 
     The kernel's clearance search (``stochsep.core.kernel._hermite``) follows the cubic between
     the step ends: door-relative position and velocity ``(v_x - V, v_z)`` at both ends. The
     quintic also takes the accelerations at both ends (the right-hand side there). ``sol`` is a
-    dense solution of ``eq``.
+    dense solution of ``eq``; ``ends`` are the step ends (s), increasing, shape (n + 1,).
     """
     s = np.linspace(0.0, 1.0, 41)
     s2, s3, s4, s5 = s**2, s**3, s**4, s**5
     worst = [0.0, 0.0]
-    for t0 in np.arange(0.0, T_END - 1e-9, h):
-        hh = min(h, T_END - t0)
-        y0, y1 = sol(t0), sol(t0 + hh)
+    for t0, t1 in pairwise(ends):
+        hh = t1 - t0
+        y0, y1 = sol(t0), sol(t1)
         f0, f1 = eq.rhs(t0, y0), eq.rhs(t0 + hh, y1)
         Y = sol(t0 + s * hh)
         cubic = (
@@ -211,12 +223,36 @@ def main() -> None:
     print(f"{'':>11s} {'all releases':>19s} {'no kink':>19s}")
     print(f"{'step (s)':>11s} {'cubic':>9s} {'quintic':>9s} {'cubic':>9s} {'quintic':>9s}")
     for h in (0.02, 0.05, 0.08, 0.1, 0.12, 0.15, 0.2):
-        e = np.array([hermite_errors(eq, sol, h) for sol, eq in zip(sols, eqs, strict=True)])
+        ends = np.append(np.arange(0.0, T_END - 1e-9, h), T_END)
+        e = np.array([hermite_errors(eq, sol, ends) for sol, eq in zip(sols, eqs, strict=True)])
         n = e[~cross] if (~cross).any() else np.full((1, 2), np.nan)
         print(
             f"{h:11.3f} {e[:, 0].max():9.2e} {e[:, 1].max():9.2e}"
             f" {n[:, 0].max():9.2e} {n[:, 1].max():9.2e}"
         )
+    print("== adaptive steps: scipy's embedded pairs and step control, rtol = atol = tol")
+    print("   evaluations per release; position error (m) at 1.2 s; the path over the steps taken")
+    print(
+        f"{'method':>7s} {'tol':>6s} {'mean':>6s} {'p90':>5s} {'max':>5s} {'steps':>6s}"
+        f" {'max':>9s} {'median':>9s} {'max, no kink':>12s} {'cubic':>9s} {'quintic':>9s}"
+    )
+    for name, tols in ADAPTIVE.items():
+        for tol in tols:
+            err, nev, nst, path = [], [], [], []
+            for eq, r, sol in zip(eqs, ref, sols, strict=True):
+                a = solve_ivp(eq.rhs, (0.0, T_END), eq.y0, method=name, rtol=tol, atol=tol)
+                y = a.y[:, -1]
+                err.append(max(abs(y[0] - r[0]), abs(y[1] - r[1])))
+                nev.append(a.nfev)
+                nst.append(a.t.size - 1)
+                path.append(hermite_errors(eq, sol, a.t))
+            e, pe = np.array(err), np.array(path)
+            smooth = f"{e[~cross].max():12.2e}" if (~cross).any() else f"{'-':>12s}"
+            print(
+                f"{name:>7s} {tol:6.0e} {np.mean(nev):6.1f} {np.percentile(nev, 90):5.0f}"
+                f" {max(nev):5d} {np.mean(nst):6.1f} {e.max():9.2e} {np.median(e):9.2e} {smooth}"
+                f" {pe[:, 0].max():9.2e} {pe[:, 1].max():9.2e}"
+            )
     print(f"({time.perf_counter() - t0:.0f} s)")
 
 

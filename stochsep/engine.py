@@ -1208,7 +1208,7 @@ def trajectory(
 
 
 #: the kernel paths :func:`warm` compiles: each is one numba entry point with what it links
-KERNEL_PATHS = ("calm", "general", "turbulent", "trajectory", "steered")
+KERNEL_PATHS = ("calm", "general", "turbulent", "trajectory", "steered", "free")
 
 
 def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
@@ -1218,8 +1218,9 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
     general lane variant (``aero.hold: pitch_attitude``, and a turbulent block whose fast path
     gives up); ``turbulent``: the turbulent lane variant; ``trajectory``: :func:`trajectory`'s
     reference kernel; ``steered``: the reference kernel's parallel driver, which runs
-    :func:`evaluate` with ``innovations`` and the rows no lane takes (tabulated aerodynamics
-    with the attitude held). Each path compiles only
+    :func:`evaluate` with ``innovations`` and the rows no lane takes (tabulated aerodynamics,
+    a free attitude in turbulence); ``free``: the free-attitude lane variant (calm rows with
+    ``aero.hold: free``, the free-pitch stage). Each path compiles only
     what it links, so that two processes can warm disjoint sets at once (the pipeline's compile
     step). Returns the wall seconds per path, in the order given.
     """
@@ -1237,6 +1238,7 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
 
     cfg = load_config(None)
     held = load_config({**cfg, "aero": {**cfg["aero"], "hold": "pitch_attitude"}})
+    free = load_config({**cfg, "aero": {**cfg["aero"], "hold": "free"}})
     seconds: dict[str, float] = {}
     for path in paths:
         t0 = time.perf_counter()
@@ -1246,6 +1248,8 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
             evaluate(samples("none"), held)
         elif path == "turbulent":
             evaluate(samples("strong"), cfg)
+        elif path == "free":
+            evaluate(samples("none"), free)
         elif path == "trajectory":
             trajectory(cfg, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
         else:

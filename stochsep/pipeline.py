@@ -529,8 +529,8 @@ def step_free_pitch(
 #: 88.0-105.0 s wall against 78.0-92.8 s for this one (3 runs each, every path, this 2-core
 #: machine). Leaf functions that two groups share, such as the parameter fill, compile in both.
 _WARM_GROUPS = {
-    True: (("calm", "general"), ("turbulent", "trajectory", "steered")),
-    False: (("calm", "turbulent"), ("trajectory", "steered")),
+    True: (("calm", "general", "free"), ("turbulent", "trajectory", "steered")),
+    False: (("calm", "turbulent"), ("trajectory", "steered", "free")),
 }
 
 
@@ -552,11 +552,18 @@ def warm_paths(cfg: Mapping[str, Any] | None) -> tuple[str, ...]:
     The general lane variant (about half of the compile time) runs only rows with the attitude
     held (``aero.hold: pitch_attitude``, anywhere in the config: the study, a variant, a design's
     overrides) and, rarely, a turbulent column block whose fast path gives up; without such a
-    hold it is left to compile on first use. ``None``: every path.
+    hold it is left to compile on first use. The free-attitude lane variant (``free``) runs
+    only the free-pitch stage (``free_pitch.enabled``) and rows with ``aero.hold: free``
+    anywhere in the config; without either it is left out too. ``None``: every path.
     """
-    if cfg is None or _holds(cfg, "pitch_attitude"):
+    if cfg is None:
         return KERNEL_PATHS
-    return tuple(p for p in KERNEL_PATHS if p != "general")
+    skip = set()
+    if not _holds(cfg, "pitch_attitude"):
+        skip.add("general")
+    if not (_holds(cfg, "free") or cfg.get("free_pitch", {}).get("enabled", False)):
+        skip.add("free")
+    return tuple(p for p in KERNEL_PATHS if p not in skip)
 
 
 def _warm(paths: str) -> list[str]:

@@ -44,18 +44,38 @@ def test_rows_no_lane_takes_reach_no_lane_variant():
     n = kernel.COLS + 5  # two column blocks
     ints = np.zeros((layout.NI, n), np.int64)
     ints[layout.I_LEVEL] = -1
-    G = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02])
-    ints[layout.I_MODE] = layout.MODE_FREE_HOERNER  # every row free: the reference driver only
-    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
-    assert off.tolist() == list(range(n)) and plain.size == turb.size == general.size == 0
+    G = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02, 0.0])
+    ints[layout.I_MODE] = layout.MODE_FREE_TABLE  # every row free, tabulated: reference driver
+    off, plain, turb, general, free = kernel._blocks(ints, G, 0, n)
+    assert off.tolist() == list(range(n))
+    assert plain.size == turb.size == general.size == free.size == 0
+    ints[layout.I_MODE] = layout.MODE_FREE_HOERNER  # calm free Hoerner rows: the free variant
+    ints[layout.I_LEVEL, kernel.COLS :] = 1  # ... but not the turbulent ones
+    off, plain, turb, general, free = kernel._blocks(ints, G, 0, n)
+    assert free.tolist() == [0] and off.tolist() == list(range(kernel.COLS, n))
+    G[layout.G_CM_N] = 3.0  # a C_m table: every free row on the reference driver
+    off, plain, turb, general, free = kernel._blocks(ints, G, 0, n)
+    assert off.size == n and free.size == 0
+    G[layout.G_CM_N] = 0.0
+    ints[layout.I_LEVEL] = -1
+    ints[layout.I_MODE] = layout.MODE_FREE_TABLE
     ints[layout.I_MODE, 3] = layout.MODE_CONSTANT  # one calm lane row in the first block
     ints[layout.I_LEVEL, 4] = 2  # a turbulent free row beside it does not make the block turbulent
-    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
-    assert plain.tolist() == [0] and turb.size == general.size == 0 and 3 not in off
+    off, plain, turb, general, free = kernel._blocks(ints, G, 0, n)
+    assert plain.tolist() == [0] and turb.size == general.size == free.size == 0 and 3 not in off
     ints[layout.I_MODE, kernel.COLS + 1] = layout.MODE_HOERNER  # the attitude held: general
     ints[layout.I_LEVEL, 3] = 0
-    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
+    off, plain, turb, general, free = kernel._blocks(ints, G, 0, n)
     assert turb.tolist() == [0] and general.tolist() == [kernel.COLS] and plain.size == 0
     G[layout.G_TMAX] = 0.0  # no step to take: every row on the reference driver
-    off, plain, turb, general = kernel._blocks(ints, G, 0, n)
-    assert off.size == n and plain.size == turb.size == general.size == 0
+    off, plain, turb, general, free = kernel._blocks(ints, G, 0, n)
+    assert off.size == n and plain.size == turb.size == general.size == free.size == 0
+
+
+def test_the_free_variant_is_warmed_only_where_a_free_attitude_runs():
+    cfg = stochsep.load_config("config/config.yaml")
+    assert "free" in warm_paths(cfg)  # the free-pitch stage
+    cfg["free_pitch"]["enabled"] = False
+    assert "free" not in warm_paths(cfg)
+    cfg["variants"] = {"free": {"aero": {"hold": "free"}}}
+    assert "free" in warm_paths(cfg)

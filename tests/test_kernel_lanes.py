@@ -8,6 +8,7 @@ row order.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numba
@@ -164,6 +165,46 @@ def test_turbulent_path_overrun_falls_back_to_the_general_path():
     out = np.full((kernel.NOUT, n), np.nan)
     assert _turb_blocks(fine, out, fl, kernel._SLACK) > 0
     _assert_bit_identical(_batch(fine, 2), _reference(fine))
+
+
+def test_free_attitude_lanes_equal_run_one_bitwise():
+    # calm free Hoerner rows run on the free lane variant, turbulent ones on run_one: every
+    # output (theta at the closest approach too) equal to run_one's, for 1 and 2 threads and
+    # in pieces; initial pitch rates of +-60 degree/s and the full Munk couple, so that stores
+    # tumble and some strike
+    n = 1500
+    ds = _samples(n, 37, ("none", "none", "strong"))
+    ds["pitch_rate"] = ("sample", np.random.default_rng(37).uniform(-60.0, 60.0, n))
+    cfg = _config("free")
+    cfg["aero"]["moment"] = dict(cfg["aero"]["moment"], munk_factor=1.0, cg_offset=0.05)
+    args = list(_kernel_inputs(_build(ds, cfg)))
+    off, _plain, _turb, _general, free = kernel._blocks(args[1], args[2], 0, n)
+    assert free.size > 0 and 0 < off.size < n
+    ref = _reference(args)
+    assert np.all(np.isfinite(ref[0]))
+    assert 0 < (ref[1] & kernel.FLAG_IMPACT).astype(bool).mean() < 1
+    theta0 = args[0][kernel.P_THETA]
+    assert np.abs(ref[0][kernel.O_THETA] - theta0).max() > 1.0  # the attitude moves
+    for threads in (1, 2):
+        _assert_bit_identical(_batch(args, threads), ref)
+    pieces = []
+    for lo, hi in [(0, 7), (7, 300), (300, n)]:
+        part = [np.ascontiguousarray(x[:, lo:hi]) if i < 2 else x for i, x in enumerate(args)]
+        pieces.append(_batch(part, 2))
+    out = np.hstack([o for o, _f in pieces])
+    _assert_bit_identical((out, np.concatenate([f for _o, f in pieces])), ref)
+
+
+def test_the_attitude_turn_equals_libm():
+    # a free stage's cos and sin of theta0 + d by the Taylor rotation, against math.cos/sin
+    rng = np.random.default_rng(41)
+    for d in np.concatenate((rng.uniform(-0.5, 0.5, 2000), [0.5, -0.5, 1e-3, 0.0])):
+        th = rng.uniform(-10.0, 10.0)
+        c, s = kernel._turn(math.cos(th), math.sin(th), d)
+        tol = 3e-10 if abs(d) > 0.2 else 3e-14
+        assert abs(c - math.cos(th + d)) <= tol and abs(s - math.sin(th + d)) <= tol
+    c0, s0 = math.cos(0.7), math.sin(0.7)
+    assert kernel._turn(c0, s0, 0.0) == (c0, s0)  # no pitch rate: no turn, exactly
 
 
 def test_tabulated_rows_fall_back_to_run_one():

@@ -35,8 +35,9 @@ the pitch acceleration :func:`_pitch_rhs`, an RK4 stage's state :func:`_stage` a
 is a loop over the four stages in :func:`run_one` (the reference), one stage function called
 per stage on the general lane path (:func:`_general_stage`, one lane loop per stage because
 its gusts are generated stage by stage), and the straight-line :func:`_lane_step` of the plain
-and turbulent lane paths (the whole step in registers, one lane loop). A new state is added to
-:func:`run_one`'s loop and, if the lanes carry it, to those two.
+and turbulent lane paths (the whole step in registers, one lane loop) and
+:func:`_lane_free_step` of the free-attitude lanes. A new state is added to :func:`run_one`'s
+loop and, if the lanes carry it, to those.
 """
 
 from __future__ import annotations
@@ -280,6 +281,23 @@ def _stage(y, ch, dy):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _turn(c0, s0, d):
+    """The cos and sin of theta0 + d (rad) from c0, s0 = cos, sin of theta0: a stage's attitude.
+
+    The rotation by d with cos d and sin d from their Taylor polynomials to d^8 and d^9 (error
+    below 3e-10 for |d| <= 0.5 rad, 3e-14 for |d| <= 0.2 rad; d is half or all of a pitch step
+    times a stage's pitch rate), so that the lanes' step loop holds no libm call and
+    vectorises; d = 0 turns by nothing, exactly.
+    """
+    d2 = d * d
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0 - d2 * (1.0 / 40320.0))))
+    sd = d * (
+        1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0 - d2 * (1.0 / 362880.0))))
+    )
+    return c0 * cd - s0 * sd, s0 * cd + c0 * sd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _stage_x(px, t, V, ch, kx):
     """Earth x (m) of the store at an RK4 stage (door-relative px, the door at V t): its gusts."""
     return px + ch * kx + V * (t + ch)
@@ -503,24 +521,25 @@ def _gust_at(xe, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _pitch_rhs(sa, ca, cl, cd, wn, q, p, cmt, cmb, cmc):
+def _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc):
     """Pitch acceleration q' (rad/s^2) of a free attitude, from :func:`_rhs`'s outputs, and a flag.
 
-    MODEL.md §8a: ``q' = P_KM |w| (|w| C_m + C_mq q L / 2)`` with ``C_m = -C_N P_DL + P_MUNK sin
-    2 alpha`` (C_N = C_L cos alpha + C_D sin alpha, the normal-force coefficient), plus with
+    MODEL.md §8a: ``q' = km |w| (|w| C_m + C_mq q lh)`` with ``C_m = -C_N dl + munk sin 2
+    alpha`` (C_N = C_L cos alpha + C_D sin alpha, the normal-force coefficient), plus with
     ``cmt`` the tabulated C_m(alpha) (breaks ``cmb``, pieces ``cmc``; the engine then sets
-    P_DL = P_MUNK = 0), and ``C_mq = P_CMQ - P_CS |sin alpha|``; 0 when |w| = 0. The flag is
-    FLAG_CM_TABLE when alpha left the C_m table (clamped to its range), else 0.
+    dl = munk = 0), and ``C_mq = cmq0 - cs |sin alpha|``; 0 when |w| = 0. The coefficients are
+    the row's P_KM, P_DL, P_MUNK, P_CMQ, P_CS and P_LH (:mod:`stochsep.core.layout`). The flag
+    is FLAG_CM_TABLE when alpha left the C_m table (clamped to its range), else 0.
     """
     flag = 0
     if wn > 0.0:
         cn = cl * ca + cd * sa  # normal-force coefficient
-        cm = -cn * p[P_DL] + p[P_MUNK] * (2.0 * sa * ca)
+        cm = -cn * dl + munk * (2.0 * sa * ca)
         if cmt:
             a, flag = _table_alpha(sa, ca, cmb, FLAG_CM_TABLE)
             cm = cm + _pchip_eval(a, cmb, cmc)
-        cmq = p[P_CMQ] - p[P_CS] * abs(sa)
-        return p[P_KM] * wn * (wn * cm + cmq * q * p[P_LH]), flag
+        cmq = cmq0 - cs * abs(sa)
+        return km * wn * (wn * cm + cmq * q * lh), flag
     return 0.0, flag
 
 
@@ -590,9 +609,16 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         sth = math.sin(theta)
         cth = math.cos(theta)
     q = 0.0
+    km = dl = munk = cmq0 = csd = lh = 0.0
     if free:
         dt = G[G_PITCH_DT]
         q = p[P_Q0]
+        km = p[P_KM]
+        dl = p[P_DL]
+        munk = p[P_MUNK]
+        cmq0 = p[P_CMQ]
+        csd = p[P_CS]
+        lh = p[P_LH]
     th = theta
 
     turbulent = level >= 0
@@ -644,6 +670,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         cmb = G[NG : NG + ncm]
         cmc = G[NG + ncm : NG + ncm + 4 * (ncm - 1)].reshape((4, ncm - 1))
     steps = 0
+    c0 = 1.0
+    s0 = 0.0
     while t < t_max - 1e-12:
         h = dt
         if t + h > t_max:
@@ -651,30 +679,39 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x.
         # Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the
         # previous stage's rates; the sums accumulate k1 + 2 k2 + 2 k3 + k4 as _rk4_sum does.
-        a_x = a_z = kx = ths = qs = qd = 0.0
+        # A free attitude's stages take the cos and sin of their theta by turning those of the
+        # step's start (:func:`_turn`): two libm calls a step instead of eight, and none in the
+        # lanes' step loop (:func:`_lane_free_step`).
+        a_x = a_z = kx = qs = qd = 0.0
         skx = skz = sax = saz = sq = sqd = 0.0
+        if free:
+            c0 = math.cos(th)
+            s0 = math.sin(th)
+        cs = c0
+        ss = s0
         for s in range(4):
             ch = h if s == 3 else 0.5 * h
             if s == 0:
                 vsx = vx
                 vsz = vz
                 xs = px + V * t
-                ths = th
                 qs = q
             else:
                 vsx = _stage(vx, ch, a_x)
                 vsz = _stage(vz, ch, a_z)
                 xs = _stage_x(px, t, V, ch, kx)
-                ths = _stage(th, ch, qs)
+                cs, ss = _turn(c0, s0, ch * qs)  # (theta + ch q of the previous stage)
                 qs = _stage(q, ch, qd)
             if turbulent:
                 ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
             if free:
                 a_x, a_z, sa_, ca_, cl_, cd_, wn, f = _rhs(
                     vsx, vsz, ug, wg, kk, 0.0, 0.0, True, cmode,
-                    math.sin(ths), math.cos(ths), g, hk, hcd0, tb, tcl, tcd,
+                    ss, cs, g, hk, hcd0, tb, tcl, tcd,
                 )  # fmt: skip
-                qd, fm = _pitch_rhs(sa_, ca_, cl_, cd_, wn, qs, p, cmt, cmb, cmc)
+                qd, fm = _pitch_rhs(
+                    sa_, ca_, cl_, cd_, wn, qs, km, dl, munk, cmq0, csd, lh, cmt, cmb, cmc
+                )
                 f |= fm
             else:
                 a_x, a_z, sa_, ca_, cl_, cd_, wn, f = _rhs(
@@ -838,7 +875,10 @@ _WW = _WU + _WIN
 #: the turbulent path's 1 / spacing (1/m), for its bound on a step's cells (a bound needs no
 #: exact division; the stages' cells and fractions are run_one's, by division)
 _IDX = _WW + _WIN
-_NF = _IDX + 1
+#: the free path's attitude (theta at the step's end and start, at the closest approach), pitch
+#: rate and pitch coefficients (run_one's km, dl, munk, cmq0, csd, lh)
+_TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH = range(_IDX + 1, _IDX + 11)
+_NF = _IDX + 11
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 _NIL = 7
@@ -851,9 +891,8 @@ _SLACK = 10.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_h(F, l, G):
-    """Step size (and h/6) of lane l's next step, exactly as run_one computes them."""
-    dt = G[G_DT]
+def _lane_h(F, l, G, dt):
+    """Step size (and h/6) of lane l's next step, exactly as run_one computes them (step dt)."""
     t_max = G[G_TMAX]
     t = F[_T * LANES + l]
     h = dt
@@ -884,27 +923,36 @@ def _lane_finish(F, L, l, out, flags, P):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_eligible(I, i, t_max):
+def _lane_eligible(I, i, t_max, free):
     """Whether trajectory i runs on a lane: mode 0 or 1 and at least one step to take.
 
-    The others (tabulated mode 2, or t_max <= 0) are run by :func:`run_column` before the lanes
-    start, so that the lane loader holds no call: a call site passing a dozen arrays costs
-    hundreds of nanoseconds per load in reference counting even when its branch is not taken.
+    With ``free`` (the free path): a calm Hoerner row with the attitude free instead (the
+    caller, :func:`_blocks`, sends no free row to it when there is a C_m table). The others
+    (tabulated modes, a turbulent free row, or t_max <= 0) are run by :func:`run_column` before
+    the lanes start, so that the lane loader holds no call: a call site passing a dozen arrays
+    costs hundreds of nanoseconds per load in reference counting even when its branch is not
+    taken.
     """
+    if free:
+        return I[I_MODE, i] == MODE_FREE_HOERNER and I[I_LEVEL, i] < 0 and 0.0 < t_max - 1e-12
     return I[I_MODE, i] <= MODE_HOERNER and 0.0 < t_max - 1e-12
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_next(I, nxt, hi, t_max):
+def _lane_next(I, nxt, hi, t_max, free):
     """The first lane-eligible trajectory index in [nxt, hi), or hi."""
-    while nxt < hi and not _lane_eligible(I, nxt, t_max):
+    while nxt < hi and not _lane_eligible(I, nxt, t_max, free):
         nxt += 1
     return nxt
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_load(F, L, l, i, P, I, G):
-    """Load trajectory i (lane-eligible) into lane l. Gusts are started by the caller."""
+def _lane_load(F, L, l, i, P, I, G, free):
+    """Load trajectory i (lane-eligible) into lane l. Gusts are started by the caller.
+
+    With ``free`` (the free path) also its attitude, pitch rate and pitch coefficients, and the
+    step is the pitch step.
+    """
     level = I[I_LEVEL, i]
     L[_ROW * LANES + l] = i
     L[_ACTIVE * LANES + l] = 1
@@ -949,7 +997,19 @@ def _lane_load(F, L, l, i, P, I, G):
     F[_UG * LANES + l] = 0.0
     F[_WG * LANES + l] = 0.0
     F[_GDX * LANES + l] = 1.0  # (a turbulent lane's spacing is set when its gusts start)
-    _lane_h(F, l, G)
+    if free:
+        F[_TH * LANES + l] = P[P_THETA, i]
+        F[_BTH * LANES + l] = P[P_THETA, i]
+        F[_Q * LANES + l] = P[P_Q0, i]
+        F[_KM * LANES + l] = P[P_KM, i]
+        F[_DL * LANES + l] = P[P_DL, i]
+        F[_MUNK * LANES + l] = P[P_MUNK, i]
+        F[_CMQ * LANES + l] = P[P_CMQ, i]
+        F[_CSD * LANES + l] = P[P_CS, i]
+        F[_LH * LANES + l] = P[P_LH, i]
+        _lane_h(F, l, G, G[G_PITCH_DT])
+    else:
+        _lane_h(F, l, G, G[G_DT])
 
 
 #: gust grid points generated for a row beyond :func:`_points_hint`'s estimate before the lanes
@@ -1335,6 +1395,61 @@ def _lane_step(px, pz, vx, vz, t, h, h6, V, kk, cl, cd, g, hk, hcd0, tb, tcl, tc
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _lane_free_stage(vx, vz, q, c0, s0, ch, pax, paz, pq, pth, kk, g, hk, hcd0, co, tb, tcl, tcd):  # fmt: skip
+    """RK4 stage 2-4 of :func:`_lane_free_step` (calm, Hoerner): run_one's free stage.
+
+    From the step's start (vx, vz, q; c0, s0: cos and sin of theta) advanced by ch along the
+    previous stage's rates (pax, paz: acceleration; pq: q'; pth: theta', its pitch rate).
+    ``co``: the pitch coefficients (km, dl, munk, cmq0, csd, lh). Returns the stage's velocity,
+    q, and its acceleration and q'.
+    """
+    vsx = _stage(vx, ch, pax)
+    vsz = _stage(vz, ch, paz)
+    cs, ss = _turn(c0, s0, ch * pth)
+    qs = _stage(q, ch, pq)
+    a_x, a_z, sa, ca, cl, cd, wn, _f = _rhs(
+        vsx, vsz, 0.0, 0.0, kk, 0.0, 0.0, True, MODE_HOERNER, ss, cs, g, hk, hcd0, tb, tcl, tcd
+    )
+    qd, _fm = _pitch_rhs(
+        sa, ca, cl, cd, wn, qs, co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl
+    )
+    return vsx, vsz, qs, a_x, a_z, qd
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_free_step(px, pz, vx, vz, th, q, c0, s0, h, h6, V, kk, g, hk, hcd0, co, tb, tcl, tcd):
+    """One RK4 step of a calm free-attitude Hoerner lane: :func:`run_one`'s stages, straight-line.
+
+    ``c0``, ``s0``: cos and sin of theta at the step's start; ``co``: the pitch coefficients
+    (:func:`_lane_free_stage`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1.
+    """
+    a1x, a1z, sa, ca, cl, cd, wn, _f = _rhs(
+        vx, vz, 0.0, 0.0, kk, 0.0, 0.0, True, MODE_HOERNER, s0, c0, g, hk, hcd0, tb, tcl, tcd
+    )
+    qd1, _fm = _pitch_rhs(
+        sa, ca, cl, cd, wn, q, co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl
+    )
+    ch = 0.5 * h
+    v2x, v2z, q2, a2x, a2z, qd2 = _lane_free_stage(
+        vx, vz, q, c0, s0, ch, a1x, a1z, qd1, q, kk, g, hk, hcd0, co, tb, tcl, tcd
+    )
+    v3x, v3z, q3, a3x, a3z, qd3 = _lane_free_stage(
+        vx, vz, q, c0, s0, ch, a2x, a2z, qd2, q2, kk, g, hk, hcd0, co, tb, tcl, tcd
+    )
+    v4x, v4z, q4, a4x, a4z, qd4 = _lane_free_stage(
+        vx, vz, q, c0, s0, h, a3x, a3z, qd3, q3, kk, g, hk, hcd0, co, tb, tcl, tcd
+    )
+    return (
+        _rk4_sum(px, h6, vx - V, v2x - V, v3x - V, v4x - V),
+        _rk4_sum(pz, h6, vz, v2z, v3z, v4z),
+        _rk4_sum(vx, h6, a1x, a2x, a3x, a4x),
+        _rk4_sum(vz, h6, a1z, a2z, a3z, a4z),
+        _rk4_sum(th, h6, q, q2, q3, q4),
+        _rk4_sum(q, h6, qd1, qd2, qd3, qd4),
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _general_stage(F, L, s, nl, g, hk, hcd0, tb, tcl, tcd):
     """RK4 stage s (0-3) of the general path's lanes, their gusts at the stage in F[_UG, _WG].
 
@@ -1390,14 +1505,15 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
     return int(span / dx) + _STEP_AHEAD + 3 * _WIN
 
 
-def _lanes_variant(TURB, GENERAL):
-    """The lane kernel for rows [lo, hi), compiled on its own for one pair of flags.
+def _lanes_variant(TURB, GENERAL, FREE=False):
+    """The lane kernel for rows [lo, hi), compiled on its own for one set of flags.
 
-    TURB, GENERAL (constants of the closure): neither, every row is mode 0 without turbulence;
-    TURB, every row is mode 0, with or without turbulence (each row's estimated gust points
-    generated in a column block before the lanes start, and more before a step whose bound on
-    the advance, ``slack`` in m/s in it, passes them); GENERAL, modes 0/1 and
-    turbulence per lane (gust points generated stage by stage). The kernel returns 0, or the
+    TURB, GENERAL, FREE (constants of the closure): none, every row is mode 0 without
+    turbulence; TURB, every row is mode 0, with or without turbulence (each row's estimated gust
+    points generated in a column block before the lanes start, and more before a step whose
+    bound on the advance, ``slack`` in m/s in it, passes them); GENERAL, modes 0/1 and
+    turbulence per lane (gust points generated stage by stage); FREE, calm rows of Hoerner's
+    model with the attitude free (:func:`_lane_free_step`, the pitch step). The kernel returns 0, or the
     step count at which the turbulent path found a stage outside the gust points generated for
     the step (the rows must then be run again on the general path).
 
@@ -1415,7 +1531,7 @@ def _lanes_variant(TURB, GENERAL):
         """Run rows [lo, hi), hi - lo <= COLS, on LANES lanes (see :func:`_lanes_variant`)."""
         if hi - lo > COLS:
             raise ValueError("lane kernel: more rows than a column block holds (COLS)")
-        dt = G[G_DT]
+        dt = G[G_PITCH_DT] if FREE else G[G_DT]
         t_max = G[G_TMAX]
         g = G[G_G]
         hk = G[G_HK]
@@ -1449,18 +1565,18 @@ def _lanes_variant(TURB, GENERAL):
         else:
             cg = np.empty(0)
         capf = float(cap)
-        nxt = _lane_next(I, lo, hi, t_max)
+        nxt = _lane_next(I, lo, hi, t_max, FREE)
         nact = 0
         for l in range(LANES):
             if nxt < hi:
-                _lane_load(F, L, l, nxt, P, I, G)
+                _lane_load(F, L, l, nxt, P, I, G, FREE)
                 if GENERAL:
                     _lane_gusts_load(
                         F, L, l, nxt, lo, I, gust_table, U, Fv, cg, colof, rngs, gst, gbuf, nbuf
                     )
                 if TURB:
                     _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
-                nxt = _lane_next(I, nxt + 1, hi, t_max)
+                nxt = _lane_next(I, nxt + 1, hi, t_max, FREE)
             else:
                 _lane_idle(F, L, l)
             nact += L[_ACTIVE * LANES + l]
@@ -1540,6 +1656,36 @@ def _lanes_variant(TURB, GENERAL):
                     _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
                 if miss > 0:
                     return steps
+            elif FREE:
+                for l in range(nl):  # (libm calls: a loop of their own, the step loop vectorises)
+                    th = F[_TH * LANES + l]
+                    F[_CTH * LANES + l] = math.cos(th)
+                    F[_STH * LANES + l] = math.sin(th)
+                for l in range(nl):
+                    px = F[_PX * LANES + l]
+                    pz = F[_PZ * LANES + l]
+                    vx = F[_VX * LANES + l]
+                    vz = F[_VZ * LANES + l]
+                    t = F[_T * LANES + l]
+                    V = F[_V * LANES + l]
+                    h = F[_H * LANES + l]
+                    th = F[_TH * LANES + l]
+                    p1x, p1z, v1x, v1z, th1, q1 = _lane_free_step(
+                        px, pz, vx, vz, th, F[_Q * LANES + l],
+                        F[_CTH * LANES + l], F[_STH * LANES + l], h, F[_H6 * LANES + l], V,
+                        F[_KK * LANES + l], g, hk, hcd0,
+                        (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
+                         F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
+                        tb, tcl, tcd,
+                    )  # fmt: skip
+                    F[_OTH * LANES + l] = th
+                    F[_TH * LANES + l] = th1
+                    F[_Q * LANES + l] = q1
+                    _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
+                    # the closest end point moved to this step's end exactly when its time did
+                    tn = t + h
+                    bth = F[_BTH * LANES + l]
+                    F[_BTH * LANES + l] = th1 if F[_TBEST * LANES + l] == tn else bth
             elif not GENERAL:
                 for l in range(nl):
                     px = F[_PX * LANES + l]
@@ -1609,10 +1755,15 @@ def _lanes_variant(TURB, GENERAL):
                         F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_H * LANES + l]
                         F[_BPX * LANES + l] = x
                         F[_BPZ * LANES + l] = z
+                        if FREE:  # (linear in the step, as run_one)
+                            th0 = F[_OTH * LANES + l]
+                            F[_BTH * LANES + l] = th0 + sm * (F[_TH * LANES + l] - th0)
                 if F[_DONE * LANES + l] != 0.0:
                     _lane_finish(F, L, l, out, flags, P)
+                    if FREE:
+                        out[O_THETA, L[_ROW * LANES + l]] = F[_BTH * LANES + l]
                     if nxt < hi:
-                        _lane_load(F, L, l, nxt, P, I, G)
+                        _lane_load(F, L, l, nxt, P, I, G, FREE)
                         if GENERAL:
                             _lane_gusts_load(
                                 F,
@@ -1633,7 +1784,7 @@ def _lanes_variant(TURB, GENERAL):
                             )
                         if TURB:
                             _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
-                        nxt = _lane_next(I, nxt + 1, hi, t_max)
+                        nxt = _lane_next(I, nxt + 1, hi, t_max, FREE)
                     else:
                         _lane_idle(F, L, l)
                     nact += L[_ACTIVE * LANES + l] - 1
@@ -1648,6 +1799,8 @@ _lanes_plain = _lanes_variant(False, False)
 _lanes_turb = _lanes_variant(True, False)
 #: rows [lo, hi) with modes 0/1 and turbulence per lane
 _lanes_general = _lanes_variant(False, True)
+#: calm rows [lo, hi) of Hoerner's model with the attitude free
+_lanes_free = _lanes_variant(False, False, True)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -1759,6 +1912,16 @@ def _drive_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, st
         _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
 
 
+@njit(cache=True, parallel=True, error_model="numpy")
+def _drive_free(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
+    """The free-attitude lane variant on column blocks (see :func:`_drive_plain`)."""
+    for c in prange(starts.size):
+        b = starts[c]
+        e = min(hi, b + COLS)
+        nl = LANES if e > b else 0
+        _lanes_free(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
+
+
 #: rows per parallel work item of the reference-kernel drivers
 _ROW_CHUNK = 32
 
@@ -1801,16 +1964,20 @@ _NO_NEED = np.zeros(0, np.int64)
 def _blocks(I, G, lo, hi):
     """The routing of rows [lo, hi) (see :func:`run_batch`).
 
-    Returns the rows no lane takes (:func:`_lane_eligible`: tabulated or free-attitude modes,
-    or no step to take), and the starts (int64) of the column blocks of COLS rows from lo that
-    hold a lane row, for the plain, turbulent and general variants: general where a lane row of
-    the block has the Hoerner mode with the attitude held, else turbulent where a lane row has
-    turbulence, else plain. A block without lane rows goes to no variant, so that a batch of
-    free-attitude rows compiles and runs none.
+    Returns the rows no lane takes (:func:`_lane_eligible`: tabulated modes, free-attitude
+    rows with turbulence or a C_m table, or no step to take), and the starts (int64) of the
+    column blocks of COLS rows from lo that hold a lane row, for the plain, turbulent, general
+    and free variants: general where a lane row of the block has the Hoerner mode with the
+    attitude held, else turbulent where a lane row has turbulence, else plain; free where a
+    block holds a calm free Hoerner row. A block without lane rows goes to no variant.
     """
     mode = I[I_MODE, lo:hi]
-    lane = (mode <= MODE_HOERNER) & (0.0 < G[G_TMAX] - 1e-12)
-    off = np.flatnonzero(~lane).astype(np.int64) + lo
+    steps = 0.0 < G[G_TMAX] - 1e-12
+    lane = (mode <= MODE_HOERNER) & steps
+    free = (mode == MODE_FREE_HOERNER) & (I[I_LEVEL, lo:hi] < 0) & steps
+    if G[G_CM_N] > 0:
+        free[:] = False
+    off = np.flatnonzero(~lane & ~free).astype(np.int64) + lo
     starts = np.arange(lo, hi, COLS, dtype=np.int64)
     nb = starts.size
     pad = np.zeros(nb * COLS - (hi - lo), bool)
@@ -1822,15 +1989,21 @@ def _blocks(I, G, lo, hi):
     general = any_in_block(lane & (mode == MODE_HOERNER))
     turb = any_in_block(lane & (I[I_LEVEL, lo:hi] >= 0))
     plain = used & ~general & ~turb
-    return off, starts[plain], starts[used & ~general & turb], starts[used & general]
+    return (
+        off,
+        starts[plain],
+        starts[used & ~general & turb],
+        starts[used & general],
+        starts[any_in_block(free)],
+    )
 
 
 def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
     """Integrate the independent trajectories ``lo:hi`` (default: all) in parallel.
 
     ``P`` (NP, n), ``I`` (NI, n): one column per trajectory (see the module docstring and
-    :func:`run_one`). Column blocks of ``COLS`` rows go to a lane variant (plain, turbulent or
-    general: :func:`_blocks`), dynamically scheduled one block at a time (costs vary a lot with
+    :func:`run_one`). Column blocks of ``COLS`` rows go to a lane variant (plain, turbulent,
+    general or free: :func:`_blocks`), dynamically scheduled one block at a time (costs vary a lot with
     airspeed and alpha); a turbulent block whose path gives up is run again on the general
     path, and the rows no lane takes on :func:`run_column`. Per trajectory the arithmetic is
     exactly run_one's and the random stream depends only on its own column, so the results are
@@ -1842,10 +2015,12 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
     if hi <= lo:
         return
     args = (P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags)
-    off, plain, turb, general = _blocks(I, G, lo, hi)
+    off, plain, turb, general, free = _blocks(I, G, lo, hi)
     with numba.parallel_chunksize(1):
         if off.size:
             _drive_columns(*args, off, _NO_Z, _NO_NEED)
+        if free.size:
+            _drive_free(*args, free, hi)
         if plain.size:
             _drive_plain(*args, plain, hi)
         if turb.size:
