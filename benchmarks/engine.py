@@ -141,15 +141,21 @@ def free_pitch(quick: bool, threads: int) -> None:
     n = 20_000 if quick else 100_000
     ds = samples(n)
     steps = (0.01, 0.02, 0.03, 0.05)
-    print(f"== aero.hold: free (pitching dynamics), no turbulence, N = {n:,d}, best of 3")
-    ref_rate = None
-    for label, c in [
-        ("angle_of_attack (dt 0.2 s)", cfg("angle_of_attack")),
-        ("pitch_attitude (dt 0.2 s)", cfg("pitch_attitude")),
-    ] + [(f"free, pitch_dt {h:g} s", cfg("free", h)) for h in steps]:
+    # the constant angle is measured first and again last, and the ratios are to the faster
+    # of the two: its calls are short (about 0.1 s), and this machine's noise moves them most
+    print(
+        f"== aero.hold: free (pitching dynamics), no turbulence, N = {n:,d}, best of 5;"
+        " the constant angle measured first and last, the ratios to the faster"
+    )
+    const = ("angle_of_attack (dt 0.2 s)", cfg("angle_of_attack"))
+    runs = [const, ("pitch_attitude (dt 0.2 s)", cfg("pitch_attitude"))]
+    runs += [(f"free, pitch_dt {h:g} s", cfg("free", h)) for h in steps]
+    rates = []
+    for label, c in [*runs, const]:
         stochsep.evaluate(ds.isel(sample=slice(0, 64)), c)
-        rate = n / _best(3, stochsep.evaluate, ds, c)
-        ref_rate = ref_rate or rate
+        rates.append((label, n / _best(5, stochsep.evaluate, ds, c)))
+    ref_rate = max(rates[0][1], rates[-1][1])
+    for label, rate in rates:
         print(f"{label:>28s}: {rate:12,.0f} /s  ({rate / ref_rate:.3f} of the constant angle)")
     m = 60 if quick else 200
     rel = free_release_samples(m)

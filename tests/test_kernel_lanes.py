@@ -167,16 +167,19 @@ def test_turbulent_path_overrun_falls_back_to_the_general_path():
     _assert_bit_identical(_batch(fine, 2), _reference(fine))
 
 
-def test_free_attitude_lanes_equal_run_one_bitwise():
+@pytest.mark.parametrize("pitch_dt", [0.02, 0.1])
+def test_free_attitude_lanes_equal_run_one_bitwise(pitch_dt):
     # calm free Hoerner rows run on the free lane variant, turbulent ones on run_one: every
     # output (theta at the closest approach too) equal to run_one's, for 1 and 2 threads and
     # in pieces; initial pitch rates of +-60 degree/s and the full Munk couple, so that stores
-    # tumble and some strike
+    # tumble and some strike (at 0.1 s steps turn the attitude by more than kernel._TURN_MAX,
+    # where both kernels take its cos and sin from libm again)
     n = 1500
     ds = _samples(n, 37, ("none", "none", "strong"))
     ds["pitch_rate"] = ("sample", np.random.default_rng(37).uniform(-60.0, 60.0, n))
     cfg = _config("free")
     cfg["aero"]["moment"] = dict(cfg["aero"]["moment"], munk_factor=1.0, cg_offset=0.05)
+    cfg["integration"] = dict(cfg["integration"], pitch_dt=pitch_dt)
     args = list(_kernel_inputs(_build(ds, cfg)))
     off, _plain, _turb, _general, free = kernel._blocks(args[1], args[2], 0, n)
     assert free.size > 0 and 0 < off.size < n

@@ -280,14 +280,19 @@ def _stage(y, ch, dy):
     return y + ch * dy
 
 
+#: a free attitude's cos and sin are taken from libm again after a step that turns it by more
+#: than this (rad): the Taylor turn of :func:`_turn` is within 3e-13 up to here
+_TURN_MAX = 0.25
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def _turn(c0, s0, d):
     """The cos and sin of theta0 + d (rad) from c0, s0 = cos, sin of theta0: a stage's attitude.
 
     The rotation by d with cos d and sin d from their Taylor polynomials to d^8 and d^9 (error
     below 3e-10 for |d| <= 0.5 rad, 3e-14 for |d| <= 0.2 rad; d is half or all of a pitch step
-    times a stage's pitch rate), so that the lanes' step loop holds no libm call and
-    vectorises; d = 0 turns by nothing, exactly.
+    times a stage's pitch rate, or a step's change of theta), so that the lanes' step loop
+    holds no libm call and vectorises; d = 0 turns by nothing, exactly.
     """
     d2 = d * d
     cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0 - d2 * (1.0 / 40320.0))))
@@ -672,6 +677,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     steps = 0
     c0 = 1.0
     s0 = 0.0
+    if free:
+        c0 = math.cos(th)
+        s0 = math.sin(th)
     while t < t_max - 1e-12:
         h = dt
         if t + h > t_max:
@@ -680,13 +688,11 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         # Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the
         # previous stage's rates; the sums accumulate k1 + 2 k2 + 2 k3 + k4 as _rk4_sum does.
         # A free attitude's stages take the cos and sin of their theta by turning those of the
-        # step's start (:func:`_turn`): two libm calls a step instead of eight, and none in the
-        # lanes' step loop (:func:`_lane_free_step`).
+        # step's start (:func:`_turn`), and the step's end turns them on by the step's change
+        # of theta (from libm after a turn of more than _TURN_MAX): no libm call in the lanes'
+        # step loop (:func:`_lane_free_step`).
         a_x = a_z = kx = qs = qd = 0.0
         skx = skz = sax = saz = sq = sqd = 0.0
-        if free:
-            c0 = math.cos(th)
-            s0 = math.sin(th)
         cs = c0
         ss = s0
         for s in range(4):
@@ -733,7 +739,12 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         v1z = vz + h6 * saz
         th1 = th
         if free:
-            th1 = th + h6 * sq
+            dth = h6 * sq
+            th1 = th + dth
+            c0, s0 = _turn(c0, s0, dth)
+            if abs(dth) > _TURN_MAX:
+                c0 = math.cos(th1)
+                s0 = math.sin(th1)
             q = q + h6 * sqd
         q0x = vx - V
         q0z = vz
@@ -877,8 +888,8 @@ _WW = _WU + _WIN
 _IDX = _WW + _WIN
 #: the free path's attitude (theta at the step's end and start, at the closest approach), pitch
 #: rate and pitch coefficients (run_one's km, dl, munk, cmq0, csd, lh)
-_TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH = range(_IDX + 1, _IDX + 11)
-_NF = _IDX + 11
+_TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = range(_IDX + 1, _IDX + 12)
+_NF = _IDX + 12
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 _NIL = 7
@@ -1421,7 +1432,8 @@ def _lane_free_step(px, pz, vx, vz, th, q, c0, s0, h, h6, V, kk, g, hk, hcd0, co
     """One RK4 step of a calm free-attitude Hoerner lane: :func:`run_one`'s stages, straight-line.
 
     ``c0``, ``s0``: cos and sin of theta at the step's start; ``co``: the pitch coefficients
-    (:func:`_lane_free_stage`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1.
+    (:func:`_lane_free_stage`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1, the
+    cos and sin of theta1 (turned on from c0, s0 by the step's change of theta) and that change.
     """
     a1x, a1z, sa, ca, cl, cd, wn, _f = _rhs(
         vx, vz, 0.0, 0.0, kk, 0.0, 0.0, True, MODE_HOERNER, s0, c0, g, hk, hcd0, tb, tcl, tcd
@@ -1439,13 +1451,18 @@ def _lane_free_step(px, pz, vx, vz, th, q, c0, s0, h, h6, V, kk, g, hk, hcd0, co
     v4x, v4z, q4, a4x, a4z, qd4 = _lane_free_stage(
         vx, vz, q, c0, s0, h, a3x, a3z, qd3, q3, kk, g, hk, hcd0, co, tb, tcl, tcd
     )
+    dth = h6 * (q + 2.0 * q2 + 2.0 * q3 + q4)  # (_rk4_sum's increment)
+    c1, s1 = _turn(c0, s0, dth)
     return (
         _rk4_sum(px, h6, vx - V, v2x - V, v3x - V, v4x - V),
         _rk4_sum(pz, h6, vz, v2z, v3z, v4z),
         _rk4_sum(vx, h6, a1x, a2x, a3x, a4x),
         _rk4_sum(vz, h6, a1z, a2z, a3z, a4z),
-        _rk4_sum(th, h6, q, q2, q3, q4),
+        th + dth,
         _rk4_sum(q, h6, qd1, qd2, qd3, qd4),
+        c1,
+        s1,
+        dth,
     )
 
 
@@ -1657,10 +1674,6 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                 if miss > 0:
                     return steps
             elif FREE:
-                for l in range(nl):  # (libm calls: a loop of their own, the step loop vectorises)
-                    th = F[_TH * LANES + l]
-                    F[_CTH * LANES + l] = math.cos(th)
-                    F[_STH * LANES + l] = math.sin(th)
                 for l in range(nl):
                     px = F[_PX * LANES + l]
                     pz = F[_PZ * LANES + l]
@@ -1670,7 +1683,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                     V = F[_V * LANES + l]
                     h = F[_H * LANES + l]
                     th = F[_TH * LANES + l]
-                    p1x, p1z, v1x, v1z, th1, q1 = _lane_free_step(
+                    p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth = _lane_free_step(
                         px, pz, vx, vz, th, F[_Q * LANES + l],
                         F[_CTH * LANES + l], F[_STH * LANES + l], h, F[_H6 * LANES + l], V,
                         F[_KK * LANES + l], g, hk, hcd0,
@@ -1681,6 +1694,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                     F[_OTH * LANES + l] = th
                     F[_TH * LANES + l] = th1
                     F[_Q * LANES + l] = q1
+                    F[_CTH * LANES + l] = c1
+                    F[_STH * LANES + l] = s1
+                    F[_DTH * LANES + l] = dth
                     _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
                     # the closest end point moved to this step's end exactly when its time did
                     tn = t + h
@@ -1732,6 +1748,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
             for l in range(LANES):
                 if L[_ACTIVE * LANES + l] == 0:
                     continue
+                if FREE and abs(F[_DTH * LANES + l]) > _TURN_MAX:  # (as run_one)
+                    F[_CTH * LANES + l] = math.cos(F[_TH * LANES + l])
+                    F[_STH * LANES + l] = math.sin(F[_TH * LANES + l])
                 if F[_REF * LANES + l] != 0.0:
                     V = F[_V * LANES + l]
                     dm, sm, x, z = _refine(
