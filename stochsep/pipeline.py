@@ -552,16 +552,18 @@ def warm_paths(cfg: Mapping[str, Any] | None) -> tuple[str, ...]:
     The general lane variant (about half of the compile time) runs only rows with the attitude
     held (``aero.hold: pitch_attitude``, anywhere in the config: the study, a variant, a design's
     overrides) and, rarely, a turbulent column block whose fast path gives up; without such a
-    hold it is left to compile on first use. The free-attitude lane variant (``free``) runs
-    only the free-pitch stage (``free_pitch.enabled``) and rows with ``aero.hold: free``
-    anywhere in the config; without either it is left out too. ``None``: every path.
+    hold it is left to compile on first use. The free-attitude lane variant (``free``) is
+    warmed only where rows with ``aero.hold: free`` are in the config (a study, variant or
+    design that the scattered evaluate jobs run). The free-pitch stage (``free_pitch``) is one
+    job: it compiles the variant itself, beside the other jobs, rather than on the compile
+    step's critical path. ``None``: every path.
     """
     if cfg is None:
         return KERNEL_PATHS
     skip = set()
     if not _holds(cfg, "pitch_attitude"):
         skip.add("general")
-    if not (_holds(cfg, "free") or cfg.get("free_pitch", {}).get("enabled", False)):
+    if not _holds(cfg, "free"):
         skip.add("free")
     return tuple(p for p in KERNEL_PATHS if p not in skip)
 

@@ -9,9 +9,9 @@ from stochsep.engine import KERNEL_PATHS, warm
 from stochsep.pipeline import warm_paths
 
 
-def test_the_default_study_leaves_the_general_variant_to_first_use():
+def test_the_default_study_leaves_the_general_and_free_variants_to_first_use():
     cfg = stochsep.load_config("config/config.yaml")
-    assert warm_paths(cfg) == tuple(p for p in KERNEL_PATHS if p != "general")
+    assert warm_paths(cfg) == tuple(p for p in KERNEL_PATHS if p not in ("general", "free"))
     assert warm_paths(None) == KERNEL_PATHS
 
 
@@ -72,10 +72,9 @@ def test_rows_no_lane_takes_reach_no_lane_variant():
     assert off.size == n and plain.size == turb.size == general.size == free.size == 0
 
 
-def test_the_free_variant_is_warmed_only_where_a_free_attitude_runs():
+def test_the_free_variant_is_warmed_only_where_evaluate_jobs_run_a_free_attitude():
     cfg = stochsep.load_config("config/config.yaml")
-    assert "free" in warm_paths(cfg)  # the free-pitch stage
-    cfg["free_pitch"]["enabled"] = False
-    assert "free" not in warm_paths(cfg)
+    assert cfg["free_pitch"]["enabled"] and "free" not in warm_paths(cfg)  # (one job)
     cfg["variants"] = {"free": {"aero": {"hold": "free"}}}
     assert "free" in warm_paths(cfg)
+    assert "free" in warm_paths(stochsep.load_config("config/free.yaml"))
