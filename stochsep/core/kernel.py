@@ -1294,6 +1294,19 @@ def _lane_gusts(F, L, stage, nl, gust_table, gbuf, nbuf, gst, rngs):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _lane_state(F, l):
+    """Lane l's door-relative position (m), velocity (m/s), time (s) and airspeed (m/s)."""
+    return (
+        F[_PX * LANES + l],
+        F[_PZ * LANES + l],
+        F[_VX * LANES + l],
+        F[_VZ * LANES + l],
+        F[_T * LANES + l],
+        F[_V * LANES + l],
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt):
     """End-point clearance and the refinement / termination tests of a step to (p1, v1).
 
@@ -1630,12 +1643,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                         F[(_WW + j) * LANES + l] = cg[q + 1]
                 miss = 0
                 for l in range(nl):
-                    px = F[_PX * LANES + l]
-                    pz = F[_PZ * LANES + l]
-                    vx = F[_VX * LANES + l]
-                    vz = F[_VZ * LANES + l]
-                    t = F[_T * LANES + l]
-                    V = F[_V * LANES + l]
+                    px, pz, vx, vz, t, V = _lane_state(F, l)
                     kk = F[_KK * LANES + l]
                     cl = F[_CL * LANES + l]
                     cd = F[_CD * LANES + l]
@@ -1675,12 +1683,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                     return steps
             elif FREE:
                 for l in range(nl):
-                    px = F[_PX * LANES + l]
-                    pz = F[_PZ * LANES + l]
-                    vx = F[_VX * LANES + l]
-                    vz = F[_VZ * LANES + l]
-                    t = F[_T * LANES + l]
-                    V = F[_V * LANES + l]
+                    px, pz, vx, vz, t, V = _lane_state(F, l)
                     h = F[_H * LANES + l]
                     th = F[_TH * LANES + l]
                     p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth = _lane_free_step(
@@ -1704,12 +1707,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                     F[_BTH * LANES + l] = th1 if F[_TBEST * LANES + l] == tn else bth
             elif not GENERAL:
                 for l in range(nl):
-                    px = F[_PX * LANES + l]
-                    pz = F[_PZ * LANES + l]
-                    vx = F[_VX * LANES + l]
-                    vz = F[_VZ * LANES + l]
-                    t = F[_T * LANES + l]
-                    V = F[_V * LANES + l]
+                    px, pz, vx, vz, t, V = _lane_state(F, l)
                     kk = F[_KK * LANES + l]
                     cl = F[_CL * LANES + l]
                     cd = F[_CD * LANES + l]
@@ -1892,16 +1890,24 @@ _CHUNK = COLS
 # is made in Python (run_batch), and each driver compiles only what its blocks need.
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _block(starts, c, hi):
+    """Column block c of a driver: its rows [b, e) and the lane count nl (0 when empty).
+
+    The lane count reaches the lane loops as a value LLVM cannot fold to the constant LANES:
+    with a constant trip count of 8 it unrolls them fully and leaves scalar code; with a
+    run-time one its loop vectoriser emits packed (AVX) arithmetic across lanes.
+    """
+    b = starts[c]
+    e = min(hi, b + COLS)
+    return b, e, LANES if e > b else 0
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def _drive_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
     """The plain lane variant on the column blocks [starts[c], min(hi, starts[c] + COLS))."""
     for c in prange(starts.size):
-        b = starts[c]
-        e = min(hi, b + COLS)
-        # The lane count reaches the lane loops as a value LLVM cannot fold to the constant
-        # LANES: with a constant trip count of 8 it unrolls them fully and leaves scalar code;
-        # with a run-time one its loop vectoriser emits packed (AVX) arithmetic across lanes.
-        nl = LANES if e > b else 0
+        b, e, nl = _block(starts, c, hi)
         _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
 
 
@@ -1913,9 +1919,7 @@ def _drive_turb(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, start
     such a block must be run again on the general path.
     """
     for c in prange(starts.size):
-        b = starts[c]
-        e = min(hi, b + COLS)
-        nl = LANES if e > b else 0
+        b, e, nl = _block(starts, c, hi)
         gave_up[c] = _lanes_turb(
             P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, _SLACK
         )
@@ -1925,9 +1929,7 @@ def _drive_turb(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, start
 def _drive_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
     """The general lane variant on column blocks (see :func:`_drive_plain`)."""
     for c in prange(starts.size):
-        b = starts[c]
-        e = min(hi, b + COLS)
-        nl = LANES if e > b else 0
+        b, e, nl = _block(starts, c, hi)
         _lanes_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
 
 
@@ -1935,9 +1937,7 @@ def _drive_general(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, st
 def _drive_free(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
     """The free-attitude lane variant on column blocks (see :func:`_drive_plain`)."""
     for c in prange(starts.size):
-        b = starts[c]
-        e = min(hi, b + COLS)
-        nl = LANES if e > b else 0
+        b, e, nl = _block(starts, c, hi)
         _lanes_free(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
 
 
