@@ -210,6 +210,46 @@ def test_the_attitude_turn_equals_libm():
     assert kernel._turn(c0, s0, 0.0) == (c0, s0)  # no pitch rate: no turn, exactly
 
 
+def test_the_normal_force_form_equals_hoerners_lift_and_drag():
+    # the kernel's Hoerner force and pitch acceleration of a moving attitude in normal-force
+    # form (no division) against the lift/drag form: numpy's C_L, C_D (stochsep.aero) with
+    # kk |w| (-C_D w + C_L w_perp), and MODEL.md §8a's q' = km |w| (|w| C_m + C_mq q L/2) with
+    # C_m = -C_N dl + munk sin 2 alpha and C_mq = cmq0 - cs |sin alpha|, at random states
+    # (every quadrant of alpha)
+    rng = np.random.default_rng(43)
+    k, cd0 = 1.1, 0.26
+    g = 9.80665
+    for _ in range(2000):
+        wx, wz = rng.uniform(-90.0, 90.0, 2)
+        th = rng.uniform(-2.0 * math.pi, 2.0 * math.pi)
+        kk, km, dl, munk = rng.uniform(0.001, 0.05), rng.uniform(0.01, 0.5), *rng.uniform(-0.1, 0.1, 1), rng.uniform(0.0, 0.8)  # fmt: skip
+        cmq0, cs, lh, q = rng.uniform(-2.0, 0.0), rng.uniform(0.0, 1.0), rng.uniform(0.5, 1.5), rng.uniform(-10.0, 10.0)  # fmt: skip
+        st, ct = math.sin(th), math.cos(th)
+        ax, az, qd, flag = kernel._free_rhs(
+            wx, wz, 0.0, 0.0, q, st, ct, kk, kernel.MODE_HOERNER, g, k, cd0,
+            np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1)),
+            km, dl, munk, cmq0, cs, lh, False, np.zeros(2), np.zeros((4, 1)),
+        )  # fmt: skip
+        wn = math.hypot(wx, wz)
+        al = th - math.atan2(wz, wx)
+        cl, cd = stochsep.aero.hoerner_coefficients(al, k=k, cd0=cd0, delta_cd0=0.0)
+        ex = kk * wn * (-cd * wx - cl * wz)
+        ez = kk * wn * (-cd * wz + cl * wx) - g
+        sa, ca = math.sin(al), math.cos(al)
+        cm = -(cl * ca + cd * sa) * dl + munk * math.sin(2.0 * al)
+        eq = km * wn * (wn * cm + (cmq0 - cs * abs(sa)) * q * lh)
+        scale = kk * (k + cd0) * wn * wn + g
+        assert abs(ax - ex) <= 1e-13 * scale and abs(az - ez) <= 1e-13 * scale
+        assert abs(qd - eq) <= 1e-12 * (km * wn * (wn * (k + cd0 + 1.0) + 2.0 * abs(q) * lh))
+        assert flag == 0
+    # no wind: gravity alone, no pitch acceleration
+    assert kernel._free_rhs(
+        0.0, 0.0, 0.0, 0.0, 3.0, 0.5, 0.8, 0.01, kernel.MODE_HOERNER, g, k, cd0,
+        np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1)),
+        0.1, 0.05, 0.5, -1.0, 0.5, 1.0, False, np.zeros(2), np.zeros((4, 1)),
+    )[:3] == (0.0, -g, 0.0)  # fmt: skip
+
+
 def test_tabulated_rows_fall_back_to_run_one():
     args = _arrays(("none", "weak"), "pitch_attitude", seed=23, n=400, model="tabulated")
     assert np.all(args[1][0] == 2)

@@ -233,6 +233,26 @@ def _table_coefficients(sa, ca, tb, tcl, tcd):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0):
+    """Hoerner's aerodynamic acceleration (m/s^2) on the attitude (st, ct), in normal-force form.
+
+    MODEL.md §5 with Eq. 4's C_L = k sin(alpha)|sin(alpha)| cos(alpha) and C_D = k|sin(alpha)|^3
+    + cd0 multiplied out: with S = st wx - ct wz = |w| sin(alpha) (the crossflow) and
+    C = ct wx + st wz = |w| cos(alpha), kk |w| (-C_D w + C_L w_perp) is
+    -kk (k S|S| (st, -ct) + cd0 |w| w): the crossflow force normal to the axis, the parasitic
+    drag along the wind. No division, and no square root before the crossflow's products (a
+    shorter chain of dependent operations per RK stage than the lift/drag form).
+
+    Returns the acceleration (ax, az) without gravity, S and C (m/s).
+    """
+    S = st * wx - ct * wz
+    C = ct * wx + st * wz
+    n = hk * S * abs(S)
+    c = hcd0 * wn
+    return -kk * (n * st + c * wx), kk * (n * ct - c * wz), S, C
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, tcd):
     """The translation's right-hand side: earth-frame acceleration (m/s^2) of the store.
 
@@ -240,7 +260,10 @@ def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, 
     With ``held`` the coefficients follow the attitude (st, ct: sin, cos of theta; the angle of
     attack is theta - gamma_w): ``cmode`` MODE_HOERNER, Hoerner's crossflow model, otherwise the
     table; without it they are the row's constants ``cl``, ``cd`` (the angle of attack held).
-    Every kernel variant calls this one function.
+    Every kernel variant's translation calls this one function, or, for a free attitude,
+    :func:`_free_rhs`; Hoerner's model with the attitude held takes its acceleration from
+    :func:`_crossflow`, as the free attitude does, so that ``free`` without a moment reduces
+    to ``pitch_attitude`` exactly.
 
     Returns
     -------
@@ -268,8 +291,9 @@ def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, 
         ca = ct * cg + st * sg  # cos(theta - gamma)
         if cmode == MODE_HOERNER:
             cl, cd = _hoerner(sa, ca, hk, hcd0)
-        else:
-            cl, cd, flag = _table_coefficients(sa, ca, tb, tcl, tcd)
+            a_x, a_z, _S, _C = _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0)
+            return a_x, a_z - g, sa, ca, cl, cd, wn, flag
+        cl, cd, flag = _table_coefficients(sa, ca, tb, tcl, tcd)
     f = kk * wn
     return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, sa, ca, cl, cd, wn, flag
 
@@ -529,6 +553,8 @@ def _gust_at(xe, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z):
 def _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc):
     """Pitch acceleration q' (rad/s^2) of a free attitude, from :func:`_rhs`'s outputs, and a flag.
 
+    The form of the tabulated aerodynamics (:func:`_free_rhs`; Hoerner's model has its own).
+
     MODEL.md §8a: ``q' = km |w| (|w| C_m + C_mq q lh)`` with ``C_m = -C_N dl + munk sin 2
     alpha`` (C_N = C_L cos alpha + C_D sin alpha, the normal-force coefficient), plus with
     ``cmt`` the tabulated C_m(alpha) (breaks ``cmb``, pieces ``cmc``; the engine then sets
@@ -546,6 +572,36 @@ def _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc)
         cmq = cmq0 - cs * abs(sa)
         return km * wn * (wn * cm + cmq * q * lh), flag
     return 0.0, flag
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _free_rhs(vx, vz, ug, wg, q, st, ct, kk, cmode, g, hk, hcd0, tb, tcl, tcd, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc):  # fmt: skip
+    """The right-hand side of a free attitude: acceleration (m/s^2), q' (rad/s^2) and a flag.
+
+    Hoerner's model (``cmode`` MODE_HOERNER) in normal-force form (:func:`_crossflow`): q' =
+    km (-dl S (k|S| + cd0 |w|) + 2 munk S C + (cmq0 |w| - cs |S|) q lh), which is
+    :func:`_pitch_rhs` with C_N |w|^2 = S (k|S| + cd0 |w|), |w|^2 sin 2 alpha = 2 S C and
+    |w| |sin alpha| = |S|, plus km |w|^2 C_m(alpha) with a C_m table (``cmt``). The tabulated
+    aerodynamics go through :func:`_rhs` and :func:`_pitch_rhs`. The flag is :func:`_rhs`'s
+    and :func:`_pitch_rhs`'s.
+    """
+    if cmode == MODE_HOERNER:
+        wx = vx - ug
+        wz = vz - wg
+        wn = math.sqrt(wx * wx + wz * wz)
+        a_x, a_z, S, C = _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0)
+        aS = abs(S)
+        qd = km * (-dl * S * (hk * aS + hcd0 * wn) + 2.0 * munk * S * C + (cmq0 * wn - cs * aS) * q * lh)  # fmt: skip
+        flag = 0
+        if cmt and wn > 0.0:
+            a, flag = _table_alpha(S, C, cmb, FLAG_CM_TABLE)
+            qd = qd + km * (wn * wn) * _pchip_eval(a, cmb, cmc)
+        return a_x, a_z - g, qd, flag
+    a_x, a_z, sa, ca, cl, cd, wn, f = _rhs(
+        vx, vz, ug, wg, kk, 0.0, 0.0, True, cmode, st, ct, g, hk, hcd0, tb, tcl, tcd
+    )
+    qd, fm = _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc)
+    return a_x, a_z, qd, f | fm
 
 
 @njit(cache=True, error_model="numpy")
@@ -711,16 +767,12 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             if turbulent:
                 ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
             if free:
-                a_x, a_z, sa_, ca_, cl_, cd_, wn, f = _rhs(
-                    vsx, vsz, ug, wg, kk, 0.0, 0.0, True, cmode,
-                    ss, cs, g, hk, hcd0, tb, tcl, tcd,
+                a_x, a_z, qd, f = _free_rhs(
+                    vsx, vsz, ug, wg, qs, ss, cs, kk, cmode, g, hk, hcd0, tb, tcl, tcd,
+                    km, dl, munk, cmq0, csd, lh, cmt, cmb, cmc,
                 )  # fmt: skip
-                qd, fm = _pitch_rhs(
-                    sa_, ca_, cl_, cd_, wn, qs, km, dl, munk, cmq0, csd, lh, cmt, cmb, cmc
-                )
-                f |= fm
             else:
-                a_x, a_z, sa_, ca_, cl_, cd_, wn, f = _rhs(
+                a_x, a_z, _sa, _ca, _cl, _cd, _wn, f = _rhs(
                     vsx, vsz, ug, wg, kk, cl, cd, mode != 0, mode,
                     sth, cth, g, hk, hcd0, tb, tcl, tcd,
                 )  # fmt: skip
@@ -889,7 +941,9 @@ _IDX = _WW + _WIN
 #: the free path's attitude (theta at the step's end and start, at the closest approach), pitch
 #: rate and pitch coefficients (run_one's km, dl, munk, cmq0, csd, lh)
 _TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = range(_IDX + 1, _IDX + 12)
-_NF = _IDX + 12
+#: the step just taken (s), for the refinement inside it (_H is by then the next step's)
+_OH = _IDX + 12
+_NF = _IDX + 13
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 _NIL = 7
@@ -1341,6 +1395,7 @@ def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, d
     F[_OQX * LANES + l] = q0x
     F[_OQZ * LANES + l] = q0z
     F[_OT * LANES + l] = t
+    F[_OH * LANES + l] = h
     F[_PX * LANES + l] = p1x
     F[_PZ * LANES + l] = p1z
     F[_VX * LANES + l] = v1x
@@ -1431,12 +1486,10 @@ def _lane_free_stage(vx, vz, q, c0, s0, ch, pax, paz, pq, pth, kk, g, hk, hcd0, 
     vsz = _stage(vz, ch, paz)
     cs, ss = _turn(c0, s0, ch * pth)
     qs = _stage(q, ch, pq)
-    a_x, a_z, sa, ca, cl, cd, wn, _f = _rhs(
-        vsx, vsz, 0.0, 0.0, kk, 0.0, 0.0, True, MODE_HOERNER, ss, cs, g, hk, hcd0, tb, tcl, tcd
-    )
-    qd, _fm = _pitch_rhs(
-        sa, ca, cl, cd, wn, qs, co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl
-    )
+    a_x, a_z, qd, _f = _free_rhs(
+        vsx, vsz, 0.0, 0.0, qs, ss, cs, kk, MODE_HOERNER, g, hk, hcd0, tb, tcl, tcd,
+        co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl,
+    )  # fmt: skip
     return vsx, vsz, qs, a_x, a_z, qd
 
 
@@ -1448,12 +1501,10 @@ def _lane_free_step(px, pz, vx, vz, th, q, c0, s0, h, h6, V, kk, g, hk, hcd0, co
     (:func:`_lane_free_stage`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1, the
     cos and sin of theta1 (turned on from c0, s0 by the step's change of theta) and that change.
     """
-    a1x, a1z, sa, ca, cl, cd, wn, _f = _rhs(
-        vx, vz, 0.0, 0.0, kk, 0.0, 0.0, True, MODE_HOERNER, s0, c0, g, hk, hcd0, tb, tcl, tcd
-    )
-    qd1, _fm = _pitch_rhs(
-        sa, ca, cl, cd, wn, q, co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl
-    )
+    a1x, a1z, qd1, _f = _free_rhs(
+        vx, vz, 0.0, 0.0, q, s0, c0, kk, MODE_HOERNER, g, hk, hcd0, tb, tcl, tcd,
+        co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl,
+    )  # fmt: skip
     ch = 0.5 * h
     v2x, v2z, q2, a2x, a2z, qd2 = _lane_free_stage(
         vx, vz, q, c0, s0, ch, a1x, a1z, qd1, q, kk, g, hk, hcd0, co, tb, tcl, tcd
@@ -1752,7 +1803,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                 if F[_REF * LANES + l] != 0.0:
                     V = F[_V * LANES + l]
                     dm, sm, x, z = _refine(
-                        F[_H * LANES + l],
+                        F[_OH * LANES + l],
                         F[_OPX * LANES + l],
                         F[_OPZ * LANES + l],
                         F[_OQX * LANES + l],
@@ -1769,7 +1820,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                     )
                     if dm < F[_BEST * LANES + l]:
                         F[_BEST * LANES + l] = dm
-                        F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_H * LANES + l]
+                        F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_OH * LANES + l]
                         F[_BPX * LANES + l] = x
                         F[_BPZ * LANES + l] = z
                         if FREE:  # (linear in the step, as run_one)
