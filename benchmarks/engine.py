@@ -128,12 +128,16 @@ def free_pitch(quick: bool, threads: int) -> None:
     import numpy as np
 
     import stochsep
+    from stochsep.core import kernel
+    from stochsep.engine import _build, _kernel_inputs
     from stochsep.reference import reference_free_clearances
 
     base = stochsep.load_config()
 
-    def cfg(hold: str, pitch_dt: float = 0.02) -> dict:
-        integ = {**base["integration"], "pitch_dt": pitch_dt}
+    def cfg(hold: str, pitch_dt: float = 0.02, tol: float | None = None) -> dict:
+        integ = {**base["integration"], "pitch_dt": pitch_dt, "pitch_method": "rk4"}
+        if tol is not None:
+            integ.update(pitch_method="rk45", pitch_tol=tol)
         return stochsep.load_config(
             {**base, "aero": {**base["aero"], "hold": hold}, "integration": integ}
         )
@@ -141,6 +145,7 @@ def free_pitch(quick: bool, threads: int) -> None:
     n = 20_000 if quick else 100_000
     ds = samples(n)
     steps = (0.01, 0.02, 0.03, 0.05)
+    tols = (1e-7, 1e-6, 3e-6, 1e-5)
     # the constant angle is measured first and again last, and the ratios are to the faster
     # of the two: its calls are short (about 0.1 s), and this machine's noise moves them most
     print(
@@ -149,7 +154,8 @@ def free_pitch(quick: bool, threads: int) -> None:
     )
     const = ("angle_of_attack (dt 0.2 s)", cfg("angle_of_attack"))
     runs = [const, ("pitch_attitude (dt 0.2 s)", cfg("pitch_attitude"))]
-    runs += [(f"free, pitch_dt {h:g} s", cfg("free", h)) for h in steps]
+    runs += [(f"free, rk4 at {h:g} s", cfg("free", h)) for h in steps]
+    runs += [(f"free, rk45 at tol {tol:g}", cfg("free", tol=tol)) for tol in tols]
     rates = []
     for label, c in [*runs, const]:
         stochsep.evaluate(ds.isel(sample=slice(0, 64)), c)
@@ -163,10 +169,17 @@ def free_pitch(quick: bool, threads: int) -> None:
     print(
         f"min_clearance error against DOP853, {m} random free releases ({(ref <= 0).mean():.1%} impacts):"
     )
-    for h in (0.005, *steps, 0.1):
-        d = np.abs(stochsep.evaluate(rel, cfg("free", h))["min_clearance"].values - ref)
+    cases = [(f"rk4 at {h:<5g} s", cfg("free", h)) for h in (0.005, *steps, 0.1)]
+    cases += [(f"rk45 at tol {tol:<5g}", cfg("free", tol=tol)) for tol in (1e-8, *tols, 1e-4)]
+    for label, c in cases:
+        d = np.abs(stochsep.evaluate(rel, c)["min_clearance"].values - ref)
+        # the steps taken (the kernel's own output): per release, mean
+        args = list(_kernel_inputs(_build(rel, c)))
+        out = np.zeros((kernel.NOUT, m))
+        kernel.run_batch(*args, out, np.zeros(m, np.int64))
         print(
-            f"  pitch_dt {h:<5g} s: max {d.max():.2e} m, 99th percentile {np.quantile(d, 0.99):.2e} m, median {np.median(d):.2e} m"
+            f"  {label}: max {d.max():.2e} m, 99th percentile {np.quantile(d, 0.99):.2e} m, "
+            f"median {np.median(d):.2e} m, {out[kernel.O_STEPS].mean():.1f} steps"
         )
     _ = threads
 

@@ -45,7 +45,9 @@ release:
 integration:
   dt: 0.2                 # s, RK4 step
   t_max: 5.0              # s
-  pitch_dt: 0.02          # s, RK4 step with hold: free
+  pitch_dt: 0.02          # s, with hold: free: the RK4 step, or rk45's first step
+  pitch_method: rk45      # hold: free: rk45 (adaptive Dormand-Prince 5(4)) or rk4 (fixed steps)
+  pitch_tol: 1.0e-6       # rk45's tolerance (rtol = atol, SI units of the state)
 
 turbulence:
   level: none             # used when samples carry no level

@@ -716,11 +716,23 @@ def _check_gust_buffer(P: np.ndarray, cfg: Mapping[str, Any], turbulent: bool) -
         )
 
 
+def pitch_tolerance(cfg: Mapping[str, Any]) -> float:
+    """The free attitude's error tolerance (1, rtol = atol on the state in SI units), or 0.
+
+    ``integration.pitch_method`` ``rk45``: adaptive Dormand-Prince 5(4) steps at
+    ``integration.pitch_tol``, the first of ``integration.pitch_dt`` and none longer than
+    ``integration.dt``; ``rk4``: 0, classical RK4 at the fixed step ``integration.pitch_dt``.
+    """
+    integ = cfg["integration"]
+    return float(integ["pitch_tol"]) if integ["pitch_method"] == "rk45" else 0.0
+
+
 def _globals(cfg: Mapping[str, Any], moment_table: Any = None) -> np.ndarray:
     """The kernel's globals G (:mod:`stochsep.core.layout`).
 
     dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0, the free attitude's step (s), the
-    number n of breakpoints of the C_m table (0 without one), and with a table
+    number n of breakpoints of the C_m table (0 without one), the free attitude's tolerance
+    (0 for RK4 at fixed steps: :func:`pitch_tolerance`), and with a table
     (:class:`stochsep.aero.MomentTable`) its breakpoints (rad) and PCHIP pieces (4, n - 1).
     """
     aero = cfg["aero"]
@@ -732,6 +744,7 @@ def _globals(cfg: Mapping[str, Any], moment_table: Any = None) -> np.ndarray:
         aero["cd0"] + aero["delta_cd0"],
         cfg["integration"]["pitch_dt"],
         0.0,
+        pitch_tolerance(cfg),
     ]
     if moment_table is None:
         return np.array(head)
@@ -1149,17 +1162,23 @@ def trajectory(
     free = cfg["aero"]["hold"] == "free"
     step = cfg["integration"]["pitch_dt" if free else "dt"]
     nrec = math.ceil(cfg["integration"]["t_max"] / step) + 2
-    rec = np.full((nrec, layout.NREC), np.nan)
-    out = np.zeros(kernel.NOUT)
     inputs = _kernel_inputs(arrays)
-    flags = kernel.run_one(
-        np.ascontiguousarray(inputs[0][:, 0]),
-        np.ascontiguousarray(inputs[1][:, 0]),
-        *inputs[2:],
-        out,
-        rec,
-        kernel.workspace(),
-    )
+    while True:
+        rec = np.full((nrec, layout.NREC), np.nan)
+        out = np.zeros(kernel.NOUT)
+        flags = kernel.run_one(
+            np.ascontiguousarray(inputs[0][:, 0]),
+            np.ascontiguousarray(inputs[1][:, 0]),
+            *inputs[2:],
+            out,
+            rec,
+            kernel.workspace(),
+        )
+        if int(out[layout.O_STEPS]) < nrec:
+            break
+        # adaptive steps (pitch_method rk45) may be more than t_max / pitch_dt: run it again
+        # with room for every step (the same trajectory: it depends on the seed alone)
+        nrec = int(out[layout.O_STEPS]) + 2
     _check_table_flags(flags, arrays, cfg)
     m = int(out[layout.O_STEPS]) + 1
     rec = rec[:m]

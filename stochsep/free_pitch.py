@@ -161,5 +161,7 @@ def free_pitch_study(config: Any = None, *, threads: int | None = None) -> xr.Da
             "cg_offset_m": float(sec["cg_offset"]),
             "pitch_damping": "strip theory" if cfg["aero"]["moment"]["pitch_damping"] is None else float(cfg["aero"]["moment"]["pitch_damping"]),
             "pitch_dt_s": float(cfg["integration"]["pitch_dt"]),
+            "pitch_method": str(cfg["integration"]["pitch_method"]),
+            "pitch_tol": float(cfg["integration"]["pitch_tol"]),
         },
     )  # fmt: skip

@@ -681,6 +681,16 @@ def _speed(v: float, top: float = math.inf) -> str:
     return f"≥ {v:.0f} m/s" if v >= top else f"{v:.0f} m/s"
 
 
+def _pitch_integrator(attrs: Any) -> str:
+    """The free attitude's integrator, as a free-pitch study's attributes record it."""
+    if attrs.get("pitch_method", "rk4") == "rk45":
+        return (
+            f"adaptive Dormand-Prince 5(4) steps at tolerance {float(attrs['pitch_tol']):g}"
+            f" (first step {float(attrs['pitch_dt_s']):g} s)"
+        )
+    return f"RK4 step {float(attrs['pitch_dt_s']):g} s"
+
+
 def free_pitch_section(ds: Any) -> list[str]:
     """The summary's section on the pitching dynamics, every sentence computed from ``ds``.
 
@@ -712,7 +722,7 @@ def free_pitch_section(ds: Any) -> list[str]:
         "moment (`aero.hold: free`: the normal force about the CG, the fraction `munk_factor` "
         "of the potential-flow Munk couple, crossflow pitch damping), starting at the sample's "
         f"α_B, over the {ds.attrs['grid']} envelope grid, turbulence {ds.attrs['turbulence']}, "
-        f"CG offset {float(ds.attrs['cg_offset_m']):g} m, RK4 step {float(ds.attrs['pitch_dt_s']):g} s.",
+        f"CG offset {float(ds.attrs['cg_offset_m']):g} m, {_pitch_integrator(ds.attrs)}.",
         "",
         f"Envelope impact probability (%, trapezoid rule) at initial pitch rate {q0:g}°/s, and "
         f"the release limit at P ≤ {target:g} (m/s):",

@@ -56,7 +56,14 @@ def test_edited_config_is_validated_again(validations):
 
 @pytest.mark.parametrize(
     ("key", "value"),
-    [("aircraft.mass", -1.0), ("aero.model", "panel"), ("integration.dt", "x")],
+    [
+        ("aircraft.mass", -1.0),
+        ("aero.model", "panel"),
+        ("integration.dt", "x"),
+        ("integration.pitch_method", "euler"),
+        ("integration.pitch_tol", 0.0),
+        ("integration.pitch_tol", 0.02),
+    ],
 )
 def test_edited_config_with_a_bad_value_is_refused(key, value):
     cfg = stochsep.load_config()

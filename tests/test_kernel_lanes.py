@@ -167,20 +167,27 @@ def test_turbulent_path_overrun_falls_back_to_the_general_path():
     _assert_bit_identical(_batch(fine, 2), _reference(fine))
 
 
-@pytest.mark.parametrize("pitch_dt", [0.02, 0.1])
-def test_free_attitude_lanes_equal_run_one_bitwise(pitch_dt):
+@pytest.mark.parametrize(
+    ("method", "pitch_dt", "tol"),
+    [("rk4", 0.02, 1e-6), ("rk4", 0.1, 1e-6), ("rk45", 0.02, 1e-6), ("rk45", 0.02, 1e-3)],
+)
+def test_free_attitude_lanes_equal_run_one_bitwise(method, pitch_dt, tol):
     # calm free Hoerner rows run on the free lane variant, turbulent ones on run_one: every
     # output (theta at the closest approach too) equal to run_one's, for 1 and 2 threads and
     # in pieces; initial pitch rates of +-60 degree/s and the full Munk couple, so that stores
-    # tumble and some strike (at 0.1 s steps turn the attitude by more than kernel._TURN_MAX,
-    # where both kernels take its cos and sin from libm again)
+    # tumble and some strike (at 0.1 s RK4 steps, and rk45's at the loose 1e-3, turn the
+    # attitude by more than kernel._TURN_MAX, where both kernels take its cos and sin from libm
+    # again; rk45's steps are rejected and retried, each lane on its own)
     n = 1500
     ds = _samples(n, 37, ("none", "none", "strong"))
     ds["pitch_rate"] = ("sample", np.random.default_rng(37).uniform(-60.0, 60.0, n))
     cfg = _config("free")
     cfg["aero"]["moment"] = dict(cfg["aero"]["moment"], munk_factor=1.0, cg_offset=0.05)
-    cfg["integration"] = dict(cfg["integration"], pitch_dt=pitch_dt)
+    cfg["integration"] = dict(
+        cfg["integration"], pitch_dt=pitch_dt, pitch_method=method, pitch_tol=tol
+    )
     args = list(_kernel_inputs(_build(ds, cfg)))
+    assert args[2][kernel.G_PITCH_TOL] == (tol if method == "rk45" else 0.0)
     off, _plain, _turb, _general, free = kernel._blocks(args[1], args[2], 0, n)
     assert free.size > 0 and 0 < off.size < n
     ref = _reference(args)

@@ -85,6 +85,10 @@ def test_a_zero_table_without_damping_is_pitch_attitude_bit_for_bit(tmp_path):
     table = _write(tmp_path / "zero.csv", [-180.0, 0.0, 180.0], [0.0, 0.0, 0.0])
     ds = random_paper_samples(200, 8, levels=("none", "strong"))
     free = _config(table=str(table), pitch_damping=0.0, cg_offset=0.1)
+    # on RK4's fixed steps, at the held attitude's step: the same steps
+    free = stochsep.load_config(
+        {**free, "integration": {**free["integration"], "pitch_method": "rk4"}}
+    )
     base = stochsep.load_config()
     held = stochsep.load_config(
         {

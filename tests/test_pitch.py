@@ -65,12 +65,13 @@ def test_oblate_spheroid_tends_to_the_sphere_and_the_disk():
 
 
 # ---------------------------------------------------------------- kernel-level closed forms
-def _uncoupled(theta0, q0, *, km, dl, munk, cmq, hcd0, V=70.0, L=0.9, dt=0.01, t_max=3.0):
+def _uncoupled(theta0, q0, *, km, dl, munk, cmq, hcd0, V=70.0, L=0.9, dt=0.01, t_max=3.0, tol=0.0):
     """One free-attitude trajectory with the translation switched off (no drag, lift, gravity).
 
     The store then moves with the air at (V, 0) and alpha = theta, so the attitude obeys
     theta'' = km V^2 (-hcd0 dl sin theta + munk sin 2 theta + cmq theta' L / (2 V)).
-    Returns the record (t, ..., theta, q).
+    ``tol`` > 0: the adaptive Dormand-Prince step at that tolerance (dt its first step), else
+    RK4 at the fixed step dt. Returns the record (t, ..., theta, q).
     """
     p = np.zeros(layout.NP_FREE)
     p[layout.P_V] = V
@@ -90,6 +91,7 @@ def _uncoupled(theta0, q0, *, km, dl, munk, cmq, hcd0, V=70.0, L=0.9, dt=0.01, t
     G = np.zeros(layout.NG)
     G[layout.G_DT], G[layout.G_TMAX], G[layout.G_PITCH_DT] = 0.2, t_max, dt
     G[layout.G_HK], G[layout.G_HCD0] = 0.0, hcd0  # no crossflow: C_N = hcd0 sin alpha
+    G[layout.G_PITCH_TOL] = tol
     rec = np.full((round(t_max / dt) + 2, layout.NREC), np.nan)
     out = np.zeros(layout.NOUT)
     tb, tcl, tcd = np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))
@@ -137,10 +139,56 @@ def test_zero_damping_conserves_the_pitch_energy():
     assert drift[0.01] / drift[0.005] > 16.0
 
 
+def test_the_adaptive_step_follows_the_analytic_oscillation_to_its_tolerance():
+    # the small oscillation above on rk45's Dormand-Prince steps: at tolerance 1e-9 (1e-6 of
+    # theta0) it stays within 3e-6 theta0 of the analytic solution at every step, in fewer
+    # steps than RK4 takes at 0.01 s; ten times the tolerance, ten times the step count's
+    # error at most and fewer steps
+    km, dl, hcd0, cmq, V, L = 0.06, 0.2, 0.26, -0.2, 70.0, 0.9
+    theta0 = 1e-3
+    w0 = math.sqrt(km * V * V * hcd0 * dl)
+    zeta = -km * V * cmq * (L / 2) / (2.0 * w0)
+    wd = w0 * math.sqrt(1.0 - zeta * zeta)
+    err, steps = {}, {}
+    for tol in (1e-9, 1e-8):
+        rec = _uncoupled(
+            theta0, 0.0, km=km, dl=dl, munk=0.0, cmq=cmq, hcd0=hcd0, V=V, L=L, t_max=4.0, tol=tol
+        )
+        t = rec[:, layout.R_T]
+        exact = theta0 * np.exp(-zeta * w0 * t) * (np.cos(wd * t) + zeta * w0 / wd * np.sin(wd * t))
+        assert t[-1] == pytest.approx(4.0, abs=1e-12)
+        err[tol] = np.abs(rec[:, layout.R_THETA] - exact).max()
+        steps[tol] = t.size - 1
+    assert err[1e-9] < 3e-6 * theta0
+    assert err[1e-9] < err[1e-8] < 30.0 * err[1e-9]
+    assert steps[1e-8] < steps[1e-9] < 400  # (RK4 at 0.01 s: 400 steps)
+    assert np.all(np.diff(t) <= 0.2 + 1e-12)  # (no step longer than integration.dt)
+
+
+def test_the_adaptive_step_conserves_the_pitch_energy_to_its_tolerance():
+    km, munk, V = 0.06, 0.3, 70.0
+    swing = km * V * V * munk
+    drift = {}
+    for tol in (1e-7, 1e-9):
+        rec = _uncoupled(
+            math.radians(60.0), 0.0, km=km, dl=0.0, munk=munk, cmq=0.0, hcd0=0.26, V=V, tol=tol
+        )
+        th, q = rec[:, layout.R_THETA], rec[:, layout.R_Q]
+        energy = 0.5 * q * q + 0.5 * km * V * V * munk * np.cos(2.0 * th)
+        assert th.max() > math.radians(115.0)
+        drift[tol] = np.abs(energy - energy[0]).max() / swing
+    assert drift[1e-9] < 1e-7
+    assert drift[1e-7] / drift[1e-9] > 10.0  # (tolerance 100 times: fifth order, about 40)
+
+
 # ---------------------------------------------------------------- reduction and second method
 def test_free_without_moment_is_pitch_attitude_bit_for_bit():
+    # on RK4's fixed steps (pitch_method rk4), at the held attitude's step: the same steps
     ds = random_paper_samples(300, 5, levels=("none", "strong"))
     free = _free_config(munk_factor=0.0, cg_offset=0.0, pitch_damping=0.0)
+    free = stochsep.load_config(
+        {**free, "integration": {**free["integration"], "pitch_method": "rk4"}}
+    )
     base = stochsep.load_config()
     held = stochsep.load_config(
         {
@@ -320,6 +368,22 @@ def test_a_free_table_must_span_the_release_angles_and_flight_may_not_leave_it(t
     # full Munk couple at 20 degree: the store overshoots broadside, beyond the table's 90
     with pytest.raises(InputError, match=r"sample index 0 .*left the aerodynamic table"):
         stochsep.evaluate(make_samples(33.0, 0.9, 0.3, 75.0, 20.0), cfg)
+
+
+def test_adaptive_trajectory_records_every_step():
+    # rk45 takes more steps than t_max / pitch_dt here (a first step of 0.5 s, a tight
+    # tolerance): the record still has one row per step, to the end, as the outputs say
+    base = _free_config(munk_factor=1.0)
+    cfg = stochsep.load_config(
+        {**base, "integration": {**base["integration"], "pitch_dt": 0.5, "pitch_tol": 1e-9}}
+    )
+    tr = stochsep.trajectory(cfg, mass=33.0, length=0.9, diameter=0.3, airspeed=70.0, alpha=10.0)
+    t = tr["time"].values
+    assert t.size > 5.0 / 0.5 + 2 and np.all(np.isfinite(tr["theta"].values))
+    assert t[-1] == pytest.approx(tr.attrs["t_end"], abs=0.0) and np.all(np.diff(t) > 0)
+    loose = stochsep.load_config({**cfg, "integration": {**cfg["integration"], "pitch_tol": 1e-6}})
+    ref = stochsep.trajectory(loose, mass=33.0, length=0.9, diameter=0.3, airspeed=70.0, alpha=10.0)
+    assert abs(tr.attrs["min_clearance"] - ref.attrs["min_clearance"]) < 5e-4
 
 
 def test_cli_trajectory_plots_the_attitude(tmp_path):

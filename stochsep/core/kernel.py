@@ -11,7 +11,9 @@ Model (MODEL.md §5, §7). Earth (air-mass) frame E, x forward, z up. The door m
     a   = (rho S / 2m) |w| (-C_D w + C_L J w) - (0, g),     J w = (-w_z, w_x)
     p'  = v - (V, 0),   v' = a
 
-Fixed-step classical RK4. Between steps the relative path is the cubic Hermite interpolant of
+Fixed-step classical RK4; a free attitude (MODEL.md §8a) by default on adaptive Dormand-Prince
+5(4) steps instead (:func:`_free_dp_step`, G_PITCH_TOL > 0; each lane with its own step, a
+rejected step retried from the same state). Between steps the relative path is the cubic Hermite interpolant of
 (p, p') at the two ends (fourth-order accurate, like the integrator), and the distance to the
 tail chord (a fixed segment in the door-relative frame, because the aircraft flies straight at
 constant attitude) is minimised over it whenever the distance has an interior minimum in the
@@ -36,7 +38,9 @@ is a loop over the four stages in :func:`run_one` (the reference), one stage fun
 per stage on the general lane path (:func:`_general_stage`, one lane loop per stage because
 its gusts are generated stage by stage), and the straight-line :func:`_lane_step` of the plain
 and turbulent lane paths (the whole step in registers, one lane loop) and
-:func:`_lane_free_step` of the free-attitude lanes. A new state is added to :func:`run_one`'s
+:func:`_lane_free_step` of the free-attitude lanes. The adaptive free step is one function,
+:func:`_free_dp_step` (its stages :func:`_dp_stage`, its controller :func:`_dp_next`), that
+:func:`run_one` and the free lanes both call. A new state is added to :func:`run_one`'s
 loop and, if the lanes carry it, to those.
 """
 
@@ -69,6 +73,7 @@ from stochsep.core.layout import (
     G_HCD0,
     G_HK,
     G_PITCH_DT,
+    G_PITCH_TOL,
     G_TMAX,
     I_LEVEL,
     I_MODE,
@@ -407,6 +412,20 @@ def _hermite(s, h, p0x, p0z, q0x, q0z, p1x, p1z, q1x, q1z):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _hermite1(s, h, y0, d0, y1, d1):
+    """Cubic Hermite of a scalar at s in [0, 1] from its values and rates at a step's ends.
+
+    In the form y0 + (3 s^2 - 2 s^3)(y1 - y0) + ..., which is y0 exactly when the scalar does
+    not move (y1 = y0, no rates): an attitude held stays its value.
+    """
+    s2 = s * s
+    s3 = s2 * s
+    return y0 + (
+        (3.0 * s2 - 2.0 * s3) * (y1 - y0) + (s3 - 2.0 * s2 + s) * h * d0 + (s3 - s2) * h * d1
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _slope(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
     """Squared distance at s on the Hermite path and the sign-carrying slope of the distance."""
     x, z, dx, dz = _hermite(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
@@ -604,6 +623,184 @@ def _free_rhs(vx, vz, ug, wg, q, st, ct, kk, cmode, g, hk, hcd0, tb, tcl, tcd, k
     return a_x, a_z, qd, f | fm
 
 
+#: Dormand-Prince 5(4) (Dormand & Prince 1980, the pair of scipy's RK45): stage nodes c_i and
+#: coefficients a_ij, the fifth-order weights b_i (b_2 = 0; the seventh stage is the end point,
+#: first-same-as-last) and the error weights e_i = b_i - b^_i (e_2 = 0)
+_C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
+_A21 = 1.0 / 5.0
+_A31, _A32 = 3.0 / 40.0, 9.0 / 40.0
+_A41, _A42, _A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+_A51, _A52, _A53, _A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+_A61, _A62, _A63 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0
+_A64, _A65 = 49.0 / 176.0, -5103.0 / 18656.0
+_B1, _B3, _B4, _B5, _B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+_E1, _E3, _E4 = 71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0
+_E5, _E6, _E7 = -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0
+#: the same tableau as arrays, for :func:`run_one`'s loop over the stages (row i - 1: stage i's
+#: node and coefficients; the last row is b, the end point's)
+_DP_C = np.array([0.0, _C2, _C3, _C4, _C5, 1.0, 1.0])
+_DP_A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [_A21, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [_A31, _A32, 0.0, 0.0, 0.0, 0.0],
+        [_A41, _A42, _A43, 0.0, 0.0, 0.0],
+        [_A51, _A52, _A53, _A54, 0.0, 0.0],
+        [_A61, _A62, _A63, _A64, _A65, 0.0],
+        [_B1, 0.0, _B3, _B4, _B5, _B6],
+    ]
+)
+_DP_E = np.array([_E1, 0.0, _E3, _E4, _E5, _E6, _E7])
+
+
+#: the adaptive step's controller: bounds on a step's change, its safety factor, and the step
+#: (s) below which a step is taken whatever its error estimate
+_FAC_MIN = 0.2
+_FAC_MAX = 10.0
+_SAFETY = 0.9
+_H_MIN = 1e-6
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _dp_stage(y, inc, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z):  # fmt: skip
+    """A Dormand-Prince stage of a free attitude at t + ch, from the step's start.
+
+    The start advanced by the stage's increments (dx of the door-relative x for its gust; dvx,
+    dvz, dq; dth of theta, the cos and sin turned by :func:`_turn`). ``gusty``: the gust at the
+    stage's earth x.
+
+    The floats travel in tuples (a call of more than 30 arguments is compiled as a call with
+    ``*args``, which numba's inliner refuses): y = (px, pz, vx, vz, q, c0, s0, t) of the step's
+    start, inc = (ch, dx, dvx, dvz, dq, dth), ae = (V, kk, g, hk, hcd0), co = (km, dl, munk,
+    cmq0, csd, lh). Returns the stage's velocity (m/s), q (rad/s), cos and sin of theta,
+    acceleration (m/s^2), q' (rad/s^2) and flag (:func:`_free_rhs`).
+    """
+    px, _pz, vx, vz, q, c0, s0, t = y
+    ch, dx, dvx, dvz, dq, dth = inc
+    V, kk, g, hk, hcd0 = ae
+    vsx = vx + dvx
+    vsz = vz + dvz
+    qs = q + dq
+    cs, ss = _turn(c0, s0, dth)
+    ug = 0.0
+    wg = 0.0
+    if gusty:
+        ug, wg = _gust_at(px + dx + V * (t + ch), dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+    a_x, a_z, qd, f = _free_rhs(
+        vsx, vsz, ug, wg, qs, ss, cs, kk, cmode, g, hk, hcd0, tb, tcl, tcd,
+        co[0], co[1], co[2], co[3], co[4], co[5], cmt, cmb, cmc,
+    )  # fmt: skip
+    return vsx, vsz, qs, cs, ss, a_x, a_z, qd, f
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _err2(e, y0, y1, tol):
+    """A state's squared error estimate on its scale tol (1 + max(|y0|, |y1|)) (scipy's RK45)."""
+    r = e / (tol + tol * max(abs(y0), abs(y1)))
+    return r * r
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z):  # fmt: skip
+    """One Dormand-Prince 5(4) step of h seconds of a free attitude, from (p, v, theta, q).
+
+    The rates at the step's start (a1x, a1z, qd1) are the previous step's last stage (FSAL).
+    Both kernels call this one function (:func:`run_one`, and the free lanes with ``gusty``
+    False). Returns the fifth-order end state p1x, p1z, v1x, v1z, theta1, q1, the cos and sin of
+    theta1 (turned from c0, s0 by the step's change of theta), that change, the rates at the
+    end (a7x, a7z, qd7), the squared RMS of the error estimate over the six states on the
+    scales tol (1 + |y|) (the step is accepted when it is at most 1), and the stages' flags.
+    y = (px, pz, vx, vz, theta, q, c0, s0), k1 = (a1x, a1z, qd1); ae and co as
+    :func:`_dp_stage`'s.
+    """
+    px, pz, vx, vz, th, q, c0, s0 = y
+    a1x, a1z, qd1 = k1
+    V = ae[0]
+    y0 = (px, pz, vx, vz, q, c0, s0, t)
+    k1x = vx - V
+    v2x, _v2z, q2, _c, _s, a2x, a2z, qd2, f2 = _dp_stage(
+        y0, (_C2 * h,
+        h * (_A21 * k1x), h * (_A21 * a1x), h * (_A21 * a1z), h * (_A21 * qd1), h * (_A21 * q),
+        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+    )  # fmt: skip
+    k2x = v2x - V
+    v3x, v3z, q3, _c, _s, a3x, a3z, qd3, f3 = _dp_stage(
+        y0, (_C3 * h,
+        h * (_A31 * k1x + _A32 * k2x),
+        h * (_A31 * a1x + _A32 * a2x), h * (_A31 * a1z + _A32 * a2z),
+        h * (_A31 * qd1 + _A32 * qd2), h * (_A31 * q + _A32 * q2),
+        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+    )  # fmt: skip
+    k3x = v3x - V
+    v4x, v4z, q4, _c, _s, a4x, a4z, qd4, f4 = _dp_stage(
+        y0, (_C4 * h,
+        h * (_A41 * k1x + _A42 * k2x + _A43 * k3x),
+        h * (_A41 * a1x + _A42 * a2x + _A43 * a3x), h * (_A41 * a1z + _A42 * a2z + _A43 * a3z),
+        h * (_A41 * qd1 + _A42 * qd2 + _A43 * qd3), h * (_A41 * q + _A42 * q2 + _A43 * q3),
+        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+    )  # fmt: skip
+    k4x = v4x - V
+    v5x, v5z, q5, _c, _s, a5x, a5z, qd5, f5 = _dp_stage(
+        y0, (_C5 * h,
+        h * (_A51 * k1x + _A52 * k2x + _A53 * k3x + _A54 * k4x),
+        h * (_A51 * a1x + _A52 * a2x + _A53 * a3x + _A54 * a4x),
+        h * (_A51 * a1z + _A52 * a2z + _A53 * a3z + _A54 * a4z),
+        h * (_A51 * qd1 + _A52 * qd2 + _A53 * qd3 + _A54 * qd4),
+        h * (_A51 * q + _A52 * q2 + _A53 * q3 + _A54 * q4),
+        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+    )  # fmt: skip
+    k5x = v5x - V
+    v6x, v6z, q6, _c, _s, a6x, a6z, qd6, f6 = _dp_stage(
+        y0, (h,
+        h * (_A61 * k1x + _A62 * k2x + _A63 * k3x + _A64 * k4x + _A65 * k5x),
+        h * (_A61 * a1x + _A62 * a2x + _A63 * a3x + _A64 * a4x + _A65 * a5x),
+        h * (_A61 * a1z + _A62 * a2z + _A63 * a3z + _A64 * a4z + _A65 * a5z),
+        h * (_A61 * qd1 + _A62 * qd2 + _A63 * qd3 + _A64 * qd4 + _A65 * qd5),
+        h * (_A61 * q + _A62 * q2 + _A63 * q3 + _A64 * q4 + _A65 * q5),
+        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+    )  # fmt: skip
+    k6x = v6x - V
+    dx = h * (_B1 * k1x + _B3 * k3x + _B4 * k4x + _B5 * k5x + _B6 * k6x)
+    dth = h * (_B1 * q + _B3 * q3 + _B4 * q4 + _B5 * q5 + _B6 * q6)
+    v7x, v7z, q7, c7, s7, a7x, a7z, qd7, f7 = _dp_stage(
+        y0, (h, dx,
+        h * (_B1 * a1x + _B3 * a3x + _B4 * a4x + _B5 * a5x + _B6 * a6x),
+        h * (_B1 * a1z + _B3 * a3z + _B4 * a4z + _B5 * a5z + _B6 * a6z),
+        h * (_B1 * qd1 + _B3 * qd3 + _B4 * qd4 + _B5 * qd5 + _B6 * qd6),
+        dth,
+        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+    )  # fmt: skip
+    p1x = px + dx
+    p1z = pz + h * (_B1 * vz + _B3 * v3z + _B4 * v4z + _B5 * v5z + _B6 * v6z)
+    th1 = th + dth
+    e2 = (
+        _err2(h * (_E1 * k1x + _E3 * k3x + _E4 * k4x + _E5 * k5x + _E6 * k6x + _E7 * (v7x - V)), px, p1x, tol)
+        + _err2(h * (_E1 * vz + _E3 * v3z + _E4 * v4z + _E5 * v5z + _E6 * v6z + _E7 * v7z), pz, p1z, tol)
+        + _err2(h * (_E1 * a1x + _E3 * a3x + _E4 * a4x + _E5 * a5x + _E6 * a6x + _E7 * a7x), vx, v7x, tol)
+        + _err2(h * (_E1 * a1z + _E3 * a3z + _E4 * a4z + _E5 * a5z + _E6 * a6z + _E7 * a7z), vz, v7z, tol)
+        + _err2(h * (_E1 * q + _E3 * q3 + _E4 * q4 + _E5 * q5 + _E6 * q6 + _E7 * q7), th, th1, tol)
+        + _err2(h * (_E1 * qd1 + _E3 * qd3 + _E4 * qd4 + _E5 * qd5 + _E6 * qd6 + _E7 * qd7), q, q7, tol)
+    ) / 6.0  # fmt: skip
+    f = f2 | f3 | f4 | f5 | f6 | f7
+    return p1x, p1z, v7x, v7z, th1, q7, c7, s7, dth, a7x, a7z, qd7, e2, f
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _dp_next(h, e2, rejected, hmax):
+    """The adaptive step's next length (s) after a step of h with error e2 (:func:`_free_dp_step`).
+
+    h times 0.9 err^(-1/4) (err = sqrt(e2); the exponent by square roots, so that the lanes'
+    loop holds no libm call; 1/5 is the asymptotic choice of a fifth-order pair), within
+    [0.2, 10] times h, at most 1 after a rejection (``rejected``: this step's or the one
+    before), and at most hmax.
+    """
+    fac = _FAC_MAX if e2 == 0.0 else _SAFETY / math.sqrt(math.sqrt(math.sqrt(e2)))
+    fac = min(_FAC_MAX, max(_FAC_MIN, fac))
+    if rejected:
+        fac = min(fac, 1.0)
+    return min(h * fac, hmax)
+
+
 @njit(cache=True, error_model="numpy")
 def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     """Integrate one trajectory (the reference implementation; see :func:`run_batch`).
@@ -736,68 +933,157 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     if free:
         c0 = math.cos(th)
         s0 = math.sin(th)
+    # a free attitude's adaptive Dormand-Prince 5(4) (G_PITCH_TOL > 0): its next step, whether
+    # the last attempt was rejected, and the rates at the step's start (first same as last)
+    dp = free and G[G_PITCH_TOL] > 0.0
+    tol = G[G_PITCH_TOL]
+    K = np.empty((6, 7))  # the stages' rates of (x, z, vx, vz, theta, q)
+    inc = np.empty(6)  # a stage's increments of them
+    hmax = G[G_DT]
+    hdp = dt
+    rejected = False
+    a1x = a1z = qd1 = 0.0
+    if dp:
+        _v, _w, _q, _c, _s, a1x, a1z, qd1, f = _dp_stage(
+            (px, pz, vx, vz, q, c0, s0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+            (V, kk, g, hk, hcd0), cmode, tb, tcl, tcd, (km, dl, munk, cmq0, csd, lh),
+            cmt, cmb, cmc, turbulent, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        )  # fmt: skip
+        flags |= f
     while t < t_max - 1e-12:
-        h = dt
+        h = hdp if dp else dt
         if t + h > t_max:
             h = t_max - t
-        # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x.
-        # Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the
-        # previous stage's rates; the sums accumulate k1 + 2 k2 + 2 k3 + k4 as _rk4_sum does.
-        # A free attitude's stages take the cos and sin of their theta by turning those of the
-        # step's start (:func:`_turn`), and the step's end turns them on by the step's change
-        # of theta (from libm after a turn of more than _TURN_MAX): no libm call in the lanes'
-        # step loop (:func:`_lane_free_step`).
-        a_x = a_z = kx = qs = qd = 0.0
-        skx = skz = sax = saz = sq = sqd = 0.0
-        cs = c0
-        ss = s0
-        for s in range(4):
-            ch = h if s == 3 else 0.5 * h
-            if s == 0:
-                vsx = vx
-                vsz = vz
-                xs = px + V * t
-                qs = q
-            else:
-                vsx = _stage(vx, ch, a_x)
-                vsz = _stage(vz, ch, a_z)
-                xs = _stage_x(px, t, V, ch, kx)
-                cs, ss = _turn(c0, s0, ch * qs)  # (theta + ch q of the previous stage)
-                qs = _stage(q, ch, qd)
-            if turbulent:
-                ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
-            if free:
-                a_x, a_z, qd, f = _free_rhs(
-                    vsx, vsz, ug, wg, qs, ss, cs, kk, cmode, g, hk, hcd0, tb, tcl, tcd,
-                    km, dl, munk, cmq0, csd, lh, cmt, cmb, cmc,
+        qa = q  # (the pitch rate at the step's start: theta's path over the step)
+        if dp:
+            # _free_dp_step's stages as a loop (one inlined stage, a seventh of the code to
+            # compile), each sum in its order and without its zero terms: the same arithmetic
+            K[0, 0] = vx - V
+            K[1, 0] = vz
+            K[2, 0] = a1x
+            K[3, 0] = a1z
+            K[4, 0] = q
+            K[5, 0] = qd1
+            y0 = (px, pz, vx, vz, q, c0, s0, t)
+            c1 = s1 = a7x = a7z = qd7 = 0.0
+            f = 0
+            for i in range(1, 7):
+                for r in range(6):
+                    acc = _DP_A[i, 0] * K[r, 0]
+                    for j in range(1, i):
+                        if _DP_A[i, j] != 0.0:
+                            acc = acc + _DP_A[i, j] * K[r, j]
+                    inc[r] = h * acc
+                vsx, vsz, qs, cs, ss, a_x, a_z, qd, fs = _dp_stage(
+                    y0, (_DP_C[i] * h, inc[0], inc[2], inc[3], inc[5], inc[4]),
+                    (V, kk, g, hk, hcd0), cmode, tb, tcl, tcd, (km, dl, munk, cmq0, csd, lh),
+                    cmt, cmb, cmc, turbulent, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
                 )  # fmt: skip
-            else:
-                a_x, a_z, _sa, _ca, _cl, _cd, _wn, f = _rhs(
-                    vsx, vsz, ug, wg, kk, cl, cd, mode != 0, mode,
-                    sth, cth, g, hk, hcd0, tb, tcl, tcd,
-                )  # fmt: skip
+                f |= fs
+                K[0, i] = vsx - V
+                K[1, i] = vsz
+                K[2, i] = a_x
+                K[3, i] = a_z
+                K[4, i] = qs
+                K[5, i] = qd
+                if i == 6:
+                    p1x = px + inc[0]
+                    p1z = pz + inc[1]
+                    v1x = vsx
+                    v1z = vsz
+                    dth = inc[4]
+                    th1 = th + dth
+                    q1 = qs
+                    c1 = cs
+                    s1 = ss
+                    a7x = a_x
+                    a7z = a_z
+                    qd7 = qd
+            Y0 = (px, pz, vx, vz, th, q)
+            Y1 = (p1x, p1z, v1x, v1z, th1, q1)
+            e2 = 0.0
+            for r in range(6):
+                acc = _DP_E[0] * K[r, 0]
+                for j in range(2, 7):
+                    acc = acc + _DP_E[j] * K[r, j]
+                term = _err2(h * acc, Y0[r], Y1[r], tol)
+                e2 = term if r == 0 else e2 + term
+            e2 = e2 / 6.0
+            acc = not (e2 > 1.0) or h <= _H_MIN
+            hdp = _dp_next(h, e2, rejected or not acc, hmax)
+            if not acc:
+                rejected = True
+                continue
+            rejected = False
             flags |= f
-            kx = vsx - V
-            skx = _rk4_acc(skx, s, kx)
-            skz = _rk4_acc(skz, s, vsz)
-            sax = _rk4_acc(sax, s, a_x)
-            saz = _rk4_acc(saz, s, a_z)
-            sq = _rk4_acc(sq, s, qs)
-            sqd = _rk4_acc(sqd, s, qd)
-        h6 = h / 6.0
-        p1x = px + h6 * skx
-        p1z = pz + h6 * skz
-        v1x = vx + h6 * sax
-        v1z = vz + h6 * saz
-        th1 = th
-        if free:
-            dth = h6 * sq
-            th1 = th + dth
-            c0, s0 = _turn(c0, s0, dth)
+            a1x = a7x
+            a1z = a7z
+            qd1 = qd7
+            c0 = c1
+            s0 = s1
             if abs(dth) > _TURN_MAX:
                 c0 = math.cos(th1)
                 s0 = math.sin(th1)
-            q = q + h6 * sqd
+            q = q1
+        else:
+            # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x.
+            # Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the
+            # previous stage's rates; the sums accumulate k1 + 2 k2 + 2 k3 + k4 as _rk4_sum does.
+            # A free attitude's stages take the cos and sin of their theta by turning those of the
+            # step's start (:func:`_turn`), and the step's end turns them on by the step's change
+            # of theta (from libm after a turn of more than _TURN_MAX): no libm call in the lanes'
+            # step loop (:func:`_lane_free_step`).
+            a_x = a_z = kx = qs = qd = 0.0
+            skx = skz = sax = saz = sq = sqd = 0.0
+            cs = c0
+            ss = s0
+            for s in range(4):
+                ch = h if s == 3 else 0.5 * h
+                if s == 0:
+                    vsx = vx
+                    vsz = vz
+                    xs = px + V * t
+                    qs = q
+                else:
+                    vsx = _stage(vx, ch, a_x)
+                    vsz = _stage(vz, ch, a_z)
+                    xs = _stage_x(px, t, V, ch, kx)
+                    cs, ss = _turn(c0, s0, ch * qs)  # (theta + ch q of the previous stage)
+                    qs = _stage(q, ch, qd)
+                if turbulent:
+                    ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+                if free:
+                    a_x, a_z, qd, f = _free_rhs(
+                        vsx, vsz, ug, wg, qs, ss, cs, kk, cmode, g, hk, hcd0, tb, tcl, tcd,
+                        km, dl, munk, cmq0, csd, lh, cmt, cmb, cmc,
+                    )  # fmt: skip
+                else:
+                    a_x, a_z, _sa, _ca, _cl, _cd, _wn, f = _rhs(
+                        vsx, vsz, ug, wg, kk, cl, cd, mode != 0, mode,
+                        sth, cth, g, hk, hcd0, tb, tcl, tcd,
+                    )  # fmt: skip
+                flags |= f
+                kx = vsx - V
+                skx = _rk4_acc(skx, s, kx)
+                skz = _rk4_acc(skz, s, vsz)
+                sax = _rk4_acc(sax, s, a_x)
+                saz = _rk4_acc(saz, s, a_z)
+                sq = _rk4_acc(sq, s, qs)
+                sqd = _rk4_acc(sqd, s, qd)
+            h6 = h / 6.0
+            p1x = px + h6 * skx
+            p1z = pz + h6 * skz
+            v1x = vx + h6 * sax
+            v1z = vz + h6 * saz
+            th1 = th
+            if free:
+                dth = h6 * sq
+                th1 = th + dth
+                c0, s0 = _turn(c0, s0, dth)
+                if abs(dth) > _TURN_MAX:
+                    c0 = math.cos(th1)
+                    s0 = math.sin(th1)
+                q = q + h6 * sqd
         q0x = vx - V
         q0z = vz
         q1x = v1x - V
@@ -818,7 +1104,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                 tbest = t + sm * h
                 bpx = x
                 bpz = z
-                bth = th + sm * (th1 - th)  # (linear in the step: the attitude's output only)
+                bth = _hermite1(sm, h, th, qa, th1, q)  # (cubic in the step, as the path)
         t += h
         steps += 1
         px = p1x
@@ -943,7 +1229,10 @@ _IDX = _WW + _WIN
 _TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = range(_IDX + 1, _IDX + 12)
 #: the step just taken (s), for the refinement inside it (_H is by then the next step's)
 _OH = _IDX + 12
-_NF = _IDX + 13
+#: the free path's pitch rate at the step's start; with the adaptive step (G_PITCH_TOL > 0)
+#: the rates at the step's start (first same as last) and whether the last attempt failed
+_OQ, _A1X, _A1Z, _QD1, _REJ = range(_IDX + 13, _IDX + 18)
+_NF = _IDX + 18
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 _NIL = 7
@@ -1361,10 +1650,12 @@ def _lane_state(F, l):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt):
+def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, acc):
     """End-point clearance and the refinement / termination tests of a step to (p1, v1).
 
-    Also the size of the lane's next step (as :func:`_lane_h`).
+    Also the size of the lane's next step (as :func:`_lane_h`, dt the unclipped one). ``acc``:
+    whether the step is taken (True but for a rejected adaptive step, which leaves the lane's
+    state, time and step count as they were and only sets the next step's size).
     """
     q0x = vx - V
     q0z = vz
@@ -1380,8 +1671,8 @@ def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, d
         F[_IEE * LANES + l],
     )
     best = F[_BEST * LANES + l]
-    better = d1 < best
-    tn = t + h
+    better = (d1 < best) & acc
+    tn = t + h if acc else t
     F[_BEST * LANES + l] = d1 if better else best
     F[_TBEST * LANES + l] = tn if better else F[_TBEST * LANES + l]
     F[_BPX * LANES + l] = p1x if better else F[_BPX * LANES + l]
@@ -1389,23 +1680,24 @@ def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, d
     ref = (F[_N0X * LANES + l] * q0x + F[_N0Z * LANES + l] * q0z < 0.0) & (
         n1x * q1x + n1z * q1z > 0.0
     )
-    F[_REF * LANES + l] = 1.0 if ref else 0.0
+    F[_REF * LANES + l] = 1.0 if ref & acc else 0.0
     F[_OPX * LANES + l] = px
     F[_OPZ * LANES + l] = pz
     F[_OQX * LANES + l] = q0x
     F[_OQZ * LANES + l] = q0z
     F[_OT * LANES + l] = t
     F[_OH * LANES + l] = h
-    F[_PX * LANES + l] = p1x
-    F[_PZ * LANES + l] = p1z
-    F[_VX * LANES + l] = v1x
-    F[_VZ * LANES + l] = v1z
-    F[_N0X * LANES + l] = n1x
-    F[_N0Z * LANES + l] = n1z
+    F[_PX * LANES + l] = p1x if acc else px
+    F[_PZ * LANES + l] = p1z if acc else pz
+    F[_VX * LANES + l] = v1x if acc else vx
+    F[_VZ * LANES + l] = v1z if acc else vz
+    F[_N0X * LANES + l] = n1x if acc else F[_N0X * LANES + l]
+    F[_N0Z * LANES + l] = n1z if acc else F[_N0Z * LANES + l]
     F[_T * LANES + l] = tn
-    F[_STEPS * LANES + l] = F[_STEPS * LANES + l] + 1.0
-    done = (F[_CA * LANES + l] * p1x + F[_SA * LANES + l] * p1z < F[_XLIM * LANES + l]) | (
-        not (tn < t_max - 1e-12)
+    F[_STEPS * LANES + l] = F[_STEPS * LANES + l] + (1.0 if acc else 0.0)
+    done = acc & (
+        (F[_CA * LANES + l] * p1x + F[_SA * LANES + l] * p1z < F[_XLIM * LANES + l])
+        | (not (tn < t_max - 1e-12))
     )
     F[_DONE * LANES + l] = 1.0 if done else 0.0
     hn = t_max - tn if tn + dt > t_max else dt
@@ -1586,7 +1878,25 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
     return int(span / dx) + _STEP_AHEAD + 3 * _WIN
 
 
-def _lanes_variant(TURB, GENERAL, FREE=False):
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_free_rates(F, l, g, hk, hcd0, tb, tcl, tcd, gbuf, nbuf, gust_table, rngs, gst):
+    """The rates at lane l's loaded state: the adaptive free step's first (first same as last)."""
+    _v, _w, _q, _c, _s, a1x, a1z, qd1, _f = _dp_stage(
+        (F[_PX * LANES + l], F[_PZ * LANES + l], F[_VX * LANES + l], F[_VZ * LANES + l],
+         F[_Q * LANES + l], F[_CTH * LANES + l], F[_STH * LANES + l], 0.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (F[_V * LANES + l], F[_KK * LANES + l], g, hk, hcd0),
+        MODE_HOERNER, tb, tcl, tcd,
+        (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
+         F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
+        False, tb, tcl, False, 1.0, 0, gbuf, nbuf, gust_table, rngs, gst, _NO_Z,
+    )  # fmt: skip
+    F[_A1X * LANES + l] = a1x
+    F[_A1Z * LANES + l] = a1z
+    F[_QD1 * LANES + l] = qd1
+    F[_REJ * LANES + l] = 0.0
+
+
+def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
     """The lane kernel for rows [lo, hi), compiled on its own for one set of flags.
 
     TURB, GENERAL, FREE (constants of the closure): none, every row is mode 0 without
@@ -1594,7 +1904,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
     points generated in a column block before the lanes start, and more before a step whose
     bound on the advance, ``slack`` in m/s in it, passes them); GENERAL, modes 0/1 and
     turbulence per lane (gust points generated stage by stage); FREE, calm rows of Hoerner's
-    model with the attitude free (:func:`_lane_free_step`, the pitch step). The kernel returns 0, or the
+    model with the attitude free, with DP on adaptive Dormand-Prince steps (:func:`_free_dp_step`,
+    G_PITCH_TOL > 0), else on RK4's fixed steps (:func:`_lane_free_step`): two variants, so that
+    each compiles one step loop (the driver is chosen by G_PITCH_TOL). The kernel returns 0, or the
     step count at which the turbulent path found a stage outside the gust points generated for
     the step (the rows must then be run again on the general path).
 
@@ -1613,6 +1925,8 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
         if hi - lo > COLS:
             raise ValueError("lane kernel: more rows than a column block holds (COLS)")
         dt = G[G_PITCH_DT] if FREE else G[G_DT]
+        tol = G[G_PITCH_TOL]
+        hmax = G[G_DT]
         t_max = G[G_TMAX]
         g = G[G_G]
         hk = G[G_HK]
@@ -1651,6 +1965,10 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
         for l in range(LANES):
             if nxt < hi:
                 _lane_load(F, L, l, nxt, P, I, G, FREE)
+                if FREE and DP:
+                    _lane_free_rates(
+                        F, l, g, hk, hcd0, tb, tcl, tcd, gbuf, nbuf, gust_table, rngs, gst
+                    )
                 if GENERAL:
                     _lane_gusts_load(
                         F, L, l, nxt, lo, I, gust_table, U, Fv, cg, colof, rngs, gst, gbuf, nbuf
@@ -1729,9 +2047,49 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                         | (jmax > _WIN - 2.0)
                         | (kb + jmax + 1.0 >= F[_NBF * LANES + l])
                     )
-                    _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
+                    _lane_close_step(
+                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, True
+                    )
                 if miss > 0:
                     return steps
+            elif FREE and DP:
+                for l in range(nl):
+                    px, pz, vx, vz, t, V = _lane_state(F, l)
+                    h = F[_H * LANES + l]
+                    th = F[_TH * LANES + l]
+                    q = F[_Q * LANES + l]
+                    c0 = F[_CTH * LANES + l]
+                    s0 = F[_STH * LANES + l]
+                    a1x = F[_A1X * LANES + l]
+                    a1z = F[_A1Z * LANES + l]
+                    qd1 = F[_QD1 * LANES + l]
+                    p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, a7x, a7z, qd7, e2, _f = _free_dp_step(
+                        (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), t, h, tol,
+                        (V, F[_KK * LANES + l], g, hk, hcd0), MODE_HOERNER, tb, tcl, tcd,
+                        (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
+                         F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
+                        False, tb, tcl, False, 1.0, 0, gbuf, nbuf, gust_table, rngs, gst, _NO_Z,
+                    )  # fmt: skip
+                    acc = (not (e2 > 1.0)) | (h <= _H_MIN)
+                    hn = _dp_next(h, e2, (F[_REJ * LANES + l] != 0.0) | (not acc), hmax)
+                    F[_OTH * LANES + l] = th
+                    F[_OQ * LANES + l] = q
+                    F[_TH * LANES + l] = th1 if acc else th
+                    F[_Q * LANES + l] = q1 if acc else q
+                    F[_CTH * LANES + l] = c1 if acc else c0
+                    F[_STH * LANES + l] = s1 if acc else s0
+                    F[_DTH * LANES + l] = dth if acc else 0.0
+                    F[_A1X * LANES + l] = a7x if acc else a1x
+                    F[_A1Z * LANES + l] = a7z if acc else a1z
+                    F[_QD1 * LANES + l] = qd7 if acc else qd1
+                    F[_REJ * LANES + l] = 0.0 if acc else 1.0
+                    _lane_close_step(
+                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, hn, acc
+                    )
+                    # the closest end point moved to this step's end exactly when its time did
+                    tn = t + h
+                    bth = F[_BTH * LANES + l]
+                    F[_BTH * LANES + l] = th1 if acc & (F[_TBEST * LANES + l] == tn) else bth
             elif FREE:
                 for l in range(nl):
                     px, pz, vx, vz, t, V = _lane_state(F, l)
@@ -1746,12 +2104,15 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                         tb, tcl, tcd,
                     )  # fmt: skip
                     F[_OTH * LANES + l] = th
+                    F[_OQ * LANES + l] = F[_Q * LANES + l]
                     F[_TH * LANES + l] = th1
                     F[_Q * LANES + l] = q1
                     F[_CTH * LANES + l] = c1
                     F[_STH * LANES + l] = s1
                     F[_DTH * LANES + l] = dth
-                    _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
+                    _lane_close_step(
+                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, True
+                    )
                     # the closest end point moved to this step's end exactly when its time did
                     tn = t + h
                     bth = F[_BTH * LANES + l]
@@ -1769,7 +2130,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                         (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
                     )  # fmt: skip
-                    _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt)
+                    _lane_close_step(
+                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, True
+                    )
             else:
                 # one lane loop per RK stage, the gust points generated stage by stage (the
                 # stage a constant at each call: its branches fold, the loops vectorise)
@@ -1791,7 +2154,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                         F, l, px, pz, vx, vz,
                         px + h6 * F[_SKX * LANES + l], pz + h6 * F[_SKZ * LANES + l],
                         vx + h6 * F[_SAX * LANES + l], vz + h6 * F[_SAZ * LANES + l],
-                        F[_T * LANES + l], F[_H * LANES + l], F[_V * LANES + l], t_max, dt,
+                        F[_T * LANES + l], F[_H * LANES + l], F[_V * LANES + l], t_max, dt, True,
                     )  # fmt: skip
             # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
             for l in range(LANES):
@@ -1823,15 +2186,25 @@ def _lanes_variant(TURB, GENERAL, FREE=False):
                         F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_OH * LANES + l]
                         F[_BPX * LANES + l] = x
                         F[_BPZ * LANES + l] = z
-                        if FREE:  # (linear in the step, as run_one)
-                            th0 = F[_OTH * LANES + l]
-                            F[_BTH * LANES + l] = th0 + sm * (F[_TH * LANES + l] - th0)
+                        if FREE:  # (cubic in the step, as run_one)
+                            F[_BTH * LANES + l] = _hermite1(
+                                sm,
+                                F[_OH * LANES + l],
+                                F[_OTH * LANES + l],
+                                F[_OQ * LANES + l],
+                                F[_TH * LANES + l],
+                                F[_Q * LANES + l],
+                            )
                 if F[_DONE * LANES + l] != 0.0:
                     _lane_finish(F, L, l, out, flags, P)
                     if FREE:
                         out[O_THETA, L[_ROW * LANES + l]] = F[_BTH * LANES + l]
                     if nxt < hi:
                         _lane_load(F, L, l, nxt, P, I, G, FREE)
+                        if FREE and DP:
+                            _lane_free_rates(
+                                F, l, g, hk, hcd0, tb, tcl, tcd, gbuf, nbuf, gust_table, rngs, gst
+                            )
                         if GENERAL:
                             _lane_gusts_load(
                                 F,
@@ -1867,8 +2240,10 @@ _lanes_plain = _lanes_variant(False, False)
 _lanes_turb = _lanes_variant(True, False)
 #: rows [lo, hi) with modes 0/1 and turbulence per lane
 _lanes_general = _lanes_variant(False, True)
-#: calm rows [lo, hi) of Hoerner's model with the attitude free
-_lanes_free = _lanes_variant(False, False, True)
+#: calm rows [lo, hi) of Hoerner's model with the attitude free, on adaptive steps
+_lanes_free = _lanes_variant(False, False, True, True)
+#: the same on RK4's fixed steps (pitch_method rk4)
+_lanes_free_rk4 = _lanes_variant(False, False, True, False)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -1992,6 +2367,14 @@ def _drive_free(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, start
         _lanes_free(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
 
 
+@njit(cache=True, parallel=True, error_model="numpy")
+def _drive_free_rk4(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
+    """The free-attitude lane variant on RK4's fixed steps on column blocks (pitch_method rk4)."""
+    for c in prange(starts.size):
+        b, e, nl = _block(starts, c, hi)
+        _lanes_free_rk4(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
+
+
 #: rows per parallel work item of the reference-kernel drivers
 _ROW_CHUNK = 32
 
@@ -2089,8 +2472,10 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
     with numba.parallel_chunksize(1):
         if off.size:
             _drive_columns(*args, off, _NO_Z, _NO_NEED)
-        if free.size:
+        if free.size and G[G_PITCH_TOL] > 0.0:
             _drive_free(*args, free, hi)
+        elif free.size:
+            _drive_free_rk4(*args, free, hi)
         if plain.size:
             _drive_plain(*args, plain, hi)
         if turb.size:

@@ -63,9 +63,12 @@ G_TMAX = 1  #: end time (s)
 G_G = 2  #: gravity (m/s^2)
 G_HK = 3  #: Hoerner k (1)
 G_HCD0 = 4  #: cd0 + delta_cd0 (1)
-G_PITCH_DT = 5  #: RK4 step of free-attitude trajectories (s)
+G_PITCH_DT = 5  #: RK4 step of free-attitude trajectories, or the adaptive step's first (s)
 G_CM_N = 6  #: breakpoints of the tabulated C_m(alpha) (aero.moment.table); 0 without a table
-NG = 7
+#: free attitude: 0 = classical RK4 at G_PITCH_DT; > 0 = adaptive Dormand-Prince 5(4) at this
+#: tolerance (rtol = atol, SI units of the state), its steps at most G_DT
+G_PITCH_TOL = 7
+NG = 8
 #: with a C_m table, ``G[NG:]`` holds its breakpoints (rad, ``G[G_CM_N]`` of them), then its
 #: piecewise-cubic coefficients (shape (4, n - 1), scipy PPoly layout) row by row
 
