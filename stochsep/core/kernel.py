@@ -38,9 +38,10 @@ is a loop over the four stages in :func:`run_one` (the reference), one stage fun
 per stage on the general lane path (:func:`_general_stage`, one lane loop per stage because
 its gusts are generated stage by stage), and the straight-line :func:`_lane_step` of the plain
 and turbulent lane paths (the whole step in registers, one lane loop) and
-:func:`_lane_free_step` of the free-attitude lanes. The adaptive free step is one function,
-:func:`_free_dp_step` (its stages :func:`_dp_stage`, its controller :func:`_dp_next`), that
-:func:`run_one` and the free lanes both call. A new state is added to :func:`run_one`'s
+:func:`_lane_free_step` of the free-attitude lanes. The adaptive free step's stage
+:func:`_dp_stage` and controller :func:`_dp_next` are shared; its stage sequence is
+straight-line in the lanes (:func:`_free_dp_step`) and a loop over the tableau in
+:func:`run_one`, as RK4's is. A new state is added to :func:`run_one`'s
 loop and, if the lanes carry it, to those.
 """
 
@@ -705,8 +706,10 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
     """One Dormand-Prince 5(4) step of h seconds of a free attitude, from (p, v, theta, q).
 
     The rates at the step's start (a1x, a1z, qd1) are the previous step's last stage (FSAL).
-    Both kernels call this one function (:func:`run_one`, and the free lanes with ``gusty``
-    False). Returns the fifth-order end state p1x, p1z, v1x, v1z, theta1, q1, the cos and sin of
+    The free lanes call it (``gusty`` False); :func:`run_one` takes the same arithmetic as a
+    loop over the stages (``_DP_A``, ``_DP_E``: the sums in this order, without the zero
+    terms), so that it compiles one stage, and the lanes' bitwise test holds the two equal.
+    Returns the fifth-order end state p1x, p1z, v1x, v1z, theta1, q1, the cos and sin of
     theta1 (turned from c0, s0 by the step's change of theta), that change, the rates at the
     end (a7x, a7z, qd7), the squared RMS of the error estimate over the six states on the
     scales tol (1 + |y|) (the step is accepted when it is at most 1), and the stages' flags.
@@ -1009,9 +1012,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                 term = _err2(h * acc, Y0[r], Y1[r], tol)
                 e2 = term if r == 0 else e2 + term
             e2 = e2 / 6.0
-            acc = not (e2 > 1.0) or h <= _H_MIN
-            hdp = _dp_next(h, e2, rejected or not acc, hmax)
-            if not acc:
+            ok = not (e2 > 1.0) or h <= _H_MIN  # (the step is taken)
+            hdp = _dp_next(h, e2, rejected or not ok, hmax)
+            if not ok:
                 rejected = True
                 continue
             rejected = False
