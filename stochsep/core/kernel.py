@@ -2234,6 +2234,17 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     nact += L[_ACTIVE * LANES + l] - 1
         return 0
 
+    # each variant under its own name. numba names a compiled function's machine code by its
+    # module, qualified name and a per-process compilation count. Variants sharing the closure's
+    # name could be cached, in two processes, under one symbol with two bodies, and a process
+    # that loads both then runs one body for both (the free RK4 lanes ran the plain lanes' code
+    # after one order of cached compilations)
+    # (the names of the module attributes below)
+    if FREE:
+        name = "_lanes_free" if DP else "_lanes_free_rk4"
+    else:
+        name = "_lanes_turb" if TURB else "_lanes_general" if GENERAL else "_lanes_plain"
+    _lanes.__name__ = _lanes.__qualname__ = name
     return njit(cache=True, error_model="numpy")(_lanes)
 
 
