@@ -146,22 +146,27 @@ def free_pitch(quick: bool, threads: int) -> None:
     ds = samples(n)
     steps = (0.01, 0.02, 0.03, 0.05)
     tols = (1e-7, 1e-6, 3e-6, 1e-5)
-    # the constant angle is measured first and again last, and the ratios are to the faster
-    # of the two: its calls are short (about 0.1 s), and this machine's noise moves them most
+    # the rows are measured in rounds, each round timing every row once, and each row's rate is
+    # its best round: this machine's speed drifts over seconds by tens of percent, and rounds
+    # spread a drift over every row alike rather than onto whichever row ran in a slow spell
+    reps = 7
     print(
-        f"== aero.hold: free (pitching dynamics), no turbulence, N = {n:,d}, best of 5;"
-        " the constant angle measured first and last, the ratios to the faster"
+        f"== aero.hold: free (pitching dynamics), no turbulence, N = {n:,d}, best of {reps}"
+        " rounds, each round timing every row once"
     )
-    const = ("angle_of_attack (dt 0.2 s)", cfg("angle_of_attack"))
-    runs = [const, ("pitch_attitude (dt 0.2 s)", cfg("pitch_attitude"))]
+    runs = [("angle_of_attack (dt 0.2 s)", cfg("angle_of_attack"))]
+    runs += [("pitch_attitude (dt 0.2 s)", cfg("pitch_attitude"))]
     runs += [(f"free, rk4 at {h:g} s", cfg("free", h)) for h in steps]
     runs += [(f"free, rk45 at tol {tol:g}", cfg("free", tol=tol)) for tol in tols]
-    rates = []
-    for label, c in [*runs, const]:
+    for _label, c in runs:
         stochsep.evaluate(ds.isel(sample=slice(0, 64)), c)
-        rates.append((label, n / _best(5, stochsep.evaluate, ds, c)))
-    ref_rate = max(rates[0][1], rates[-1][1])
-    for label, rate in rates:
+    best = [math.inf] * len(runs)
+    for _ in range(reps):
+        for i, (_label, c) in enumerate(runs):
+            best[i] = min(best[i], _best(1, stochsep.evaluate, ds, c))
+    ref_rate = n / best[0]
+    for (label, _c), t in zip(runs, best, strict=True):
+        rate = n / t
         print(f"{label:>28s}: {rate:12,.0f} /s  ({rate / ref_rate:.3f} of the constant angle)")
     m = 60 if quick else 200
     rel = free_release_samples(m)

@@ -594,13 +594,20 @@ def spheroid_added_mass(fineness: np.ndarray | float) -> tuple[np.ndarray, np.nd
         The axial and transverse coefficients (1), shaped as ``fineness``.
     """
     r = np.asarray(fineness, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ep = np.sqrt(np.clip(1.0 - 1.0 / r**2, 0.0, 1.0))  # prolate: b/a = 1/r
-        eo = np.sqrt(np.clip(1.0 - r**2, 0.0, 1.0))  # oblate: a/b = r
-        a_pro = 2.0 * (1.0 - ep**2) * (np.arctanh(ep) - ep) / ep**3
-        a_obl = 2.0 * (1.0 - np.sqrt(1.0 - eo**2) * np.arcsin(eo) / eo) / eo**2
     near = np.abs(r - 1.0) < 1e-6
-    alpha0 = np.where(near, 2.0 / 3.0, np.where(r > 1.0, a_pro, a_obl))
+    pro = (r > 1.0) & ~near
+    alpha0 = np.full(r.shape, 2.0 / 3.0)
+    # each branch on its own rows (a study's stores are usually all prolate)
+    rp = r if pro.all() else r[pro]
+    ep = np.sqrt(1.0 - 1.0 / (rp * rp))  # prolate: b/a = 1/r
+    a_pro = 2.0 * (1.0 - ep * ep) * (np.arctanh(ep) - ep) / (ep * ep * ep)
+    if pro.all():
+        alpha0 = a_pro
+    else:
+        alpha0[pro] = a_pro
+        obl = (r < 1.0) & ~near
+        eo = np.sqrt(1.0 - r[obl] ** 2)  # oblate: a/b = r
+        alpha0[obl] = 2.0 * (1.0 - np.sqrt(1.0 - eo**2) * np.arcsin(eo) / eo) / eo**2
     beta0 = (2.0 - alpha0) / 2.0
     return alpha0 / (2.0 - alpha0), beta0 / (2.0 - beta0)
 

@@ -62,6 +62,7 @@ def test_edited_config_is_validated_again(validations):
         ("integration.dt", "x"),
         ("integration.pitch_method", "euler"),
         ("integration.pitch_tol", 0.0),
+        ("integration.pitch_tol", 1e-13),
         ("integration.pitch_tol", 0.02),
     ],
 )

@@ -319,15 +319,18 @@ _TURN_MAX = 0.25
 def _turn(c0, s0, d):
     """The cos and sin of theta0 + d (rad) from c0, s0 = cos, sin of theta0: a stage's attitude.
 
-    The rotation by d with cos d and sin d from their Taylor polynomials to d^8 and d^9 (error
-    below 3e-10 for |d| <= 0.5 rad, 3e-14 for |d| <= 0.2 rad; d is half or all of a pitch step
-    times a stage's pitch rate, or a step's change of theta), so that the lanes' step loop
-    holds no libm call and vectorises; d = 0 turns by nothing, exactly.
+    The rotation by d with cos d and sin d from their Taylor polynomials to d^8 and d^9, in
+    Estrin's form (error below 3e-10 for |d| <= 0.5 rad, 3e-14 for |d| <= 0.2 rad; d is a
+    stage's change of theta from its step's start, or a whole step's), so that the lanes' step
+    loop holds no libm call and vectorises; d = 0 turns by nothing, exactly.
     """
     d2 = d * d
-    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0 - d2 * (1.0 / 40320.0))))
+    d4 = d2 * d2
+    # Estrin's scheme: the terms in pairs, six operations deep where Horner's form is nine
+    cd = (1.0 - 0.5 * d2) + d4 * ((1.0 / 24.0 - (1.0 / 720.0) * d2) + d4 * (1.0 / 40320.0))
     sd = d * (
-        1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0 - d2 * (1.0 / 362880.0))))
+        (1.0 - (1.0 / 6.0) * d2)
+        + d4 * ((1.0 / 120.0 - (1.0 / 5040.0) * d2) + d4 * (1.0 / 362880.0))
     )
     return c0 * cd - s0 * sd, s0 * cd + c0 * sd
 
@@ -695,10 +698,41 @@ def _dp_stage(y, inc, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, ro
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _err2(e, y0, y1, tol):
-    """A state's squared error estimate on its scale tol (1 + max(|y0|, |y1|)) (scipy's RK45)."""
-    r = e / (tol + tol * max(abs(y0), abs(y1)))
-    return r * r
+def _dp_err(e, y0, y1, tol):
+    """The squared RMS error estimate of a step as a ratio num / den, with no division.
+
+    scipy's RK45 norm: err^2 = mean over the six states of (e_i / s_i)^2 on the scales s_i =
+    tol (1 + max(|y0_i|, |y1_i|)), written over the common denominator den = 6 prod s_j^2 as
+    num = sum e_i^2 prod_(j != i) s_j^2 (the step is accepted when num <= den; the controller
+    takes the one division, :func:`_dp_next`). The divisions of the plain form would all lie on
+    the chain from one step to the next. With tol >= 1e-12 (the config's floor) and the states'
+    magnitudes, den lies far inside the float range. e, y0, y1: tuples of the six states'
+    error estimates, start and end values.
+    """
+    s0 = tol + tol * max(abs(y0[0]), abs(y1[0]))
+    s1 = tol + tol * max(abs(y0[1]), abs(y1[1]))
+    s2 = tol + tol * max(abs(y0[2]), abs(y1[2]))
+    s3 = tol + tol * max(abs(y0[3]), abs(y1[3]))
+    s4 = tol + tol * max(abs(y0[4]), abs(y1[4]))
+    s5 = tol + tol * max(abs(y0[5]), abs(y1[5]))
+    a0 = s0 * s0
+    a1 = s1 * s1
+    a2 = s2 * s2
+    a3 = s3 * s3
+    a4 = s4 * s4
+    a5 = s5 * s5
+    p01 = a0 * a1
+    p23 = a2 * a3
+    p45 = a4 * a5
+    num = (
+        (e[0] * e[0]) * (a1 * (p23 * p45))
+        + (e[1] * e[1]) * (a0 * (p23 * p45))
+        + (e[2] * e[2]) * (a3 * (p01 * p45))
+        + (e[3] * e[3]) * (a2 * (p01 * p45))
+        + (e[4] * e[4]) * (a5 * (p01 * p23))
+        + (e[5] * e[5]) * (a4 * (p01 * p23))
+    )
+    return num, 6.0 * (p01 * (p23 * p45))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -707,12 +741,14 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
 
     The rates at the step's start (a1x, a1z, qd1) are the previous step's last stage (FSAL).
     The free lanes call it (``gusty`` False); :func:`run_one` takes the same arithmetic as a
-    loop over the stages (``_DP_A``, ``_DP_E``: the sums in this order, without the zero
-    terms), so that it compiles one stage, and the lanes' bitwise test holds the two equal.
+    loop over the stages (the coefficients of ``_DP_A`` and ``_DP_E`` times h, the sums in
+    this order, without the zero terms), so that it compiles one stage, and the lanes' bitwise
+    test holds the two equal.
     Returns the fifth-order end state p1x, p1z, v1x, v1z, theta1, q1, the cos and sin of
     theta1 (turned from c0, s0 by the step's change of theta), that change, the rates at the
     end (a7x, a7z, qd7), the squared RMS of the error estimate over the six states on the
-    scales tol (1 + |y|) (the step is accepted when it is at most 1), and the stages' flags.
+    scales tol (1 + |y|) as num, den (:func:`_dp_err`; the step is accepted when num <= den),
+    and the stages' flags.
     y = (px, pz, vx, vz, theta, q, c0, s0), k1 = (a1x, a1z, qd1); ae and co as
     :func:`_dp_stage`'s.
     """
@@ -720,84 +756,112 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
     a1x, a1z, qd1 = k1
     V = ae[0]
     y0 = (px, pz, vx, vz, q, c0, s0, t)
+    # the tableau times h, once a step: off the chain from one stage to the next
+    b21 = h * _A21
+    b31, b32 = h * _A31, h * _A32
+    b41, b42, b43 = h * _A41, h * _A42, h * _A43
+    b51, b52, b53, b54 = h * _A51, h * _A52, h * _A53, h * _A54
+    b61, b62, b63, b64, b65 = h * _A61, h * _A62, h * _A63, h * _A64, h * _A65
+    w1, w3, w4, w5, w6 = h * _B1, h * _B3, h * _B4, h * _B5, h * _B6
+    e1, e3, e4, e5, e6, e7 = h * _E1, h * _E3, h * _E4, h * _E5, h * _E6, h * _E7
     k1x = vx - V
     v2x, _v2z, q2, _c, _s, a2x, a2z, qd2, f2 = _dp_stage(
-        y0, (_C2 * h,
-        h * (_A21 * k1x), h * (_A21 * a1x), h * (_A21 * a1z), h * (_A21 * qd1), h * (_A21 * q),
+        y0, (
+            _C2 * h,
+            b21 * k1x,
+            b21 * a1x,
+            b21 * a1z,
+            b21 * qd1,
+            b21 * q,
         ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
     )  # fmt: skip
     k2x = v2x - V
     v3x, v3z, q3, _c, _s, a3x, a3z, qd3, f3 = _dp_stage(
-        y0, (_C3 * h,
-        h * (_A31 * k1x + _A32 * k2x),
-        h * (_A31 * a1x + _A32 * a2x), h * (_A31 * a1z + _A32 * a2z),
-        h * (_A31 * qd1 + _A32 * qd2), h * (_A31 * q + _A32 * q2),
+        y0, (
+            _C3 * h,
+            b31 * k1x + b32 * k2x,
+            b31 * a1x + b32 * a2x,
+            b31 * a1z + b32 * a2z,
+            b31 * qd1 + b32 * qd2,
+            b31 * q + b32 * q2,
         ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
     )  # fmt: skip
     k3x = v3x - V
     v4x, v4z, q4, _c, _s, a4x, a4z, qd4, f4 = _dp_stage(
-        y0, (_C4 * h,
-        h * (_A41 * k1x + _A42 * k2x + _A43 * k3x),
-        h * (_A41 * a1x + _A42 * a2x + _A43 * a3x), h * (_A41 * a1z + _A42 * a2z + _A43 * a3z),
-        h * (_A41 * qd1 + _A42 * qd2 + _A43 * qd3), h * (_A41 * q + _A42 * q2 + _A43 * q3),
+        y0, (
+            _C4 * h,
+            b41 * k1x + b42 * k2x + b43 * k3x,
+            b41 * a1x + b42 * a2x + b43 * a3x,
+            b41 * a1z + b42 * a2z + b43 * a3z,
+            b41 * qd1 + b42 * qd2 + b43 * qd3,
+            b41 * q + b42 * q2 + b43 * q3,
         ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
     )  # fmt: skip
     k4x = v4x - V
     v5x, v5z, q5, _c, _s, a5x, a5z, qd5, f5 = _dp_stage(
-        y0, (_C5 * h,
-        h * (_A51 * k1x + _A52 * k2x + _A53 * k3x + _A54 * k4x),
-        h * (_A51 * a1x + _A52 * a2x + _A53 * a3x + _A54 * a4x),
-        h * (_A51 * a1z + _A52 * a2z + _A53 * a3z + _A54 * a4z),
-        h * (_A51 * qd1 + _A52 * qd2 + _A53 * qd3 + _A54 * qd4),
-        h * (_A51 * q + _A52 * q2 + _A53 * q3 + _A54 * q4),
+        y0, (
+            _C5 * h,
+            b51 * k1x + b52 * k2x + b53 * k3x + b54 * k4x,
+            b51 * a1x + b52 * a2x + b53 * a3x + b54 * a4x,
+            b51 * a1z + b52 * a2z + b53 * a3z + b54 * a4z,
+            b51 * qd1 + b52 * qd2 + b53 * qd3 + b54 * qd4,
+            b51 * q + b52 * q2 + b53 * q3 + b54 * q4,
         ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
     )  # fmt: skip
     k5x = v5x - V
     v6x, v6z, q6, _c, _s, a6x, a6z, qd6, f6 = _dp_stage(
-        y0, (h,
-        h * (_A61 * k1x + _A62 * k2x + _A63 * k3x + _A64 * k4x + _A65 * k5x),
-        h * (_A61 * a1x + _A62 * a2x + _A63 * a3x + _A64 * a4x + _A65 * a5x),
-        h * (_A61 * a1z + _A62 * a2z + _A63 * a3z + _A64 * a4z + _A65 * a5z),
-        h * (_A61 * qd1 + _A62 * qd2 + _A63 * qd3 + _A64 * qd4 + _A65 * qd5),
-        h * (_A61 * q + _A62 * q2 + _A63 * q3 + _A64 * q4 + _A65 * q5),
+        y0, (
+            h,
+            b61 * k1x + b62 * k2x + b63 * k3x + b64 * k4x + b65 * k5x,
+            b61 * a1x + b62 * a2x + b63 * a3x + b64 * a4x + b65 * a5x,
+            b61 * a1z + b62 * a2z + b63 * a3z + b64 * a4z + b65 * a5z,
+            b61 * qd1 + b62 * qd2 + b63 * qd3 + b64 * qd4 + b65 * qd5,
+            b61 * q + b62 * q2 + b63 * q3 + b64 * q4 + b65 * q5,
         ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
     )  # fmt: skip
     k6x = v6x - V
-    dx = h * (_B1 * k1x + _B3 * k3x + _B4 * k4x + _B5 * k5x + _B6 * k6x)
-    dth = h * (_B1 * q + _B3 * q3 + _B4 * q4 + _B5 * q5 + _B6 * q6)
+    dx = w1 * k1x + w3 * k3x + w4 * k4x + w5 * k5x + w6 * k6x
+    dth = w1 * q + w3 * q3 + w4 * q4 + w5 * q5 + w6 * q6
     v7x, v7z, q7, c7, s7, a7x, a7z, qd7, f7 = _dp_stage(
-        y0, (h, dx,
-        h * (_B1 * a1x + _B3 * a3x + _B4 * a4x + _B5 * a5x + _B6 * a6x),
-        h * (_B1 * a1z + _B3 * a3z + _B4 * a4z + _B5 * a5z + _B6 * a6z),
-        h * (_B1 * qd1 + _B3 * qd3 + _B4 * qd4 + _B5 * qd5 + _B6 * qd6),
-        dth,
+        y0, (
+            h,
+            dx,
+            w1 * a1x + w3 * a3x + w4 * a4x + w5 * a5x + w6 * a6x,
+            w1 * a1z + w3 * a3z + w4 * a4z + w5 * a5z + w6 * a6z,
+            w1 * qd1 + w3 * qd3 + w4 * qd4 + w5 * qd5 + w6 * qd6,
+            dth,
         ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
     )  # fmt: skip
     p1x = px + dx
-    p1z = pz + h * (_B1 * vz + _B3 * v3z + _B4 * v4z + _B5 * v5z + _B6 * v6z)
+    p1z = pz + (w1 * vz + w3 * v3z + w4 * v4z + w5 * v5z + w6 * v6z)
     th1 = th + dth
-    e2 = (
-        _err2(h * (_E1 * k1x + _E3 * k3x + _E4 * k4x + _E5 * k5x + _E6 * k6x + _E7 * (v7x - V)), px, p1x, tol)
-        + _err2(h * (_E1 * vz + _E3 * v3z + _E4 * v4z + _E5 * v5z + _E6 * v6z + _E7 * v7z), pz, p1z, tol)
-        + _err2(h * (_E1 * a1x + _E3 * a3x + _E4 * a4x + _E5 * a5x + _E6 * a6x + _E7 * a7x), vx, v7x, tol)
-        + _err2(h * (_E1 * a1z + _E3 * a3z + _E4 * a4z + _E5 * a5z + _E6 * a6z + _E7 * a7z), vz, v7z, tol)
-        + _err2(h * (_E1 * q + _E3 * q3 + _E4 * q4 + _E5 * q5 + _E6 * q6 + _E7 * q7), th, th1, tol)
-        + _err2(h * (_E1 * qd1 + _E3 * qd3 + _E4 * qd4 + _E5 * qd5 + _E6 * qd6 + _E7 * qd7), q, q7, tol)
-    ) / 6.0  # fmt: skip
+    num, den = _dp_err(
+        (
+            e1 * k1x + e3 * k3x + e4 * k4x + e5 * k5x + e6 * k6x + e7 * (v7x - V),
+            e1 * vz + e3 * v3z + e4 * v4z + e5 * v5z + e6 * v6z + e7 * v7z,
+            e1 * a1x + e3 * a3x + e4 * a4x + e5 * a5x + e6 * a6x + e7 * a7x,
+            e1 * a1z + e3 * a3z + e4 * a4z + e5 * a5z + e6 * a6z + e7 * a7z,
+            e1 * q + e3 * q3 + e4 * q4 + e5 * q5 + e6 * q6 + e7 * q7,
+            e1 * qd1 + e3 * qd3 + e4 * qd4 + e5 * qd5 + e6 * qd6 + e7 * qd7,
+        ),
+        (px, pz, vx, vz, th, q),
+        (p1x, p1z, v7x, v7z, th1, q7),
+        tol,
+    )
     f = f2 | f3 | f4 | f5 | f6 | f7
-    return p1x, p1z, v7x, v7z, th1, q7, c7, s7, dth, a7x, a7z, qd7, e2, f
+    return p1x, p1z, v7x, v7z, th1, q7, c7, s7, dth, a7x, a7z, qd7, num, den, f
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _dp_next(h, e2, rejected, hmax):
-    """The adaptive step's next length (s) after a step of h with error e2 (:func:`_free_dp_step`).
+def _dp_next(h, num, den, rejected, hmax):
+    """The adaptive step's next length (s) after a step of h with error num / den (:func:`_dp_err`).
 
-    h times 0.9 err^(-1/4) (err = sqrt(e2); the exponent by square roots, so that the lanes'
-    loop holds no libm call; 1/5 is the asymptotic choice of a fifth-order pair), within
+    h times 0.9 err^(-1/4) (err = sqrt(num / den); the exponent by square roots, so that the
+    lanes' loop holds no libm call; 1/5 is the asymptotic choice of a fifth-order pair), within
     [0.2, 10] times h, at most 1 after a rejection (``rejected``: this step's or the one
     before), and at most hmax.
     """
-    fac = _FAC_MAX if e2 == 0.0 else _SAFETY / math.sqrt(math.sqrt(math.sqrt(e2)))
+    fac = _FAC_MAX if num == 0.0 else _SAFETY * math.sqrt(math.sqrt(math.sqrt(den / num)))
     fac = min(_FAC_MAX, max(_FAC_MIN, fac))
     if rejected:
         fac = min(fac, 1.0)
@@ -972,11 +1036,11 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             f = 0
             for i in range(1, 7):
                 for r in range(6):
-                    acc = _DP_A[i, 0] * K[r, 0]
+                    acc = (h * _DP_A[i, 0]) * K[r, 0]
                     for j in range(1, i):
                         if _DP_A[i, j] != 0.0:
-                            acc = acc + _DP_A[i, j] * K[r, j]
-                    inc[r] = h * acc
+                            acc = acc + (h * _DP_A[i, j]) * K[r, j]
+                    inc[r] = acc
                 vsx, vsz, qs, cs, ss, a_x, a_z, qd, fs = _dp_stage(
                     y0, (_DP_C[i] * h, inc[0], inc[2], inc[3], inc[5], inc[4]),
                     (V, kk, g, hk, hcd0), cmode, tb, tcl, tcd, (km, dl, munk, cmq0, csd, lh),
@@ -1002,18 +1066,19 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                     a7x = a_x
                     a7z = a_z
                     qd7 = qd
-            Y0 = (px, pz, vx, vz, th, q)
-            Y1 = (p1x, p1z, v1x, v1z, th1, q1)
-            e2 = 0.0
             for r in range(6):
-                acc = _DP_E[0] * K[r, 0]
+                acc = (h * _DP_E[0]) * K[r, 0]
                 for j in range(2, 7):
-                    acc = acc + _DP_E[j] * K[r, j]
-                term = _err2(h * acc, Y0[r], Y1[r], tol)
-                e2 = term if r == 0 else e2 + term
-            e2 = e2 / 6.0
-            ok = not (e2 > 1.0) or h <= _H_MIN  # (the step is taken)
-            hdp = _dp_next(h, e2, rejected or not ok, hmax)
+                    acc = acc + (h * _DP_E[j]) * K[r, j]
+                inc[r] = acc  # (the error estimates, in the order of the states)
+            num, den = _dp_err(
+                (inc[0], inc[1], inc[2], inc[3], inc[4], inc[5]),
+                (px, pz, vx, vz, th, q),
+                (p1x, p1z, v1x, v1z, th1, q1),
+                tol,
+            )
+            ok = not (num > den) or h <= _H_MIN  # (the step is taken)
+            hdp = _dp_next(h, num, den, rejected or not ok, hmax)
             if not ok:
                 rejected = True
                 continue
@@ -1216,13 +1281,13 @@ LANES = 8
 # float lane rows
 _PX, _PZ, _VX, _VZ, _T, _STEPS, _BEST, _TBEST, _BPX, _BPZ, _N0X, _N0Z = range(12)
 _V, _KK, _CL, _CD, _REACH, _AX, _AZ, _EX, _EZ, _CA, _SA, _XLIM, _STH, _CTH = range(12, 26)
-_OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE, _H6 = range(26, 39)
+_OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE = range(26, 38)
 #: the general path's previous RK stage (acceleration, x rate) and running RK4 sums
-_PAX, _PAZ, _PKX, _SKX, _SKZ, _SAX, _SAZ = range(39, 46)
-_GK, _GF, _KB, _NBF = range(46, 50)
+_PAX, _PAZ, _PKX, _SKX, _SKZ, _SAX, _SAZ = range(38, 45)
+_GK, _GF, _KB, _NBF = range(45, 49)
 #: the turbulent path's gust window: grid points kb .. kb + _WIN - 1 of each lane, u then w
 _WIN = 8
-_WU = 50
+_WU = 49
 _WW = _WU + _WIN
 #: the turbulent path's 1 / spacing (1/m), for its bound on a step's cells (a bound needs no
 #: exact division; the stages' cells and fractions are run_one's, by division)
@@ -1249,14 +1314,13 @@ _SLACK = 10.0
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _lane_h(F, l, G, dt):
-    """Step size (and h/6) of lane l's next step, exactly as run_one computes them (step dt)."""
+    """Step size of lane l's next step, exactly as run_one computes it (step dt)."""
     t_max = G[G_TMAX]
     t = F[_T * LANES + l]
     h = dt
     if t + h > t_max:
         h = t_max - t
     F[_H * LANES + l] = h
-    F[_H6 * LANES + l] = h / 6.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -1705,7 +1769,6 @@ def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, d
     F[_DONE * LANES + l] = 1.0 if done else 0.0
     hn = t_max - tn if tn + dt > t_max else dt
     F[_H * LANES + l] = hn
-    F[_H6 * LANES + l] = hn / 6.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -2040,7 +2103,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     w7 = F[(_WW + 7) * LANES + l]
                     # stage 1 is in window cell 0 by the window's construction
                     p1x, p1z, v1x, v1z, jmin, jmax = _lane_step(
-                        px, pz, vx, vz, t, h, F[_H6 * LANES + l], V, kk, cl, cd, g, hk, hcd0,
+                        px, pz, vx, vz, t, h, h / 6.0, V, kk, cl, cd, g, hk, hcd0,
                         tb, tcl, tcd, True,
                         (dxg, kb, F[_GF * LANES + l], u0, u1, u2, u3, u4, u5, u6, u7,
                          w0, w1, w2, w3, w4, w5, w6, w7),
@@ -2066,15 +2129,15 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     a1x = F[_A1X * LANES + l]
                     a1z = F[_A1Z * LANES + l]
                     qd1 = F[_QD1 * LANES + l]
-                    p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, a7x, a7z, qd7, e2, _f = _free_dp_step(
+                    p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, a7x, a7z, qd7, num, den, _f = _free_dp_step(
                         (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), t, h, tol,
                         (V, F[_KK * LANES + l], g, hk, hcd0), MODE_HOERNER, tb, tcl, tcd,
                         (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
                          F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
                         False, tb, tcl, False, 1.0, 0, gbuf, nbuf, gust_table, rngs, gst, _NO_Z,
                     )  # fmt: skip
-                    acc = (not (e2 > 1.0)) | (h <= _H_MIN)
-                    hn = _dp_next(h, e2, (F[_REJ * LANES + l] != 0.0) | (not acc), hmax)
+                    acc = (not (num > den)) | (h <= _H_MIN)
+                    hn = _dp_next(h, num, den, (F[_REJ * LANES + l] != 0.0) | (not acc), hmax)
                     F[_OTH * LANES + l] = th
                     F[_OQ * LANES + l] = q
                     F[_TH * LANES + l] = th1 if acc else th
@@ -2100,7 +2163,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     th = F[_TH * LANES + l]
                     p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth = _lane_free_step(
                         px, pz, vx, vz, th, F[_Q * LANES + l],
-                        F[_CTH * LANES + l], F[_STH * LANES + l], h, F[_H6 * LANES + l], V,
+                        F[_CTH * LANES + l], F[_STH * LANES + l], h, h / 6.0, V,
                         F[_KK * LANES + l], g, hk, hcd0,
                         (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
                          F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
@@ -2128,7 +2191,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     cd = F[_CD * LANES + l]
                     h = F[_H * LANES + l]
                     p1x, p1z, v1x, v1z, _jmin, _jmax = _lane_step(
-                        px, pz, vx, vz, t, h, F[_H6 * LANES + l], V, kk, cl, cd, g, hk, hcd0,
+                        px, pz, vx, vz, t, h, h / 6.0, V, kk, cl, cd, g, hk, hcd0,
                         tb, tcl, tcd, False,
                         (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
@@ -2152,7 +2215,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     pz = F[_PZ * LANES + l]
                     vx = F[_VX * LANES + l]
                     vz = F[_VZ * LANES + l]
-                    h6 = F[_H6 * LANES + l]
+                    h6 = F[_H * LANES + l] / 6.0
                     _lane_close_step(
                         F, l, px, pz, vx, vz,
                         px + h6 * F[_SKX * LANES + l], pz + h6 * F[_SKZ * LANES + l],

@@ -125,7 +125,7 @@ properties:
       t_max: {type: number, exclusiveMinimum: 0, maximum: 60, default: 5.0, description: "longest trajectory (s)"}
       pitch_dt: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.02, description: "with aero.hold free: the RK4 step (pitch_method rk4), or the first adaptive step (rk45) (s); the pitch motion is ~10x faster than the flight (RK4 at 0.02 s: within 1.1e-4 m of DOP853, benchmarks/README.md)"}
       pitch_method: {enum: [rk4, rk45], default: rk45, description: "integrator with aero.hold free: rk45, adaptive Dormand-Prince 5(4) at pitch_tol (steps at most dt); rk4, classical RK4 at the fixed step pitch_dt"}
-      pitch_tol: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 1.0e-6, description: "rk45's error tolerance, rtol = atol on the state (x, z in m, v in m/s, theta in rad, q in rad/s); 1e-6: within 1.4e-4 m of DOP853 on 200 random free releases (benchmarks/README.md)"}
+      pitch_tol: {type: number, minimum: 1.0e-12, maximum: 0.01, default: 1.0e-6, description: "rk45's error tolerance, rtol = atol on the state (x, z in m, v in m/s, theta in rad, q in rad/s), 1e-12 to 0.01 (below 1e-12 the error estimate is below the states' rounding); 1e-6: within 1.4e-4 m of DOP853 on 200 random free releases (benchmarks/README.md)"}
   turbulence:
     type: object
     default: {}
