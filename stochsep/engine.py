@@ -573,6 +573,18 @@ def _param_columns(
     return P
 
 
+def _prolate_alpha0(r: np.ndarray) -> np.ndarray:
+    """The axial ellipsoid constant alpha0 of prolate spheroids of fineness r > 1 (b/a = 1/r)."""
+    e = np.sqrt(1.0 - 1.0 / (r * r))
+    return 2.0 * (1.0 - e * e) * (np.arctanh(e) - e) / (e * e * e)
+
+
+def _oblate_alpha0(r: np.ndarray) -> np.ndarray:
+    """The axial ellipsoid constant alpha0 of oblate spheroids of fineness r < 1 (a/b = r)."""
+    e = np.sqrt(1.0 - r**2)
+    return 2.0 * (1.0 - np.sqrt(1.0 - e**2) * np.arcsin(e) / e) / e**2
+
+
 def spheroid_added_mass(fineness: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
     """Lamb's added-mass coefficients (k1 axial, k2 transverse) of a spheroid of length/diameter.
 
@@ -596,18 +608,14 @@ def spheroid_added_mass(fineness: np.ndarray | float) -> tuple[np.ndarray, np.nd
     r = np.asarray(fineness, dtype=float)
     near = np.abs(r - 1.0) < 1e-6
     pro = (r > 1.0) & ~near
-    alpha0 = np.full(r.shape, 2.0 / 3.0)
-    # each branch on its own rows (a study's stores are usually all prolate)
-    rp = r if pro.all() else r[pro]
-    ep = np.sqrt(1.0 - 1.0 / (rp * rp))  # prolate: b/a = 1/r
-    a_pro = 2.0 * (1.0 - ep * ep) * (np.arctanh(ep) - ep) / (ep * ep * ep)
+    obl = (r < 1.0) & ~near
+    # each form on its own rows only (a study's stores are usually all prolate)
     if pro.all():
-        alpha0 = a_pro
+        alpha0 = _prolate_alpha0(r)
     else:
-        alpha0[pro] = a_pro
-        obl = (r < 1.0) & ~near
-        eo = np.sqrt(1.0 - r[obl] ** 2)  # oblate: a/b = r
-        alpha0[obl] = 2.0 * (1.0 - np.sqrt(1.0 - eo**2) * np.arcsin(eo) / eo) / eo**2
+        alpha0 = np.full(r.shape, 2.0 / 3.0)
+        alpha0[pro] = _prolate_alpha0(r[pro])
+        alpha0[obl] = _oblate_alpha0(r[obl])
     beta0 = (2.0 - alpha0) / 2.0
     return alpha0 / (2.0 - alpha0), beta0 / (2.0 - beta0)
 
