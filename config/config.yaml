@@ -3,7 +3,7 @@
 study: paper
 seed: 20021
 
-aircraft:                 # C-130H-like transport (MODEL §3) [assumption]
+aircraft:                 # C-130H-like transport (theory §2.2) [assumption]
   mass: 45000.0           # kg
   wing_area: 162.1        # m^2
   cl0: 0.84               # lift coefficient at alpha_A = 0, full flap
@@ -12,8 +12,8 @@ aircraft:                 # C-130H-like transport (MODEL §3) [assumption]
   tail:                   # chord at the door's lateral station, aircraft axes from the door [assumption]
     # z_A = -0.808 m is what the `calibrate` rule fits on this study's 61 x 181 grid, with the
     # trapezoid rule over the envelope, so that store I without turbulence gives the paper's
-    # 19.43 % (MODEL.md's -0.85 m is an unweighted fit on a 31 x 91 grid with a finer step;
-    # the schema default stays -0.85).
+    # 19.43 % (theory §6.1; the schema default, -0.85 m, is an earlier unweighted fit on a
+    # 31 x 91 grid with a finer step).
     leading_edge: [-10.0, -0.808]   # m (x_A, z_A)
     trailing_edge: [-13.5, -0.808]  # m
     thickness: 0.4                  # m
@@ -30,7 +30,7 @@ aero:
   cd0: 0.02
   delta_cd0: 0.24
   table: null             # CSV/NetCDF table of cl, cd over alpha (deg), for model tabulated
-  hold: angle_of_attack   # angle_of_attack | pitch_attitude | free (pitching dynamics, MODEL §8a)
+  hold: angle_of_attack   # angle_of_attack | pitch_attitude | free (pitching dynamics, theory §4.2)
   moment:                 # the pitching model of hold: free
     munk_factor: 0.5      # fraction of the potential-flow Munk couple that survives separation [assumption]
     cg_offset: 0.0        # m, CG ahead of the mid-length

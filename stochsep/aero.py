@@ -1,10 +1,10 @@
-"""Aerodynamic coefficients of the store (MODEL §4).
+"""Aerodynamic coefficients of the store (theory §3).
 
 Three coefficient models, all referred to the planform area ``S = L·D``:
 
 * :func:`hoerner_coefficients` — Hoerner's crossflow model (the paper's Eq. 4), extended to any
   angle of attack through the normal force ``C_N = k sin α |sin α|``;
-* :func:`cfd_paper_coefficients` — the paper's §4.2 CFD case as read in MODEL §4 **[choice]**:
+* :func:`cfd_paper_coefficients` — the paper's §4.2 CFD case as read in theory §3.3 **[choice]**:
   ``C_D = 1.2``, ``C_L = 0``;
 * :class:`AeroTable` / :func:`load_table` — tabulated ``C_L(α)``, ``C_D(α)`` (CSV or NetCDF)
   with monotone PCHIP interpolation and no extrapolation; :func:`pchip_pieces` exposes the
@@ -85,7 +85,7 @@ def hoerner_coefficients(
     The crossflow normal force ``C_N = k sin α |sin α|`` is split into lift and drag:
     ``C_L = C_N cos α`` and ``C_D = k |sin α|³ + C_D0 + ΔC_D0``. On ``0 ≤ α ≤ π/2`` this is the
     paper's ``C_L = k sin²α cos α``, ``C_D = k sin³α + C_D0 + ΔC_D0``; the form holds for any α
-    (``C_L`` odd, ``C_D`` even in α), as the ``pitch_attitude`` hold needs (MODEL §4).
+    (``C_L`` odd, ``C_D`` even in α), as the ``pitch_attitude`` hold needs (theory §3.1).
 
     Parameters
     ----------
@@ -119,7 +119,7 @@ def hoerner_coefficients(
 
 
 def cfd_paper_coefficients(alpha: ArrayLike) -> tuple[FloatOrArray, FloatOrArray]:
-    """The paper's §4.2 "CFD" model as read in MODEL §4 **[choice]**: C_D = 1.2, C_L = 0.
+    """The paper's §4.2 "CFD" model as read in theory §3.3 **[choice]**: C_D = 1.2, C_L = 0.
 
     Parameters
     ----------
@@ -443,7 +443,7 @@ class MomentTable(_AlphaRange):
     """A tabulated pitching-moment coefficient C_m(alpha) about the CG, PCHIP-interpolated.
 
     The coefficient is referred to the planform area S = L D and the length L, as the
-    model's moment (MODEL.md §8a): ``I_yy q' = 1/2 rho |w|^2 S L [C_m(alpha) + C_mq q L /
+    model's moment (theory §4.2): ``I_yy q' = 1/2 rho |w|^2 S L [C_m(alpha) + C_mq q L /
     (2 |w|)]``, positive nose up (towards larger alpha). Validated on construction as
     :class:`AeroTable` (at least 2 rows, strictly increasing finite alpha within [-180, 180]
     degree, finite ``cm``).

@@ -3,7 +3,7 @@
 The paper (§4) assumes a constant density of 1.189 kg/m³, "standard sea level, I.S.A. + 15 °C"
 (its "1,189 kg/m³" uses a decimal comma). That number is not exactly ISA + 15 K at sea level
 (p0 / (R · 303.15 K) = 1.1644 kg/m³); it is the ISA density at about 310 m (1000 ft), or sea-level
-pressure at ISA + 8.7 K. stochsep keeps 1.189 as the default (MODEL §5) and offers the ISA for
+pressure at ISA + 8.7 K. stochsep keeps 1.189 as the default (theory §5.1) and offers the ISA for
 users who specify an altitude and a temperature offset instead.
 """
 

@@ -75,7 +75,7 @@ def impact_probability(
 
     With ``weights`` (one per sample, summing to 1, e.g. the trapezoid weights of
     :func:`envelope_grid_samples`' grid) the weighted sum of the impact indicator, the
-    quadrature of MODEL §8; without, the fraction of impacting samples.
+    quadrature of theory §7.1; without, the fraction of impacting samples.
     """
     hit = evaluate(samples, cfg, threads=threads)["impact"].values.astype(float)
     return float(hit.mean() if weights is None else np.dot(weights, hit))

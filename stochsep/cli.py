@@ -30,7 +30,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     ev = sub.add_parser("evaluate", help="integrate every sample of a NetCDF samples file")
-    ev.add_argument("samples", help="samples NetCDF (dimension 'sample'; MODEL §10)")
+    ev.add_argument("samples", help="samples NetCDF (dimension 'sample'; theory §10.2)")
     ev.add_argument("--config", help="study config YAML (defaults if omitted)")
     ev.add_argument("-o", "--output", required=True, help="output NetCDF (evaluations)")
     ev.add_argument("--threads", type=int, default=None, help="numba threads")

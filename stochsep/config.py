@@ -26,7 +26,7 @@ from stochsep.errors import ConfigError
 
 __all__ = ["config_sha256", "get_key", "is_validated", "load_config", "schema", "set_key"]
 
-#: The turbulence levels, in the order of their stream-key codes (MODEL §6).
+#: The turbulence levels, in the order of their stream-key codes (theory §5.4).
 LEVELS = ("none", "weak", "moderate", "strong")
 
 #: Marker key of a validated configuration. Its value is :func:`config_sha256` of the content

@@ -148,7 +148,7 @@ def stream_key(study: str, store: str | None, level: str, sample: int) -> tuple[
 
 
 def aircraft_pitch(airspeed: np.ndarray, cfg: Mapping[str, Any], rho: float) -> np.ndarray:
-    """Aircraft pitch attitude alpha_A (rad) in level flight, MODEL §3.
+    """Aircraft pitch attitude alpha_A (rad) in level flight, theory §2.2.
 
     Parameters
     ----------
@@ -342,7 +342,7 @@ class AeroMode(IntEnum):
     HOERNER = 1
     #: the aerodynamic table at the instantaneous angle of attack (pitch attitude held)
     TABLE = 2
-    #: Hoerner's model, the attitude free (pitching dynamics, MODEL.md §8a)
+    #: Hoerner's model, the attitude free (pitching dynamics, theory §4.2)
     FREE_HOERNER = 3
     #: the aerodynamic table, the attitude free
     FREE_TABLE = 4
@@ -621,7 +621,7 @@ def spheroid_added_mass(fineness: np.ndarray | float) -> tuple[np.ndarray, np.nd
 
 
 def _free_rows(P: np.ndarray, v: Mapping[str, Any], cfg: Mapping[str, Any], rho: Any) -> None:
-    """Fill the pitching-model rows of P (NP_FREE, n): MODEL.md §8a (``aero.moment``).
+    """Fill the pitching-model rows of P (NP_FREE, n): theory §4.2 (``aero.moment``).
 
     Raises
     ------

@@ -106,7 +106,7 @@ def provenance(cfg: Mapping[str, Any], what: str) -> dict[str, Any]:
         "Conventions": "CF-1.10",
         "title": what,
         "institution": "stochsep",
-        "source": f"stochsep {stochsep.__version__} store-separation model (MODEL.md)",
+        "source": f"stochsep {stochsep.__version__} store-separation model (theory manual, docs/theory)",
         "history": f"{now} created by stochsep {stochsep.__version__}",
         "references": "Silva & de Oliveira Neto (2002), An stochastic approach for store separation",
         "study": cfg["study"],

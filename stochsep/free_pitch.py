@@ -2,7 +2,7 @@
 
 The paper holds the store's angle of attack constant along each trajectory as a "worst case"
 and names the moment as its further work. :func:`free_pitch_study` evaluates the release
-envelope of every store with the pitching dynamics of MODEL.md §8a (``aero.hold: free``) over a
+envelope of every store with the pitching dynamics of theory §4.2 (``aero.hold: free``) over a
 range of ``aero.moment.munk_factor`` (the unknown fraction of the potential-flow couple that
 survives separation) and of the initial pitch rate, and beside it the same envelope with the
 angle of attack held (the paper's assumption, the study's ``aero.hold: angle_of_attack``).

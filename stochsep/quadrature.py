@@ -1,4 +1,4 @@
-"""Envelope probabilities as integrals, with errors that say what they are (MODEL §8).
+"""Envelope probabilities as integrals, with errors that say what they are (theory §7.1).
 
 The envelope impact probability is P = ∫∫ P(V, α) dF(V, α): the integral of the impact
 indicator (averaged over the turbulence realisations at each point) over the envelope's

@@ -1,8 +1,8 @@
 """An independent, slow reference solver (scipy ``solve_ivp``) for tests and benchmarks.
 
-It shares no code with the compiled kernel: the equations of MODEL.md §5 and the clearance of
-§7 are written out again here, integrated by an adaptive scipy method, and the closest approach
-is found on the solver's dense output. Turbulence is not modelled here (no gusts).
+It shares no code with the compiled kernel: the equations of theory §4.1 and the clearance of
+theory §6.2 are written out again here, integrated by an adaptive scipy method, and the closest
+approach is found on the solver's dense output. Turbulence is not modelled here (no gusts).
 """
 
 from __future__ import annotations
@@ -108,7 +108,7 @@ def reference_trajectory(
 def _translation(
     vx: float, vz: float, V: float, k: float, cl: float, cd: float, g: float
 ) -> list[float]:
-    """MODEL.md §5 in calm air: (p_x', p_z', v_x', v_z') of the door-relative state (SI units).
+    """Theory §4.1 in calm air: (p_x', p_z', v_x', v_z') of the door-relative state (SI units).
 
     ``k`` is rho S / (2 m) (1/m); ``cl``, ``cd`` the coefficients at the current angle of attack.
     """
@@ -173,7 +173,7 @@ def _closest(
 
 @dataclass(frozen=True)
 class FreeEquations:
-    """MODEL.md §8a for one calm release with the attitude free, as plain Python callables.
+    """Theory §4.2 for one calm release with the attitude free, as plain Python callables.
 
     The state is ``y = (x, z, v_x, v_z, theta, q)``: door-relative position (m), earth-frame
     velocity (m/s), attitude of the store's axis above the horizon (rad) and pitch rate (rad/s).
@@ -206,9 +206,9 @@ def free_equations(
     cm_table: Callable[[float], float] | None = None,
     g: float = 9.80665,
 ) -> FreeEquations:
-    """The equations of one release with the store's attitude free (MODEL.md §8a), calm air.
+    """The equations of one release with the store's attitude free (theory §4.2), calm air.
 
-    Written out again from MODEL.md: Hoerner's coefficients at alpha = theta - atan2(vz, vx),
+    Written out again from theory §4.2: Hoerner's coefficients at alpha = theta - atan2(vz, vx),
     ``I q' = rho/2 |w|^2 S L (C_m + C_mq q L / (2 |w|))`` with ``C_m = -C_N cg_offset / L +
     munk_factor (k2 - k1) Vol sin(2 alpha) / (S L)``, ``Vol = pi D^2 L / 4``, ``S = L D`` and, by
     default, the strip-theory damping ``C_mq = -k |sin alpha| (1 + 12 (cg_offset / L)^2) / 3``.
@@ -285,7 +285,7 @@ def reference_free_trajectory(
     atol: float = 1e-10,
     **release: Any,
 ) -> ReferenceResult:
-    """One release with the store's attitude free (MODEL.md §8a), integrated by scipy.
+    """One release with the store's attitude free (theory §4.2), integrated by scipy.
 
     Parameters
     ----------

@@ -68,7 +68,7 @@ AIRSPEED_STRIDE = 1 << 25
 METHOD_NAMES = ("monte-carlo", "subset")
 #: Monte Carlo trajectories per block: a cell stops at a block end, alpha is keyed per block.
 MC_BLOCK = 8192
-#: Trim angles of attack outside this range (deg) leave the linear lift model of MODEL §3.
+#: Trim angles of attack outside this range (deg) leave the linear lift model of theory §2.2.
 TRIM_RANGE_DEG = (-10.0, 30.0)
 
 

@@ -2,7 +2,7 @@
 
 Both estimators compute ``P = P[g(X) <= 0]`` for a limit-state function ``g``
 of independent random inputs ``X`` (failure is ``g <= 0``; for store release
-``g`` is the signed clearance to the tail, MODEL.md section 8, where release
+``g`` is the signed clearance to the tail (theory §7.4), where release
 limits at targets of 1e-4 to 1e-6 are out of reach of plain Monte Carlo):
 
 * :func:`subset_simulation` -- subset simulation (Au & Beck 2001) with the

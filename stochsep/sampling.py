@@ -236,7 +236,7 @@ def envelope_design(
     stores: list[str] | None = None,
     levels: list[str] | None = None,
 ) -> xr.Dataset:
-    """The envelope study's samples for every store and turbulence level (MODEL §8, §10).
+    """The envelope study's samples for every store and turbulence level (theory §7.1, §10.2).
 
     V ~ U[airspeed range], alpha ~ U[alpha range] by ``envelope.design``; the same points for
     every store and level; ``envelope.realizations`` repetitions of each point at turbulent

@@ -1,4 +1,4 @@
-"""Studies at any scale (MODEL §8, §10).
+"""Studies at any scale (theory §7.1, §10.4).
 
 A small materialised design, an implicit set of trajectories, and per-point statistics reduced
 where the trajectories are computed.

@@ -6,7 +6,7 @@ In this model the air temperature acts through the density of the ISA atmosphere
 store (its aerodynamic acceleration is proportional to rho) and on the aircraft (its
 level-flight trim, hence where the tail sits relative to the door). :func:`temperature_scan`
 computes, per store, the calm envelope impact probability (trapezoid rule on the envelope
-grid, MODEL §8) at each offset, with its discretisation error (the grid of every other node),
+grid, theory §7.1) at each offset, with its discretisation error (the grid of every other node),
 and the least-squares change per 10 K.
 """
 

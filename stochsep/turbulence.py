@@ -1,4 +1,4 @@
-"""Dryden atmospheric turbulence: parameters, spectra and exact discrete generation (MODEL §6).
+"""Dryden atmospheric turbulence: parameters, spectra and exact discrete generation (theory §5).
 
 Conventions
 -----------
@@ -8,14 +8,14 @@ Conventions
 * ``Φ_u(Ω) = σ_u² (2 L_u/π) / (1 + (L_u Ω)²)``
 * ``Φ_v(Ω) = σ_v² (2 L_v/π) (1 + 12 (L_v Ω)²) / (1 + 4 (L_v Ω)²)²`` and the same form for w with
   ``L_w, σ_w``: MIL-F-8785C's transverse form with its scale 2L (MIL-HDBK-1797 convention). The
-  seed paper's printed ``12(LΩ)²/[1+(LΩ)²]²`` is OCR damage (MODEL §6).
+  seed paper's printed ``12(LΩ)²/[1+(LΩ)²]²`` is OCR damage (theory §5.2).
 
 Altitude bands (h above ground, m; h < 3 m is evaluated at h = 3 m)
 -------------------------------------------------------------------
 * low, ``3 <= h <= 300`` (h = 300 belongs to low): ``L_u = 2 L_v = h/(0.177 + c h)^1.2``,
   ``L_w = h/2``, ``σ_u = σ_v = σ_w/(0.177 + c h)^0.4``, ``σ_w = 0.8/1.6/2.3`` m/s (weak/moderate/
-  strong, 0.1·W20 with W20 = 15/30/45 kt as MODEL rounds them), ``c = 0.0027`` 1/m, or the
-  paper's printed ``0.00274`` with ``paper_literal=True``.
+  strong, 0.1·W20 with W20 = 15/30/45 kt, rounded as the paper prints them), ``c = 0.0027``
+  1/m, or the paper's printed ``0.00274`` with ``paper_literal=True``.
 * medium, ``300 < h < 600``: ``L_u = 2 L_v = 2 L_w = 70 + 0.766 h``; one σ for all components:
   ``0.05 + 0.00225 h`` (weak), ``0.15 + 0.00483 h`` (moderate), ``0.10 + 0.00773 h`` (strong).
 * high, ``h >= 600`` (h = 600 belongs to high): ``L_u = 530``, ``L_v = L_w = 265`` m; one σ:
@@ -134,7 +134,7 @@ def _sigma_high(h: float, level: str) -> float:
 def dryden_parameters(
     altitude: float, level: str, *, paper_literal: bool = False
 ) -> dict[str, float]:
-    """Dryden length scales and intensities at an altitude (MODEL §6).
+    """Dryden length scales and intensities at an altitude (theory §5.2).
 
     Parameters
     ----------

@@ -29,7 +29,7 @@ def test_isa_plus_15_at_sea_level_closed_form() -> None:
 
     The paper's 1.189 kg/m³ ("standard sea level, ISA + 15 °C") is not this value: 1.189 is
     the plain ISA density near 310 m (1000 ft gives 1.1896), sea-level pressure at about
-    ISA + 8.7 K, or ISA + 15 K at about −216 m. Not asserted; MODEL §5 keeps 1.189 as is.
+    ISA + 8.7 K, or ISA + 15 K at about −216 m. Not asserted; theory §5.1 keeps 1.189 as is.
     """
     expected = 101325.0 / (287.05287 * 303.15)
     assert isa_density(0.0, 15.0) == pytest.approx(expected, rel=1e-12)

@@ -205,7 +205,7 @@ def test_engine_agrees_with_solve_ivp_dop853():
 
 # ---------------------------------------------------------------- first result
 def test_paper_stores_without_turbulence_match_model_scan():
-    # MODEL §7: a 31 x 91 scan of this model gave about I 19.5 %, II 24.2 %, III 11.0 %.
+    # theory §6.3: a 31 x 91 scan of this model gave about I 19.5 %, II 24.2 %, III 11.0 %.
     got = {
         s: 100 * float(stochsep.evaluate(envelope_grid(s))["impact"].mean()) for s in PAPER_STORES
     }

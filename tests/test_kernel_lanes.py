@@ -220,7 +220,7 @@ def test_the_attitude_turn_equals_libm():
 def test_the_normal_force_form_equals_hoerners_lift_and_drag():
     # the kernel's Hoerner force and pitch acceleration of a moving attitude in normal-force
     # form (no division) against the lift/drag form: numpy's C_L, C_D (stochsep.aero) with
-    # kk |w| (-C_D w + C_L w_perp), and MODEL.md §8a's q' = km |w| (|w| C_m + C_mq q L/2) with
+    # kk |w| (-C_D w + C_L w_perp), and theory §4.2's q' = km |w| (|w| C_m + C_mq q L/2) with
     # C_m = -C_N dl + munk sin 2 alpha and C_mq = cmq0 - cs |sin alpha|, at random states
     # (every quadrant of alpha)
     rng = np.random.default_rng(43)

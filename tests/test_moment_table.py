@@ -34,7 +34,7 @@ def _config(**moment):
 
 
 def _model_cm(alpha, munk, d):
-    """MODEL.md §8a's static C_m with Hoerner's coefficients, written out again."""
+    """The static C_m of theory §4.2, with Hoerner's coefficients, written out again."""
     sa, ca = np.sin(alpha), np.cos(alpha)
     cl = K * sa * np.abs(sa) * ca
     cd = K * np.abs(sa) ** 3 + CD0

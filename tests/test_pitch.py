@@ -1,4 +1,4 @@
-"""Pitching dynamics (``aero.hold: free``, MODEL.md §8a) against closed forms and a second method."""
+"""Pitching dynamics (``aero.hold: free``, theory §4.2) against closed forms and a second method."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of stochsep.turbulence and stochsep.core.gusts against independent truth (MODEL §6).
+"""Tests of stochsep.turbulence and stochsep.core.gusts against independent truth (theory §5).
 
 Statistical tolerances are derived from the sample size: for a zero-mean stationary process
 observed over a total length T (m), the second-moment estimate (and any lagged product
@@ -8,7 +8,7 @@ error ≈ 1/sqrt(K_eff).
 
 Welch convention: ``scipy.signal.welch(x, fs=2π/Δx)`` with the default one-sided density scaling
 returns frequencies in rad/m (Ω) and a density per rad/m whose integral over [0, π/Δx] is the
-variance — the same convention as the one-sided Φ(Ω) of MODEL §6.
+variance — the same convention as the one-sided Φ(Ω) of theory §5.2.
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ from stochsep.turbulence import (
 KT = 1852.0 / 3600.0  # m/s per knot
 
 
-# ------------------------------------------------------------ MODEL §6 written out independently
+# ------------------------------------------------------- theory §5.2 written out independently
 
 
 def model_params(h: float, level: str, c: float = 0.0027) -> dict[str, float]:
@@ -118,7 +118,7 @@ def test_band_edges_and_ground_clamp() -> None:
     # below 3 m: evaluated at 3 m
     assert dryden_parameters(0.0, "strong") == dryden_parameters(3.0, "strong")
     assert dryden_parameters(3.0, "weak")["L_w"] == 1.5
-    # the high-band pieces join continuously at their MODEL ranges
+    # the high-band pieces join continuously at their ranges (theory §5.2)
     for h, lev in [(2800, "weak"), (3376, "moderate"), (1400, "strong"), (5800, "strong")]:
         lo = dryden_parameters(h, lev)["sigma_w"]
         hi = dryden_parameters(h + 1e-6, lev)["sigma_w"]
@@ -129,7 +129,7 @@ def test_low_sigma_w_is_tenth_of_w20() -> None:
     for level, w20_kt, sw in [("weak", 15, 0.8), ("moderate", 30, 1.6), ("strong", 45, 2.3)]:
         got = dryden_parameters(100.0, level)["sigma_w"]
         assert got == sw
-        assert abs(got - 0.1 * w20_kt * KT) < 0.06  # MODEL's rounding of 0.1 W20
+        assert abs(got - 0.1 * w20_kt * KT) < 0.06  # the rounding of 0.1 W20 (theory §5.2)
     p = dryden_parameters(100.0, "none")
     assert p["sigma_u"] == p["sigma_v"] == p["sigma_w"] == 0.0
     assert p["L_u"] == dryden_parameters(100.0, "weak")["L_u"]

@@ -89,7 +89,7 @@ properties:
         type: object
         default: {}
         additionalProperties: false
-        description: "the pitching model of aero.hold free (MODEL.md 8a)"
+        description: "the pitching model of aero.hold free (theory §4.2)"
         properties:
           munk_factor: {type: number, minimum: 0, maximum: 1, default: 0.5, description: "fraction of the potential-flow Munk couple that survives separation (1)"}
           cg_offset: {type: number, minimum: -10, maximum: 10, default: 0.0, description: "CG ahead of the store's mid-length (m); |cg_offset| < L/2"}
