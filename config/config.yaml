@@ -8,6 +8,8 @@ aircraft:                 # C-130H-like transport (MODEL §3) [assumption]
   wing_area: 162.1        # m^2
   cl0: 0.84               # lift coefficient at alpha_A = 0, full flap
   cl_alpha: 5.16          # 1/rad
+  cl_max: 2.0             # largest trim lift coefficient flown [assumption]; slower envelope airspeeds are not flyable (theory §2.3)
+  stall_margin: 1.0       # factor k on the stall speed: flyable where trim C_L <= cl_max / k^2
   pitch_attitude: null    # deg; null = level-flight trim
   tail:                   # chord at the door's lateral station, aircraft axes from the door [assumption]
     # z_A = -0.808 m is what the `calibrate` rule fits on this study's 61 x 181 grid, with the
@@ -89,7 +91,7 @@ release_limit:            # the release airspeed limit at a target risk (stochse
   confidence: 0.95
   levels: [none, weak, moderate, strong]
   method: auto            # auto | monte-carlo | subset
-  cl_max: 2.0             # largest trim lift coefficient [assumption]
+  cl_max: null            # null = the aircraft's, aircraft.cl_max / aircraft.stall_margin^2
   monte_carlo: {budget: 200000}
   subset: {n_per_level: 1000, p0: 0.1}
 

@@ -23,6 +23,7 @@ from stochsep.config import load_config
 from stochsep.core import kernel, layout
 from stochsep.core.rng import seed_words
 from stochsep.errors import ConfigError, InputError
+from stochsep.trim import level_flight
 from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
 
 __all__ = [
@@ -30,6 +31,7 @@ __all__ = [
     "ROW_KEYS",
     "ROW_RANGES",
     "SAMPLE_ATTRS",
+    "TRIM_ATTRS",
     "AeroMode",
     "aero_mode",
     "aircraft_pitch",
@@ -52,6 +54,8 @@ ROW_KEYS = (
     "aircraft.wing_area",
     "aircraft.cl0",
     "aircraft.cl_alpha",
+    "aircraft.cl_max",
+    "aircraft.stall_margin",
     "aircraft.tail.height",
     "aircraft.tail.thickness",
     "aircraft.tail.leading_edge.0",
@@ -79,6 +83,8 @@ ROW_RANGES: dict[str, tuple[float, float, str]] = {
     "aircraft.mass": (1e-9, math.inf, "kg"),
     "aircraft.wing_area": (1e-9, math.inf, "m^2"),
     "aircraft.cl_alpha": (1e-9, math.inf, "1/rad"),
+    "aircraft.cl_max": (1e-9, math.inf, "1"),
+    "aircraft.stall_margin": (1.0, math.inf, "1"),
     "aircraft.tail.thickness": (0.0, math.inf, "m"),
     "atmosphere.density": (1e-9, math.inf, "kg/m^3"),
     "atmosphere.altitude": (-500.0, 11000.0, "m"),
@@ -120,6 +126,22 @@ OUTPUT_ATTRS: dict[str, dict[str, str]] = {
         "long_name": "store z at closest approach, aircraft axes from door",
     },
     "t_end": {"units": "s", "long_name": "time at which the trajectory ended"},
+}
+#: the aircraft's level-flight trim of each trajectory (theory §2.2, §2.3)
+TRIM_ATTRS: dict[str, dict[str, str]] = {
+    "trim_cl": {
+        "units": "1",
+        "long_name": "aircraft trim lift coefficient of level flight, m_A g / (q S_W)",
+    },
+    "flyable": {
+        "units": "1",
+        "long_name": "1 where the trim lift coefficient is at most "
+        "aircraft.cl_max / aircraft.stall_margin**2 (the aircraft can fly there)",
+    },
+    "aircraft_pitch": {
+        "units": "degree",
+        "long_name": "aircraft pitch attitude alpha_A at release (level-flight trim)",
+    },
 }
 #: the attitude at the closest approach, an output of ``aero.hold: free`` only
 THETA_ATTRS = {
@@ -163,24 +185,9 @@ def aircraft_pitch(airspeed: np.ndarray, cfg: Mapping[str, Any], rho: float) -> 
     -------
     ndarray, shape (n,)
         ``(m_A g / (0.5 rho V^2 S_W) - C_L0) / C_Lalpha``, or the fixed
-        ``aircraft.pitch_attitude`` when given.
+        ``aircraft.pitch_attitude`` when given (:func:`stochsep.trim.level_flight`).
     """
-    return _pitch(np.asarray(airspeed, dtype=float), cfg, rho, {})
-
-
-def _pitch(
-    v: np.ndarray, cfg: Mapping[str, Any], rho: Any, rows: Mapping[str, np.ndarray]
-) -> np.ndarray:
-    """:func:`aircraft_pitch` with per-trajectory ``aircraft.*`` values and density (arrays)."""
-    ac = cfg["aircraft"]
-    if ac.get("pitch_attitude") is not None:
-        return np.full_like(v, math.radians(ac["pitch_attitude"]))
-
-    def key(name: str) -> Any:
-        return rows.get(f"aircraft.{name}", ac[name])
-
-    cl = key("mass") * G0 / (0.5 * rho * v**2 * key("wing_area"))
-    return np.asarray((cl - key("cl0")) / key("cl_alpha"), dtype=float)
+    return level_flight(np.asarray(airspeed, dtype=float), cfg, rho).pitch
 
 
 def _rotated(c: np.ndarray, s: np.ndarray, xa: float, za: float) -> tuple[np.ndarray, np.ndarray]:
@@ -786,7 +793,8 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     aero = cfg["aero"]
     table = aero_mod.load_table(aero["table"]) if aero["model"] == "tabulated" else None
     alpha = np.radians(v["alpha"])
-    pitch = _pitch(v["airspeed"], cfg, rho, v["rows"])
+    trim = level_flight(v["airspeed"], cfg, rho, v["rows"])
+    pitch = trim.pitch
     # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
     P = _param_columns(v, cfg, rho, alpha, pitch, table)
     gust_table, row_of_code = _gust_rows(v["codes"], cfg)
@@ -819,6 +827,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
         "table": table,
         "moment_table": moment_table,
         "pitch": pitch,
+        "trim": trim,
     }
 
 
@@ -1044,7 +1053,10 @@ def evaluate(
     xarray.Dataset
         Same ``sample`` coordinate and order as ``samples``; the input variables plus
         ``impact`` (bool), ``min_clearance`` (m), ``t_closest`` (s), ``x_closest``,
-        ``z_closest`` (m, aircraft axes from the door) and ``t_end`` (s).
+        ``z_closest`` (m, aircraft axes from the door), ``t_end`` (s), and the aircraft's
+        trim (theory §2.2, §2.3): ``trim_cl`` (1), ``flyable`` (int8, 1 where ``trim_cl <=
+        aircraft.cl_max / aircraft.stall_margin**2``) and ``aircraft_pitch`` (degree). A
+        trajectory is computed whether its aircraft can fly or not; ``flyable`` marks it.
 
     Raises
     ------
@@ -1084,6 +1096,13 @@ def evaluate(
         values[name] = out[j]
     for name, attrs in OUTPUT_ATTRS.items():
         data[name] = xr.Variable("sample", values[name], dict(attrs))
+    trim = arrays["trim"]
+    for name, value in (
+        ("trim_cl", trim.cl),
+        ("flyable", trim.flyable.astype(np.int8)),
+        ("aircraft_pitch", np.degrees(trim.pitch)),
+    ):
+        data[name] = xr.Variable("sample", value, dict(TRIM_ATTRS[name]))
     if cfg["aero"]["hold"] == "free":
         data["theta_closest"] = xr.Variable(
             "sample", np.degrees(out[layout.O_THETA]), dict(THETA_ATTRS)
@@ -1224,6 +1243,8 @@ def trajectory(
             "impact": int(bool(flags & kernel.FLAG_IMPACT)),
             **{name: out[j] for j, name in enumerate(layout.OUTPUT_NAMES)},
             "pitch_attitude_deg": math.degrees(arrays["pitch"][0]),
+            "trim_cl": float(arrays["trim"].cl[0]),
+            "flyable": int(bool(arrays["trim"].flyable[0])),
             "hold": cfg["aero"]["hold"],
             **({"theta_closest_deg": math.degrees(out[layout.O_THETA])} if free else {}),
             "tail_leading_edge": list(tail["leading_edge"]),

@@ -39,13 +39,14 @@ import numpy as np
 import scipy.stats
 import xarray as xr
 
-from stochsep.atmosphere import G0, air_density
+from stochsep.atmosphere import air_density
 from stochsep.config import load_config
-from stochsep.engine import aircraft_pitch, evaluate, gust_points
+from stochsep.engine import evaluate, gust_points
 from stochsep.errors import ConfigError, InputError
 from stochsep.paper import KNOT
 from stochsep.reliability import lognormal_interval, subset_simulation
 from stochsep.sensitivity.distributions import parse_distribution
+from stochsep.trim import cl_limit, level_flight
 
 __all__ = [
     "AIRSPEED_STRIDE",
@@ -93,6 +94,15 @@ class ReleaseSettings:
 def _axis(lo: float, hi: float, step: float) -> np.ndarray:
     n = math.floor((hi - lo) / step + 1e-9) + 1
     return lo + step * np.arange(n)
+
+
+def _release_cl_max(cfg: Mapping[str, Any]) -> float:
+    """``release_limit.cl_max``, or by default the aircraft's flyable limit (theory §2.3)."""
+    value = cfg["release_limit"].get("cl_max")
+    if value is not None:
+        return float(value)
+    ac = cfg["aircraft"]
+    return float(cl_limit(ac["cl_max"], ac["stall_margin"]))
 
 
 def release_settings(cfg: Mapping[str, Any]) -> ReleaseSettings:
@@ -169,7 +179,7 @@ def release_settings(cfg: Mapping[str, Any]) -> ReleaseSettings:
         stores=stores,
         alpha=alpha,
         method=str(sec["method"]),
-        cl_max=float(sec["cl_max"]),
+        cl_max=_release_cl_max(cfg),
         budget=int(sec["monte_carlo"]["budget"]),
         n_per_level=n_level,
         p0=p0,
@@ -179,8 +189,8 @@ def release_settings(cfg: Mapping[str, Any]) -> ReleaseSettings:
     return s
 
 
-def trim(cfg: Mapping[str, Any], airspeeds: np.ndarray, cl_max: float) -> xr.Dataset:
-    """The aircraft's level-flight trim over an airspeed axis.
+def trim(cfg: Mapping[str, Any], airspeeds: np.ndarray, cl_max: float | None = None) -> xr.Dataset:
+    """The aircraft's level-flight trim over an airspeed axis (theory §2.2, §2.3).
 
     Parameters
     ----------
@@ -188,8 +198,9 @@ def trim(cfg: Mapping[str, Any], airspeeds: np.ndarray, cl_max: float) -> xr.Dat
         A loaded configuration (``aircraft``, ``atmosphere``).
     airspeeds : numpy.ndarray
         True airspeeds (m/s), shape (n,).
-    cl_max : float
-        Largest trim lift coefficient the aircraft can fly (1).
+    cl_max : float, optional
+        Largest trim lift coefficient the aircraft can fly (1); default the aircraft's,
+        ``aircraft.cl_max / aircraft.stall_margin**2`` (:func:`stochsep.trim.level_flight`).
 
     Returns
     -------
@@ -197,16 +208,18 @@ def trim(cfg: Mapping[str, Any], airspeeds: np.ndarray, cl_max: float) -> xr.Dat
         Over ``airspeed``: ``aircraft_pitch`` (degree), ``trim_lift_coefficient`` (1) and
         ``flyable`` (1 where the trim lift coefficient is at most ``cl_max``).
     """
-    ac = cfg["aircraft"]
     rho = air_density(cfg["atmosphere"])
     v = np.asarray(airspeeds, dtype=float)
-    cl = ac["mass"] * G0 / (0.5 * rho * v**2 * ac["wing_area"])
-    pitch = np.degrees(aircraft_pitch(v, cfg, rho))
+    tr = level_flight(v, cfg, rho)
+    cl = tr.cl
+    pitch = np.degrees(tr.pitch)
+    if cl_max is None:
+        cl_max = float(tr.limit)
     return xr.Dataset(
         {
             "aircraft_pitch": ("airspeed", pitch, {"units": "degree", "long_name": "aircraft pitch attitude alpha_A at release (level-flight trim)"}),
             "trim_lift_coefficient": ("airspeed", cl, {"units": "1", "long_name": "lift coefficient of level flight, m_A g / (q S_W)"}),
-            "flyable": ("airspeed", (cl <= cl_max).astype(np.int8), {"units": "1", "long_name": "1 where the trim lift coefficient is at most release_limit.cl_max", "cl_max": cl_max}),
+            "flyable": ("airspeed", (cl <= cl_max).astype(np.int8), {"units": "1", "long_name": "1 where the trim lift coefficient is at most release_limit.cl_max (default aircraft.cl_max / aircraft.stall_margin**2)", "cl_max": cl_max}),
         },
         coords={"airspeed": ("airspeed", v, {"units": "m s-1", "long_name": "aircraft true airspeed at release"})},
     )  # fmt: skip
