@@ -178,11 +178,17 @@ def impact_field(evaluations: xr.Dataset, config: Mapping[str, Any] | None = Non
     xarray.Dataset
         Dims (``store``, ``turbulence``, ``airspeed``, ``alpha``) with bin-centre coordinates
         and CF bounds ``airspeed_bnds``, ``alpha_bnds``; ``impact_probability`` (1),
-        ``n_trials``, ``n_impacts``, ``ci_lower``, ``ci_upper``.
+        ``n_trials``, ``n_impacts``, ``ci_lower``, ``ci_upper``, and the flyable envelope
+        (theory §2.3): ``n_flyable``, ``n_flyable_impacts``, ``flyable_fraction``. The
+        probability and its interval are over a bin's flyable trajectories (the
+        evaluations' ``flyable``; all when absent): conditional on a flyable airspeed, NaN
+        in a bin with none.
     """
     ev = evaluations
     ones = np.ones(ev.sizes["sample"], dtype=np.int64)
-    return _binned_field(ev, ones, ev["impact"].values.astype(np.int64), config)
+    impacts = ev["impact"].values.astype(np.int64)
+    fly = ev["flyable"].values.astype(np.int64) if "flyable" in ev else ones
+    return _binned_field(ev, ones, impacts, config, fly, fly * impacts)
 
 
 def impact_field_from_statistics(
@@ -194,14 +200,26 @@ def impact_field_from_statistics(
     ``n_trials`` and ``n_impacts`` (the gathered output of the evaluate jobs); the counts, and
     so every variable of the field, equal those binned from the per-trajectory records.
     """
+    from stochsep.study import flyable_counts
+
     st = statistics
-    return _binned_field(st, st["n_trials"].values, st["n_impacts"].values, config)
+    n_fly, k_fly = flyable_counts(st)
+    return _binned_field(st, st["n_trials"].values, st["n_impacts"].values, config, n_fly, k_fly)
 
 
 def _binned_field(
-    ev: xr.Dataset, trials: np.ndarray, impacts: np.ndarray, config: Mapping[str, Any] | None
+    ev: xr.Dataset,
+    trials: np.ndarray,
+    impacts: np.ndarray,
+    config: Mapping[str, Any] | None,
+    flyable_trials: np.ndarray,
+    flyable_impacts: np.ndarray,
 ) -> xr.Dataset:
-    """Sum ``trials`` and ``impacts`` (one entry per row of ``ev``) into the field's bins."""
+    """Sum ``trials`` and ``impacts`` (one entry per row of ``ev``) into the field's bins.
+
+    The probability and its interval are those of the flyable trials of a bin (theory §2.3;
+    NaN where none is flyable), ``flyable_fraction`` the share of its trials that are.
+    """
     cfg = load_config(config)
     f = cfg["fields"]
     env = cfg["envelope"]
@@ -222,10 +240,15 @@ def _binned_field(
     k = np.zeros(size, dtype=np.int64)
     np.add.at(n, flat, np.asarray(trials, dtype=np.int64))
     np.add.at(k, flat, np.asarray(impacts, dtype=np.int64))
-    n, k = n.reshape(shape), k.reshape(shape)
-    lo, hi = binomial_interval(k, n, confidence=f["confidence"], method=f["interval"])
+    nf = np.zeros(size, dtype=np.int64)
+    kf = np.zeros(size, dtype=np.int64)
+    np.add.at(nf, flat, np.asarray(flyable_trials, dtype=np.int64))
+    np.add.at(kf, flat, np.asarray(flyable_impacts, dtype=np.int64))
+    n, k, nf, kf = n.reshape(shape), k.reshape(shape), nf.reshape(shape), kf.reshape(shape)
+    lo, hi = binomial_interval(kf, nf, confidence=f["confidence"], method=f["interval"])
     with np.errstate(invalid="ignore", divide="ignore"):
-        p = np.where(n > 0, k / np.maximum(n, 1), np.nan)
+        p = np.where(nf > 0, kf / np.maximum(nf, 1), np.nan)
+        fly_frac = np.where(n > 0, nf / np.maximum(n, 1), np.nan)
     dims = ("store", "turbulence", "airspeed", "alpha")
     pct = f"{100 * f['confidence']:g} %"
     ds = xr.Dataset(
@@ -233,7 +256,30 @@ def _binned_field(
             "impact_probability": (
                 dims,
                 p,
-                {"units": "1", "long_name": "probability of horizontal-tail strike"},
+                {
+                    "units": "1",
+                    "long_name": "probability of horizontal-tail strike, conditional on a "
+                    "flyable airspeed (the bin's flyable trajectories; NaN where none is)",
+                },
+            ),
+            "n_flyable": (
+                dims,
+                nf,
+                {"units": "1", "long_name": "trajectories in the bin whose aircraft can fly"},
+            ),
+            "n_flyable_impacts": (
+                dims,
+                kf,
+                {"units": "1", "long_name": "tail strikes in the bin of flyable trajectories"},
+            ),
+            "flyable_fraction": (
+                dims,
+                fly_frac,
+                {
+                    "units": "1",
+                    "long_name": "fraction of the bin's trajectories whose aircraft can fly "
+                    "(trim lift coefficient <= aircraft.cl_max / aircraft.stall_margin**2)",
+                },
             ),
             "n_trials": (
                 dims,
@@ -292,7 +338,9 @@ def _binned_field(
             ),
         },
     )
-    ds["impact_probability"].attrs["ancillary_variables"] = "n_trials n_impacts ci_lower ci_upper"
+    ds["impact_probability"].attrs["ancillary_variables"] = (
+        "n_trials n_impacts ci_lower ci_upper n_flyable n_flyable_impacts flyable_fraction"
+    )
     ds.attrs.update(provenance(cfg, "stochsep impact field"))
     ds.attrs.update(
         {
@@ -314,10 +362,16 @@ def impact_table(
     pandas.DataFrame
         Columns ``store``, ``turbulence``, ``n_trials``, ``n_impacts``, ``impact_percent``,
         ``ci_lower_percent``, ``ci_upper_percent``, ``paper_percent``, ``difference_points``.
+        Only the trajectories whose aircraft can fly count (``flyable``, theory §2.3), so
+        ``n_trials`` is the flyable ones'.
     """
     ev = evaluations
+    impacts = ev["impact"].values.astype(np.int64)
+    if "flyable" in ev:
+        fly = ev["flyable"].values.astype(np.int64)
+        return _table(ev, fly, fly * impacts, confidence, method)
     ones = np.ones(ev.sizes["sample"], dtype=np.int64)
-    return _table(ev, ones, ev["impact"].values.astype(np.int64), confidence, method)
+    return _table(ev, ones, impacts, confidence, method)
 
 
 def impact_table_from_statistics(
@@ -365,6 +419,7 @@ def impact_table_from_statistics(
     g["effect_se_points"] = 100.0 * e["effect_se"]
     g["effect_significant"] = np.abs(e["effect"]) > z * e["effect_se"]
     g["quadrature"] = e["quadrature"]
+    g["flyable_percent"] = 100.0 * e["flyable_fraction"]
     g["paper_percent"] = [
         paper.paper_percent(s, lv) for s, lv in zip(g["store"], g["turbulence"], strict=True)
     ]

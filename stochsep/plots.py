@@ -19,7 +19,7 @@ import xarray as xr
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Polygon
+from matplotlib.patches import Circle, Polygon, Rectangle
 
 from stochsep.io import atomic_path
 
@@ -180,7 +180,9 @@ def plot_impact_field(
 
     One panel per store (rows) and turbulence level (columns); each bin is annotated with its
     percentage where non-zero. ``paper`` maps (store, level) to the paper's total (%), shown
-    in the panel title beside ours.
+    in the panel title beside ours. Bins with trajectories whose aircraft cannot fly
+    (``flyable_fraction`` < 1, theory §2.3) are hatched, as in :func:`plot_release_limit`;
+    the probabilities are over the flyable trajectories only.
     """
     from stochsep.paper import KNOT
 
@@ -210,7 +212,26 @@ def plot_impact_field(
                             fontsize=5,
                             color="white" if p[a, b] > 50 else "black",
                         )
-            tot = 100.0 * float(f["n_impacts"].sum()) / max(float(f["n_trials"].sum()), 1.0)
+            if "flyable_fraction" in f:
+                unfit = ~(f["flyable_fraction"].values >= 1.0) & (f["n_trials"].values > 0)
+                for a, b in zip(*np.nonzero(unfit), strict=True):
+                    ax.add_patch(
+                        Rectangle(
+                            (ve[a], ae[b]),
+                            ve[a + 1] - ve[a],
+                            ae[b + 1] - ae[b],
+                            facecolor="none",
+                            hatch="//",
+                            edgecolor="0.6",
+                            linewidth=0,
+                        )
+                    )
+            k, n = (
+                ("n_flyable_impacts", "n_flyable")
+                if "n_flyable" in f
+                else ("n_impacts", "n_trials")
+            )
+            tot = 100.0 * float(f[k].sum()) / max(float(f[n].sum()), 1.0)
             ttl = f"store {s}, {lv}: {tot:.2f} %"
             if paper and (s, lv) in paper:
                 ttl += f" (paper {paper[(s, lv)]:.2f} %)"

@@ -35,6 +35,7 @@ __all__ = [
     "POOR_LOO",
     "IndexFinding",
     "curvature_section",
+    "flyable_envelope_sentences",
     "index_finding",
     "ranking_text",
     "sensitivity_summary",
@@ -355,6 +356,8 @@ def sensitivity_summary(
                 p_st = {q: float(p["ST"].sel(parameter=q)) for q in present[d]}
                 loo = float(p["loo_error"]) if "loo_error" in p else math.nan
             cells = " | ".join(_fmt(st[q], ci[q]) if q in st else "–" for q in params)
+            if _flyability_output(o) and not any(math.isfinite(x) for x in st.values()):
+                continue  # not analysed: every row of the design flies everywhere
             if not _finite(*st.values(), *ci.values()):
                 lines.append(f"| {d} | {o} | {cells} | n/a | n/a | {loo:.2e} |")
                 notes.append(f"**{d}, {o}**: no finite indices (a constant output?).")
@@ -370,6 +373,9 @@ def sensitivity_summary(
         lines.append(f"- {n}")
     if findings:
         lines += ["", _leaders_paragraph(findings)]
+    flyable = flyable_envelope_sentences(findings)
+    if flyable:
+        lines += ["", " ".join(flyable)]
     why = _explanation(
         findings, relative, sorted({q for d in relative if d in present for q in present[d]})
     )
@@ -383,6 +389,80 @@ def sensitivity_summary(
             "effect: " + "; ".join(spans) + ".",
         ]
     return "\n".join(lines) + "\n"
+
+
+#: the suffix of a sensitivity output integrated over every airspeed, flyable or not
+ALL_AIRSPEEDS = "_all_airspeeds"
+
+
+def _flyability_output(name: str) -> bool:
+    """An output analysed only where a design's rows cannot all fly everywhere."""
+    return name == "flyable_fraction" or name.endswith(ALL_AIRSPEEDS)
+
+
+def flyable_envelope_sentences(findings: Mapping[tuple[str, str], IndexFinding]) -> list[str]:
+    """What the flyable envelope changes in each design's ranking (theory §2.3), computed.
+
+    For every design with an output over the flyable envelope (``impact_probability``,
+    ``mean_clearance``) and the same output over every airspeed (``*_all_airspeeds``):
+    whether the leader over every airspeed still leads, and which total indices moved by
+    more than their two intervals together; and what decides ``flyable_fraction``.
+
+    Parameters
+    ----------
+    findings : mapping
+        (design, output) -> :class:`IndexFinding`.
+
+    Returns
+    -------
+    list of str
+        One sentence per comparison; empty when no design has both outputs.
+    """
+    out: list[str] = []
+    for (d, o), new in findings.items():
+        old = findings.get((d, o + ALL_AIRSPEEDS))
+        if old is None:
+            continue
+        was = old.leader
+        head = f"**{d}, {o} over the flyable envelope** against every airspeed:"
+        if new.leader == was:
+            lead = (
+                f"{was} still leads (ST {_fmt(new.st[was], new.conf[was])}, against "
+                f"{_fmt(old.st[was], old.conf[was])} over every airspeed)"
+            )
+        else:
+            rank = new.order.index(was) + 1
+            tie = " (its interval overlaps the leader's)" if new.overlap(was, new.leader) else ""
+            lead = (
+                f"{was}, which led over every airspeed (ST {_fmt(old.st[was], old.conf[was])}), "
+                f"no longer leads: it ranks {rank} of {len(new.order)} with "
+                f"{_fmt(new.st[was], new.conf[was])}{tie}, and {new.leader} leads with "
+                f"{_fmt(new.st[new.leader], new.conf[new.leader])} "
+                f"({_fmt(old.st[new.leader], old.conf[new.leader])} before)"
+            )
+        moved = sorted(
+            (
+                q
+                for q in new.st
+                if q in old.st and abs(new.st[q] - old.st[q]) > new.conf[q] + old.conf[q]
+            ),
+            key=lambda q: -abs(new.st[q] - old.st[q]),
+        )
+        if moved:
+            what = "the total indices that moved beyond their intervals: " + ", ".join(
+                f"{q} {old.st[q]:.3f} → {new.st[q]:.3f}" for q in moved
+            )
+        else:
+            what = "no total index moved beyond its intervals"
+        out.append(f"{head} {lead}; {what}.")
+    for (d, o), f in findings.items():
+        if o == "flyable_fraction":
+            out.append(
+                f"**{d}**: whether the aircraft can fly at an airspeed of the envelope "
+                f"(flyable_fraction) is decided by {ranking_text(f)} "
+                f"(ST of {f.leader} {_fmt(f.st[f.leader], f.conf[f.leader])})."
+            )
+    return out
 
 
 def _leaders_paragraph(findings: Mapping[tuple[str, str], IndexFinding]) -> str:

@@ -9,6 +9,13 @@ is released over an inner grid of airspeed x alpha, and two smooth outputs are r
   impacting grid points it varies continuously with m, L and D.
 * ``mean_clearance``: the envelope mean of the minimum clearance (m), trapezoid rule.
 
+Both integrals are over the flyable envelope of the sample's aircraft (theory §2.3): the
+airspeeds at which its level-flight trim needs a lift coefficient of at most
+``aircraft.cl_max / aircraft.stall_margin**2``. The probability is then conditional on a
+flyable airspeed; ``flyable_fraction`` says how much of the envelope that is, and the same
+integrals over every airspeed are kept beside them (``*_all_airspeeds``). The inputs stay
+independent: flyability is part of each sample's output, not a constraint on the sampling.
+
 The designs (:func:`expand_designs`) and their seeds (:func:`design_seed`) live here too; the
 pipeline steps are in :mod:`stochsep.sensitivity_steps`, the report builder in
 :func:`stochsep.reports.sensitivity_summary`.
@@ -28,18 +35,24 @@ from stochsep.config import load_config
 from stochsep.engine import ROW_KEYS, ROW_RANGES, evaluate
 from stochsep.errors import ConfigError
 from stochsep.fields import concat
+from stochsep.quadrature import flyable_mean
 from stochsep.runs import _merged
 from stochsep.sensitivity import parse_distribution
+from stochsep.trim import cl_limit
 
 __all__ = [
+    "FLYABILITY_OUTPUTS",
     "INDICATOR_FILTER_SAMPLES",
     "OUTPUT_ATTRS",
     "SAMPLE_PARAMETERS",
     "STORE_PARAMETERS",
+    "analysed_outputs",
     "design_config",
     "design_seed",
     "envelope_metrics",
     "expand_designs",
+    "flyability_varies",
+    "flyable_fraction",
     "fraction_below_zero",
     "indicator_of",
     "indicator_parameters",
@@ -59,10 +72,34 @@ SAMPLE_PARAMETERS: dict[str, tuple[float, float, str]] = {
 OUTPUT_ATTRS = {
     "impact_probability": {
         "units": "1",
-        "long_name": "envelope impact probability (smooth estimate)",
+        "long_name": "envelope impact probability (smooth estimate), conditional on a flyable "
+        "airspeed (trapezoid over the row's flyable airspeeds only)",
     },
-    "mean_clearance": {"units": "m", "long_name": "envelope mean of the minimum clearance"},
+    "mean_clearance": {
+        "units": "m",
+        "long_name": "envelope mean of the minimum clearance over the row's flyable airspeeds",
+    },
+    "flyable_fraction": {
+        "units": "1",
+        "long_name": "fraction of the envelope's airspeed range at which the row's aircraft can "
+        "fly (trim lift coefficient <= aircraft.cl_max / aircraft.stall_margin**2)",
+    },
+    "impact_probability_all_airspeeds": {
+        "units": "1",
+        "long_name": "envelope impact probability (smooth estimate) over every airspeed, "
+        "flyable or not",
+    },
+    "mean_clearance_all_airspeeds": {
+        "units": "m",
+        "long_name": "envelope mean of the minimum clearance over every airspeed, flyable or not",
+    },
 }
+#: the outputs of rows whose aircraft cannot fly everywhere: :func:`flyability_varies`
+FLYABILITY_OUTPUTS = (
+    "flyable_fraction",
+    "impact_probability_all_airspeeds",
+    "mean_clearance_all_airspeeds",
+)
 
 
 def expand_designs(config: Mapping[str, Any] | None = None) -> dict[str, dict[str, Any]]:
@@ -197,6 +234,43 @@ def _trapezoid_mean(y: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.trapezoid(y, x, axis=-1) / (x[-1] - x[0])
 
 
+def flyable_fraction(cl_top: np.ndarray, limit: np.ndarray, v0: float, v1: float) -> np.ndarray:
+    """Fraction of the airspeed range [v0, v1] at which the aircraft can fly (theory §2.3).
+
+    At a given weight C_L ∝ 1 / V², so the slowest flyable airspeed is
+    ``V_min = v1 sqrt(C_L(v1) / limit)`` and the fraction ``(v1 - max(v0, V_min)) / (v1 - v0)``,
+    clipped to [0, 1]: exact, and smooth in the inputs (a Sobol' design can rank them).
+
+    Parameters
+    ----------
+    cl_top : ndarray, shape (n,)
+        Trim lift coefficient at ``v1`` (1).
+    limit : ndarray, shape (n,) or ()
+        The largest flyable trim lift coefficient (1).
+    v0, v1 : float
+        The airspeed range (m/s), ``v0 < v1``.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        In [0, 1].
+    """
+    v_min = v1 * np.sqrt(np.asarray(cl_top, dtype=float) / limit)
+    return np.clip((v1 - np.maximum(v0, v_min)) / (v1 - v0), 0.0, 1.0)
+
+
+def flyability_varies(outputs: xr.Dataset) -> bool:
+    """True where some row of a design cannot fly at every envelope airspeed.
+
+    Then its envelope outputs are conditional on a flyable airspeed and differ from those
+    over every airspeed: the outputs of :data:`FLYABILITY_OUTPUTS` carry information (else
+    ``flyable_fraction`` is 1 and the others equal the conditional outputs exactly).
+    """
+    if "flyable_fraction" not in outputs:
+        return False
+    return bool(np.any(np.asarray(outputs["flyable_fraction"].values) < 1.0))
+
+
 def envelope_metrics(
     samples: xr.Dataset,
     config: Mapping[str, Any] | None = None,
@@ -222,9 +296,15 @@ def envelope_metrics(
     Returns
     -------
     xarray.Dataset
-        ``impact_probability`` (1) and ``mean_clearance`` (m) over dim ``sample``.
-        Trajectory j of sample i keys its random stream by the index i * G + j
-        (G = grid points), so results do not depend on chunking.
+        Over dim ``sample``: ``impact_probability`` (1) and ``mean_clearance`` (m) over the
+        flyable envelope of the sample's aircraft (theory §2.3: the airspeeds at which its
+        trim lift coefficient is at most ``aircraft.cl_max / aircraft.stall_margin**2``;
+        the trapezoid over those airspeeds only, NaN where there is none), so the
+        probability is conditional on a flyable airspeed; ``flyable_fraction`` (1, the
+        fraction of ``envelope.airspeed`` that is flyable, :func:`flyable_fraction`); and
+        the same two integrals over every airspeed, ``impact_probability_all_airspeeds`` and
+        ``mean_clearance_all_airspeeds``. Trajectory j of sample i keys its random stream
+        by the index i * G + j (G = grid points), so results do not depend on chunking.
     """
     cfg = load_config(config)
     sg = cfg["sensitivity"]["grid"]
@@ -280,19 +360,75 @@ def _envelope_metrics_block(
     )
     ev = evaluate(inner, cfg, threads=threads)
     c = ev["min_clearance"].values.reshape(n, v.size, a.size)
+    # flyability is the aircraft's at an airspeed: the same at every alpha of a node
+    fly = np.asarray(ev["flyable"].values.reshape(n, v.size, a.size) == 1).all(axis=2)
+    fly = np.asarray(fly, dtype=bool)
     if a.size > 1:
         frac_alpha, mean_alpha = fraction_below_zero(c, a), _trapezoid_mean(c, a)
     else:  # alpha per sample: the indicator and the clearance themselves
         frac_alpha, mean_alpha = (c[:, :, 0] <= 0.0).astype(float), c[:, :, 0]
-    p = _trapezoid_mean(frac_alpha, v) if v.size > 1 else frac_alpha[:, 0]
-    mc = _trapezoid_mean(mean_alpha, v) if v.size > 1 else mean_alpha[:, 0]
+    if v.size > 1:
+        p_all, mc_all = _trapezoid_mean(frac_alpha, v), _trapezoid_mean(mean_alpha, v)
+        p, mc = flyable_mean(frac_alpha, v, fly), flyable_mean(mean_alpha, v, fly)
+        cl_top = ev["trim_cl"].values.reshape(n, v.size, a.size)[:, -1, 0]
+        ac = cfg["aircraft"]
+
+        def key(name: str) -> np.ndarray:
+            q = f"aircraft.{name}"
+            return np.asarray(samples[q].values if q in samples else ac[name], dtype=float)
+
+        limit = cl_limit(key("cl_max"), key("stall_margin"))
+        f = flyable_fraction(cl_top, limit, float(v[0]), float(v[-1]))
+    else:  # airspeed per sample: its trajectories, where the aircraft can fly there
+        p_all, mc_all = frac_alpha[:, 0], mean_alpha[:, 0]
+        p = np.where(fly[:, 0], p_all, np.nan)
+        mc = np.where(fly[:, 0], mc_all, np.nan)
+        f = fly[:, 0].astype(float)
+    values = {
+        "impact_probability": p,
+        "mean_clearance": mc,
+        "flyable_fraction": f,
+        "impact_probability_all_airspeeds": p_all,
+        "mean_clearance_all_airspeeds": mc_all,
+    }
     out = xr.Dataset(
-        {"impact_probability": ("sample", p), "mean_clearance": ("sample", mc)},
+        {k: ("sample", values[k], dict(attrs)) for k, attrs in OUTPUT_ATTRS.items()},
         coords={"sample": idx},
     )
-    for k, attrs in OUTPUT_ATTRS.items():
-        out[k].attrs.update(attrs)
     return out
+
+
+def analysed_outputs(outputs: xr.Dataset, design: str) -> xr.Dataset:
+    """The outputs of a design that its Sobol' and polynomial-chaos indices are computed for.
+
+    ``impact_probability`` and ``mean_clearance`` always; where some row's aircraft cannot
+    fly at every envelope airspeed (:func:`flyability_varies`) also ``flyable_fraction`` and
+    the integrals over every airspeed (:data:`FLYABILITY_OUTPUTS`), computed in the same run
+    and kept beside them. A flyable-envelope output that is undefined on some rows (their
+    aircraft flies at no envelope airspeed) is left out: its indices would be NaN.
+
+    Raises
+    ------
+    ConfigError
+        When no row of the design can fly at any envelope airspeed (every conditional output
+        is undefined), naming ``sensitivity.designs.<design>``.
+    """
+    names = [k for k in ("impact_probability", "mean_clearance") if k in outputs]
+    if "flyable_fraction" in outputs:
+        f = np.asarray(outputs["flyable_fraction"].values)
+        if f.size and not np.any(f > 0):
+            base = design.split("-", 1)[0] if design.startswith("relative-") else design
+            raise ConfigError(
+                f"config key 'sensitivity.designs.{base}': no row of design {design!r} can "
+                "fly at any envelope airspeed (its trim lift coefficient exceeds "
+                "aircraft.cl_max / aircraft.stall_margin**2 everywhere), so its flyable-"
+                "envelope outputs are undefined; allowed: aircraft mass, density, wing area, "
+                "cl_max and envelope.airspeed under which the aircraft flies somewhere"
+            )
+    if flyability_varies(outputs):
+        names += [k for k in FLYABILITY_OUTPUTS if k in outputs]
+    keep = [k for k in names if bool(np.all(np.isfinite(np.asarray(outputs[k].values))))]
+    return outputs[keep]
 
 
 def design_seed(config: Mapping[str, Any], design: str, kind: str) -> int:

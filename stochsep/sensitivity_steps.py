@@ -23,6 +23,7 @@ from stochsep.reports import sensitivity_summary
 from stochsep.sensitivity import n_pce_terms, pce_design, pce_fit, sobol_analyze, sobol_design
 from stochsep.sensitivity_model import (
     INDICATOR_FILTER_SAMPLES,
+    analysed_outputs,
     design_config,
     design_seed,
     envelope_metrics,
@@ -94,7 +95,7 @@ def step_sens_gather(chunks: Sequence[str], samples: str, output: str) -> None:
 def _design_table(paths: Mapping[str, tuple[str, str]]) -> dict[str, tuple[xr.Dataset, xr.Dataset]]:
 
     return {
-        d: (open_dataset(s, what="samples"), open_dataset(o, what="outputs"))
+        d: (open_dataset(s, what="samples"), analysed_outputs(open_dataset(o, what="outputs"), d))
         for d, (s, o) in paths.items()
     }
 

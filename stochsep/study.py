@@ -46,6 +46,7 @@ __all__ = [
     "combine_partials",
     "evaluate_range",
     "field_name",
+    "flyable_counts",
     "histogram_edges",
     "record_mask",
     "records_plan",
@@ -83,6 +84,15 @@ STAT_ATTRS: dict[str, dict[str, str]] = {
         "units": "1",
         "long_name": "trajectories per min_clearance bin (first and last bins open)",
     },
+    "n_flyable": {
+        "units": "1",
+        "long_name": "trajectories at the point whose aircraft can fly (trim lift coefficient "
+        "<= aircraft.cl_max / aircraft.stall_margin**2)",
+    },
+    "n_flyable_impacts": {
+        "units": "1",
+        "long_name": "tail strikes at the point of trajectories whose aircraft can fly",
+    },
 }
 
 
@@ -113,6 +123,8 @@ def _empty_stats(points: np.ndarray, nbins: int) -> xr.Dataset:
         z.copy(),
         z.copy(),
         np.zeros((m, nbins), dtype=np.int64),
+        z.copy(),
+        z.copy(),
     )
 
 
@@ -124,12 +136,16 @@ def _stats_dataset(
     csum: np.ndarray,
     csq: np.ndarray,
     hist: np.ndarray,
+    n_fly: np.ndarray,
+    k_fly: np.ndarray,
     edges: np.ndarray | None = None,
 ) -> xr.Dataset:
     ds = xr.Dataset(
         {
             "n_trials": ("point", n),
             "n_impacts": ("point", k),
+            "n_flyable": ("point", n_fly),
+            "n_flyable_impacts": ("point", k_fly),
             "clearance_min": ("point", cmin),
             "clearance_sum_fixed": ("point", csum),
             "clearance_sumsq_fixed": ("point", csq),
@@ -159,7 +175,11 @@ def _with_bin_edges(ds: xr.Dataset, edges: np.ndarray) -> None:
 
 
 def reduce_block(
-    point: np.ndarray, impact: np.ndarray, clearance: np.ndarray, edges: np.ndarray
+    point: np.ndarray,
+    impact: np.ndarray,
+    clearance: np.ndarray,
+    edges: np.ndarray,
+    flyable: np.ndarray | None = None,
 ) -> xr.Dataset:
     """Per-point statistics of a block of trajectories, sorted by point.
 
@@ -173,14 +193,17 @@ def reduce_block(
         ``min_clearance`` (m).
     edges : ndarray, shape (nb - 1,)
         Inner histogram edges (m), from :func:`histogram_edges`.
+    flyable : ndarray of bool, shape (n,), optional
+        Whether each trajectory's aircraft can fly (the engine's ``flyable``); default all.
 
     Returns
     -------
     xarray.Dataset
         Dim ``point`` (the points present) and ``clearance_bin`` (nb): ``n_trials``,
         ``n_impacts``, ``clearance_min`` (m), ``clearance_sum_fixed``,
-        ``clearance_sumsq_fixed`` (int64, units of :data:`CLEARANCE_QUANTUM`) and
-        ``clearance_histogram``.
+        ``clearance_sumsq_fixed`` (int64, units of :data:`CLEARANCE_QUANTUM`),
+        ``clearance_histogram``, and ``n_flyable``, ``n_flyable_impacts`` (the trials and
+        strikes of the trajectories whose aircraft can fly, theory §2.3).
     """
     point = np.asarray(point, dtype=np.int64)
     nb = edges.size + 1
@@ -204,7 +227,10 @@ def reduce_block(
     b = np.searchsorted(edges, clearance, side="right")
     local = np.repeat(np.arange(pts.size), n)
     hist = np.bincount(local * nb + b, minlength=pts.size * nb).reshape(pts.size, nb)
-    return _stats_dataset(pts, n, k, cmin, csum, csq, hist.astype(np.int64))
+    fly = np.ones(point.size, dtype=bool) if flyable is None else np.asarray(flyable, dtype=bool)
+    n_fly = np.add.reduceat(fly.astype(np.int64), starts)
+    k_fly = np.add.reduceat((fly & np.asarray(impact, dtype=bool)).astype(np.int64), starts)
+    return _stats_dataset(pts, n, k, cmin, csum, csq, hist.astype(np.int64), n_fly, k_fly)
 
 
 def combine_partials(parts: Sequence[xr.Dataset]) -> xr.Dataset:
@@ -223,6 +249,8 @@ def combine_partials(parts: Sequence[xr.Dataset]) -> xr.Dataset:
     csq = np.zeros_like(n)
     cmin = np.full(pts.size, np.inf)
     hist = np.zeros((pts.size, nb), dtype=np.int64)
+    n_fly = np.zeros_like(n)
+    k_fly = np.zeros_like(n)
     for p in parts:
         if p.sizes["clearance_bin"] != nb:
             raise InputError("combine_partials: partials with different histogram bins")
@@ -239,12 +267,31 @@ def combine_partials(parts: Sequence[xr.Dataset]) -> xr.Dataset:
         csum[i] += p["clearance_sum_fixed"].values
         csq[i] += sq
         hist[i] += p["clearance_histogram"].values
-    out = _stats_dataset(pts, n, k, cmin, csum, csq, hist)
+        nf, kf = flyable_counts(p)
+        n_fly[i] += nf
+        k_fly[i] += kf
+    out = _stats_dataset(pts, n, k, cmin, csum, csq, hist, n_fly, k_fly)
     for v in ("clearance_bin_lower", "clearance_bin_upper"):
         if v in parts[0]:
             out[v] = parts[0][v]
     out.attrs.update(parts[0].attrs)
     return out
+
+
+def flyable_counts(stats: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
+    """Per-point flyable trials and strikes (``n_flyable``, ``n_flyable_impacts``).
+
+    Statistics written before the flyable envelope existed count every trial as flyable.
+    """
+    if "n_flyable" in stats:
+        return (
+            np.asarray(stats["n_flyable"].values, dtype=np.int64),
+            np.asarray(stats["n_flyable_impacts"].values, dtype=np.int64),
+        )
+    return (
+        np.asarray(stats["n_trials"].values, dtype=np.int64),
+        np.asarray(stats["n_impacts"].values, dtype=np.int64),
+    )
 
 
 def clearance_moments(stats: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
@@ -321,7 +368,11 @@ def evaluate_range(
         s = samples_of(design, a, b)
         ev = evaluate(s, cfg, threads=threads)
         p = point_of(design, s["sample"].values)
-        parts.append(reduce_block(p, ev["impact"].values, ev["min_clearance"].values, edges))
+        parts.append(
+            reduce_block(
+                p, ev["impact"].values, ev["min_clearance"].values, edges, ev["flyable"].values
+            )
+        )
         mask = record_mask(s["realization"].values, records)
         if mask is not None and mask.any():
             ev["realization"] = s["realization"]

@@ -24,7 +24,12 @@ from stochsep.calibration import envelope_grid_samples
 from stochsep.config import load_config
 from stochsep.engine import evaluate
 from stochsep.errors import ConfigError
-from stochsep.quadrature import _coarse_weights, trapezoid_weights
+from stochsep.quadrature import (
+    _coarse_weights,
+    _flyable_coarse_weights,
+    _flyable_grid_weights,
+    trapezoid_weights,
+)
 
 __all__ = ["SIGNIFICANCE_FACTOR", "temperature_offsets", "temperature_scan"]
 
@@ -69,7 +74,9 @@ def temperature_scan(config: Any = None, *, threads: int | None = None) -> xr.Da
     -------
     xarray.Dataset
         Over ``(store, isa_offset)``: ``impact_probability`` (1, trapezoid rule on the
-        envelope grid) and ``discretisation_error`` (1, ``|P_h - P_2h|``, NaN where the grid
+        envelope grid, over its flyable airspeeds only where the aircraft cannot fly at every
+        one, theory §2.3; NaN at an offset with none; ``flyable_fraction`` over
+        ``isa_offset`` says how much of the envelope is flyable) and ``discretisation_error`` (1, ``|P_h - P_2h|``, NaN where the grid
         cannot be halved); over ``isa_offset``: ``air_density`` (kg m-3); over ``store``:
         ``change_per_10K`` (percentage points per 10 K, the least-squares slope),
         ``change_per_10K_se`` (its standard error from the residuals) and ``significant``
@@ -85,6 +92,7 @@ def temperature_scan(config: Any = None, *, threads: int | None = None) -> xr.Da
     stores = list(cfg["stores"])
     p = np.zeros((len(stores), offsets.size))
     err = np.full_like(p, np.nan)
+    fly_frac = np.ones(offsets.size)
     altitude = float(cfg["atmosphere"]["altitude"])
     rho = np.asarray(isa_density(np.full(offsets.size, altitude), offsets), dtype=float)
     for j, dT in enumerate(offsets):
@@ -94,22 +102,47 @@ def temperature_scan(config: Any = None, *, threads: int | None = None) -> xr.Da
         for i, st in enumerate(stores):
             hit = evaluate(envelope_grid_samples(c, st, "none", nv, na), c, threads=threads)
             h = hit["impact"].values.astype(float)
-            p[i, j] = float(w @ h)
-            if w2 is not None:
-                err[i, j] = abs(p[i, j] - float(w2 @ h))
-    # least squares P(dT) = a + b dT, per store, in points per 10 K
-    X = np.column_stack([np.ones_like(offsets), offsets])
-    coef, *_ = np.linalg.lstsq(X, (100.0 * p).T, rcond=None)
-    resid = 100.0 * p.T - X @ coef
-    dof = max(offsets.size - 2, 1)
+            fly = hit["flyable"].values.astype(bool)
+            if fly.all():
+                p[i, j] = float(w @ h)
+                if w2 is not None:
+                    err[i, j] = abs(p[i, j] - float(w2 @ h))
+                continue
+            # the flyable envelope only (theory §2.3): the trapezoid over its airspeeds
+            env = np.arange(fly.size)
+            wf = _flyable_grid_weights((nv, na), env, fly)
+            fly_frac[j] = float(w[fly].sum())
+            if not fly.any():
+                p[i, j] = np.nan
+                continue
+            p[i, j] = float(wf @ np.where(wf > 0, h, 0.0))
+            wc = _flyable_coarse_weights((nv, na), env, fly)
+            if wc is not None:
+                err[i, j] = abs(p[i, j] - float(wc @ np.where(wc > 0, h, 0.0)) / wc.sum())
+    if not np.isfinite(p).any():
+        raise ConfigError(
+            "config key 'temperature.isa_offset': at no offset can the aircraft fly at any "
+            "envelope airspeed (trim lift coefficient > aircraft.cl_max / "
+            "aircraft.stall_margin**2 everywhere); allowed: offsets and an envelope with a "
+            "flyable airspeed"
+        )
+    # least squares P(dT) = a + b dT, per store, in points per 10 K (over the offsets at
+    # which the aircraft can fly somewhere in the envelope)
+    ok = np.isfinite(p).all(axis=0)
+    x = offsets[ok]
+    X = np.column_stack([np.ones_like(x), x])
+    coef, *_ = np.linalg.lstsq(X, (100.0 * p[:, ok]).T, rcond=None)
+    resid = 100.0 * p[:, ok].T - X @ coef
+    dof = max(x.size - 2, 1)
     s2 = (resid**2).sum(axis=0) / dof
-    se_b = np.sqrt(s2 / ((offsets - offsets.mean()) ** 2).sum())
+    se_b = np.sqrt(s2 / max(((x - x.mean()) ** 2).sum(), 1e-300))
     slope10 = 10.0 * coef[1]
     max_err = 100.0 * np.nanmax(err, axis=1) if w2 is not None else np.full(len(stores), np.nan)
     significant = np.abs(slope10) > SIGNIFICANCE_FACTOR * np.nan_to_num(max_err, nan=0.0)
     return xr.Dataset(
         {
-            "impact_probability": (("store", "isa_offset"), p, {"units": "1", "long_name": "envelope impact probability without turbulence (trapezoid rule)"}),
+            "impact_probability": (("store", "isa_offset"), p, {"units": "1", "long_name": "envelope impact probability without turbulence (trapezoid rule), conditional on a flyable airspeed (NaN where none is)"}),
+            "flyable_fraction": ("isa_offset", fly_frac, {"units": "1", "long_name": "fraction of the envelope (trapezoid weight) at which the aircraft can fly"}),
             "discretisation_error": (("store", "isa_offset"), err, {"units": "1", "long_name": "|P_h - P_2h|: difference to the grid of every other node"}),
             "air_density": ("isa_offset", rho, {"units": "kg m-3", "long_name": "ISA air density at atmosphere.altitude"}),
             "change_per_10K": ("store", slope10, {"units": "percent", "long_name": "least-squares change of the envelope impact probability per 10 K (percentage points)"}),
