@@ -167,11 +167,16 @@ def test_envelope_estimate_over_partly_unflyable_points_equals_the_hand_trapezoi
     assert none["flyable_fraction"] == 0.0
 
 
-def test_every_point_flyable_gives_the_old_estimate_bit_for_bit():
-    old = envelope_estimates(_made_up_statistics(None))
+def test_every_point_flyable_gives_the_whole_envelope_trapezoid():
+    old = envelope_estimates(_made_up_statistics(None))  # statistics without n_flyable
     new = envelope_estimates(_made_up_statistics(5))
     assert (old["flyable_fraction"] == 1.0).all()
     pd.testing.assert_frame_equal(old, new, check_exact=True)
+    # by hand: airspeeds (1/2, 1, 1, 1, 1/2) / 4 x alphas (1/4, 1/2, 1/4), no renormalisation
+    p = np.array([3, 1, 0, 2, 4, 6, 1, 1, 1, 0, 5, 2, 4, 4, 3]).reshape(5, 3) / 8.0
+    wv, wa = np.array([0.5, 1, 1, 1, 0.5]) / 4.0, np.array([0.25, 0.5, 0.25])
+    assert new["probability"].iloc[0] == pytest.approx(float(wv @ p @ wa), rel=1e-15)
+    assert new["quadrature"].iloc[0] == "trapezoid on the 5 x 3 grid"
 
 
 def test_field_bins_without_a_flyable_point_are_nan_with_their_fraction():
