@@ -11,10 +11,11 @@ SNAKE  := $(BIN)/snakemake --snakefile Snakefile --configfile $(CONFIG)
 # The study named in the config (its outputs live under results/<study>/).
 STUDY   = $(shell $(BIN)/python -c "import sys, yaml; c = {}; [c.update(yaml.safe_load(open(f)) or {}) for f in sys.argv[1:]]; print(c.get('study', 'default'))" $(CONFIG))
 
-.PHONY: run test report lint bench bench-scale clean-results
+.PHONY: run test report lint docs bench bench-scale clean-results
 
 # `make run` installs the package and what it runs on; `make test` adds the dev tools
-# (test runner, linters, type checker, CF checker, Slurm plugin) on top.: pip
+# (test runner, linters, type checker, CF checker, Slurm plugin) and the docs extra (Sphinx,
+# for `make docs`, which the lint runs) on top: pip
 # byte-compiles no installed module (a minute of the install here); Python writes the .pyc of
 # the modules a run imports on first import instead.
 $(STAMP): pyproject.toml
@@ -26,7 +27,7 @@ $(STAMP): pyproject.toml
 $(DEVSTAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(BIN)/python -m pip install --quiet -e ".[dev,docs]"
 	touch $(STAMP) $(DEVSTAMP)
 
 run: $(STAMP)
@@ -41,11 +42,18 @@ test: $(DEVSTAMP)
 	STOCHSEP_REQUIRE_SLURM="$${STOCHSEP_REQUIRE_SLURM:-$${CI:+1}}" $(BIN)/pytest
 
 lint: $(DEVSTAMP)
-	$(BIN)/ruff check stochsep tests workflow benchmarks
-	$(BIN)/ruff format --check stochsep tests workflow benchmarks
+	$(BIN)/ruff check stochsep tests workflow benchmarks docs
+	$(BIN)/ruff format --check stochsep tests workflow benchmarks docs
 	$(BIN)/mypy stochsep
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(SNAKE) --lint
+	$(MAKE) docs
+
+# The documentation site into docs/_build/html: every warning an error (-W, reported together
+# with --keep-going), every cross-reference checked (-n). No linkcheck: the build runs offline.
+docs: $(DEVSTAMP)
+	$(BIN)/sphinx-build -W --keep-going -n -q -b html docs docs/_build/html
+	@echo "site: docs/_build/html/index.html"
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/engine.py

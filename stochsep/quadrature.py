@@ -122,7 +122,7 @@ def envelope_estimates(stats: xr.Dataset) -> pd.DataFrame:
     pandas.DataFrame
         One row per store and level: ``n_trials``, ``n_impacts``, ``probability`` (1, the
         quadrature or sample mean), ``mc_se`` (1, Monte Carlo standard error; 0 for a level
-        with one realisation per point), ``discretisation`` (1, |P_h − P_2h| for a grid, the
+        with one realisation per point), ``discretisation`` (1, ``|P_h − P_2h|`` for a grid, the
         design's sampling standard error sqrt(P(1 − P)/N) for a random design, NaN where the
         grid cannot be halved), ``effect`` and ``effect_se`` (1, the paired turbulent − calm
         difference on the same points and its standard error; NaN for the calm level),

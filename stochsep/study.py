@@ -58,7 +58,7 @@ __all__ = [
 
 #: Fixed-point unit of the clearance sums: sums of ``min_clearance`` are integers times this
 #: (m), sums of its square integers times this (m²). 2⁻²⁰ ≈ 0.95 µm: far below the engine's
-#: accuracy (≤ 1e-4 m against DOP853), and a point holds up to ~10⁷ trajectories of |c| ≤ 500 m
+#: accuracy (≤ 1e-4 m against DOP853), and a point holds up to ~10⁷ trajectories of ``|c|`` ≤ 500 m
 #: before its sum of squares could leave int64 (checked).
 CLEARANCE_QUANTUM = 2.0**-20
 

@@ -78,18 +78,18 @@ def parse_distribution(spec: Any, *, key: str = "parameters.<name>") -> chaospy.
         A univariate chaospy distribution (returned unchanged) or a mapping with
         a ``distribution`` name and its fields:
 
-        ==============  ==================================  =========================
-        distribution    fields                              constraints
-        ==============  ==================================  =========================
-        ``uniform``     ``lower``, ``upper``                lower < upper
-        ``normal``      ``mean``, ``std``                   std > 0
-        ``truncnormal`` ``mean``, ``std``, ``lower``,       std > 0, lower < upper
-                        ``upper``                           (bounds on the variable)
-        ``lognormal``   ``mu``, ``sigma``                   sigma > 0 (parameters of
-                                                            the underlying normal)
-        ``triangular``  ``lower``, ``mode``, ``upper``      lower <= mode <= upper,
-                                                            lower < upper
-        ==============  ==================================  =========================
+        ===============  ==================================  =========================
+        distribution     fields                              constraints
+        ===============  ==================================  =========================
+        ``uniform``      ``lower``, ``upper``                lower < upper
+        ``normal``       ``mean``, ``std``                   std > 0
+        ``truncnormal``  ``mean``, ``std``, ``lower``,       std > 0, lower < upper
+                         ``upper``                           (bounds on the variable)
+        ``lognormal``    ``mu``, ``sigma``                   sigma > 0 (parameters of
+                                                             the underlying normal)
+        ``triangular``   ``lower``, ``mode``, ``upper``      lower <= mode <= upper,
+                                                             lower < upper
+        ===============  ==================================  =========================
 
         Names are case-insensitive. Unknown fields are rejected.
     key : str
