@@ -56,22 +56,10 @@ autodoc_typehints = "signature"
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "show-inheritance": False}
 
-# Nitpicky mode (-n) checks every cross-reference; these targets are outside this site (no
-# intersphinx: the build runs without network) or are typing names the docstrings use.
-nitpick_ignore_regex = [
-    (
-        r"py:.*",
-        r"(numpy|np|xarray|xr|pandas|pd|chaospy|cp|scipy|matplotlib|numba|collections|typing|pathlib|os|jsonschema|SALib)(\..*)?",
-    ),
-    (
-        r"py:class",
-        r"(array|array-like|array_like|ndarray|Dataset|DataArray|Generator|Path|Callable|Mapping|Sequence|Iterable|Iterator|Any|optional|default|callable|mapping|sequence|iterable|dict-like|file-like|path-like|PathLike|object|None|int|float|str|bool|dict|list|tuple|set|bytes|type|function)",
-    ),
-    (
-        r"py:.*",
-        r"(Figure|Axes|Distribution|J|ArrayLike|NDArray|Self|Literal.*|StrPath|FloatArray|IntArray)",
-    ),
-]
+# Nitpicky mode (-n) checks every cross-reference. Other projects' objects cannot be resolved
+# (no intersphinx: the build runs offline), so references into them are not checked.
+_EXTERNAL = r"(numpy|np|xarray|xr|pandas|pd|chaospy|scipy|matplotlib|numba|SALib|jsonschema)"
+nitpick_ignore_regex = [(r"py:.*", _EXTERNAL + r"(\..*)?")]
 
 # The docstrings' References sections list their sources as numpy style asks, without
 # citing each one in the text.
