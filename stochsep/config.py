@@ -95,6 +95,10 @@ def _allowed(err: jsonschema.ValidationError) -> str:
         return f"a list of {s.get('minItems', 0)} to {s.get('maxItems', 'any')} items"
     if v == "pattern":
         return f"a string matching {s['pattern']}"
+    if v in ("minLength", "maxLength"):
+        if "minLength" not in s:
+            return f"a string of at most {s['maxLength']} characters"
+        return f"a string of {s['minLength']} to {s.get('maxLength', 'any')} characters"
     if v == "required":
         return "the keys " + ", ".join(s.get("required", []))
     return err.message
@@ -112,9 +116,10 @@ def _raise_first(errors: list[jsonschema.ValidationError]) -> None:
         )
     if err.validator == "required":
         raise ConfigError(f"config key '{key}': {err.message}")
-    raise ConfigError(
-        f"config key '{key}': {err.instance!r} is not allowed; expected {_allowed(err)}"
-    )
+    shown = repr(err.instance)
+    if isinstance(err.instance, str) and len(shown) > 80:  # a 300-character name, say
+        shown = f"{shown[:60]}... ({len(err.instance)} characters)"
+    raise ConfigError(f"config key '{key}': {shown} is not allowed; expected {_allowed(err)}")
 
 
 #: most RK4 steps one trajectory may take (integration.t_max / integration.dt): a step of

@@ -8,9 +8,10 @@ additionalProperties: false
 properties:
   study:
     type: string
-    pattern: "^[A-Za-z0-9_.-]+$"
+    pattern: "^[A-Za-z0-9_][A-Za-z0-9_.-]*$(?!\\n)"
+    maxLength: 64
     default: default
-    description: Name of the study; part of every random stream's key and of output file names.
+    description: "Name of the study and of its output directory results/<study>/; part of every random stream's key. ASCII letters, digits and _ . -, not starting with . or - (so never . or ..), at most 64 characters (a directory name may have 255 bytes). The (?!\\n): Python's $, as the validator's re.search uses it, also matches before a trailing newline."
   seed:
     type: integer
     minimum: 0
@@ -143,7 +144,7 @@ properties:
       III: {mass: 57.0, length: 1.00, diameter: 0.40}
     minProperties: 1
     description: Named stores (the paper's Table 1 by default).
-    propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+    propertyNames: {pattern: "^[A-Za-z0-9_.-]+$(?!\\n)", maxLength: 64}
     additionalProperties:
       type: object
       additionalProperties: false
@@ -177,8 +178,8 @@ properties:
         default: {}
         additionalProperties: false
         properties:
-          airspeed: {type: integer, minimum: 1, maximum: 100000, default: 61}
-          alpha: {type: integer, minimum: 1, maximum: 100000, default: 181}
+          airspeed: {type: integer, minimum: 2, maximum: 100000, default: 61, description: "grid nodes over envelope.airspeed, both ends included; one node would be the lower end alone, not the range the envelope probability integrates over"}
+          alpha: {type: integer, minimum: 2, maximum: 100000, default: 181, description: "grid nodes over envelope.alpha, both ends included (at least 2, as envelope.grid.airspeed)"}
       n_points: {type: integer, minimum: 1, maximum: 100000000, default: 11041, description: "points per store for lhs/sobol/halton/random"}
       realizations: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "turbulence realisations per point (turbulent levels)"}
       levels:
@@ -234,7 +235,7 @@ properties:
     type: [object, "null"]
     default: null
     description: "extra evaluation runs of the study: name -> {aero, aircraft, ... overrides; stores; levels}; null = the Figure 5 run from cfd_paper"
-    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$(?!\\n)", maxLength: 64}
     additionalProperties:
       type: object
       additionalProperties: false
@@ -272,7 +273,7 @@ properties:
       step: {type: number, exclusiveMinimum: 0, default: 1.0, description: "airspeed step of the axis (m/s)"}
       targets:
         type: array
-        items: {type: number}
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
         minItems: 1
         default: [0.01, 0.001, 0.0001, 0.000001]
         description: "target probabilities of a tail strike, each in (0, 1)"
@@ -306,7 +307,7 @@ properties:
         additionalProperties: false
         properties:
           n_per_level: {type: integer, minimum: 10, default: 1000, description: "samples per subset level"}
-          p0: {type: number, default: 0.1, description: "level probability, in (0, 0.5]"}
+          p0: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.1, description: "level probability, in (0, 0.5]"}
           max_levels: {type: [integer, "null"], minimum: 1, default: null, description: "null = enough levels to reach a tenth of the smallest target"}
   free_pitch:
     type: object
