@@ -163,13 +163,15 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
             f"aft of (be less than) the leading edge x = {tail['leading_edge'][0]!r} m"
         )
     h = cfg["statistics"]["histogram"]
-    nbins = (h["upper"] - h["lower"]) / h["width"]
-    if h["upper"] <= h["lower"] or abs(nbins - round(nbins)) > 1e-6 or round(nbins) > 10000:
+    nbins = (h["upper"] - h["lower"]) / h["width"]  # inf for a width of 5e-324
+    if h["upper"] <= h["lower"] or not nbins <= 10000 or abs(nbins - round(nbins)) > 1e-6:
         raise ConfigError(
             "config key 'statistics.histogram': upper - lower must be a positive whole number "
             f"(at most 10000) of widths; got lower {h['lower']!r}, upper {h['upper']!r}, "
             f"width {h['width']!r} m"
         )
+    _check_ranges(cfg)
+    _check_stages(cfg)
     _check_variants(cfg)
     for i, ex in enumerate(cfg["figures"]["examples"]):
         if ex["store"] not in cfg["stores"]:
@@ -193,6 +195,100 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
                 "aero.moment.munk_factor, which aero.moment.table replaces; allowed: false when "
                 "aero.moment.table is set (the study itself runs the table with aero.hold: free)"
             )
+
+
+#: most bins of an impact field along one axis (fields.airspeed_bin, fields.alpha_bin)
+MAX_FIELD_BINS = 10_000
+
+
+def axis_size(lo: float, hi: float, step: float) -> int:
+    """Points of the axis lo, lo + step, ... up to hi (0 unless lo < hi)."""
+    if not lo < hi:
+        return 0
+    n = (hi - lo) / step + 1e-9  # inf for a step of 5e-324: saturate rather than overflow
+    return math.floor(n) + 1 if n < 2**62 else 2**62
+
+
+def _check_ranges(cfg: dict[str, Any]) -> None:
+    """A [low, high] pair must rise, and a step or bin must give a sane number of points."""
+    env, f = cfg["envelope"], cfg["fields"]
+    for key, unit, bin_key in (("airspeed", "m/s", "airspeed_bin"), ("alpha", "deg", "alpha_bin")):
+        lo, hi = env[key]
+        if not lo < hi:
+            raise ConfigError(
+                f"config key 'envelope.{key}': [{lo!r}, {hi!r}] {unit} is not allowed; expected "
+                "two numbers, the first below the second"
+            )
+        bins = (hi - lo) / f[bin_key]
+        if not bins <= MAX_FIELD_BINS:
+            raise ConfigError(
+                f"config key 'fields.{bin_key}': {f[bin_key]!r} {unit} gives {bins:.3g} bins "
+                f"over envelope.{key}; allowed: >= {(hi - lo) / MAX_FIELD_BINS:.3g} {unit} "
+                f"(at most {MAX_FIELD_BINS} bins)"
+            )
+    rl = cfg["release_limit"]
+    (lo, hi), step = rl["airspeed"], rl["step"]
+    if not lo < hi:
+        raise ConfigError(
+            f"config key 'release_limit.airspeed': [{lo!r}, {hi!r}] m/s is not allowed; "
+            "expected two numbers, the first below the second"
+        )
+    n = axis_size(lo, hi, step)
+    if not 2 <= n <= 128:
+        raise ConfigError(
+            f"config key 'release_limit.step': {step!r} m/s gives {n} airspeeds over "
+            f"[{lo!r}, {hi!r}] m/s; allowed: 2 to 128 airspeeds (each keys 2**25 random streams)"
+        )
+    tp = cfg["temperature"]
+    (lo, hi), step = tp["isa_offset"], tp["step"]
+    n = axis_size(lo, hi, step)
+    if not 3 <= n <= 121:
+        raise ConfigError(
+            f"config key 'temperature.isa_offset': [{lo!r}, {hi!r}] K by temperature.step "
+            f"{step!r} K gives {n} offsets; allowed: 3 to 121 offsets, the first below the last"
+        )
+
+
+def _check_stages(cfg: dict[str, Any]) -> None:
+    """What an enabled stage would refuse when its job runs, refused before anything runs."""
+    stores = list(cfg["stores"])
+    for section in ("release_limit", "free_pitch"):
+        if cfg[section]["enabled"]:
+            for i, s in enumerate(cfg[section]["stores"] or []):
+                if s not in stores:
+                    raise ConfigError(
+                        f"config key '{section}.stores[{i}]': {s!r} is not one of the stores "
+                        f"{stores}"
+                    )
+    cal = cfg["calibrate"]
+    if cal["enabled"]:
+        if cal["store"] not in stores:
+            raise ConfigError(
+                f"config key 'calibrate.store': {cal['store']!r} is not one of the stores {stores}"
+            )
+        lo, hi = cal["bracket"]
+        if not lo < hi:
+            raise ConfigError(
+                f"config key 'calibrate.bracket': [{lo!r}, {hi!r}] is not allowed; expected two "
+                "numbers, the first below the second"
+            )
+        try:
+            value = get_key(cfg, cal["key"])
+        except ConfigError:
+            value = "<none>"
+        numeric = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not (numeric or (value is None and cal["key"] == "aircraft.tail.height")):
+            raise ConfigError(
+                f"config key 'calibrate.key': {cal['key']!r} is not allowed; expected the dotted "
+                "name of a numeric config key (such as aircraft.tail.height)"
+            )
+    sens = cfg["sensitivity"]
+    n = sens["n_base"]
+    if sens["enabled"] and n & (n - 1):
+        raise ConfigError(
+            f"config key 'sensitivity.n_base': {n!r} is not allowed; expected a power of two "
+            f"(Sobol' points), e.g. {1 << (n.bit_length() - 1)} or {1 << n.bit_length()}"
+        )
 
 
 def _resolved_path(key: str, value: str, base: Path | None) -> str:
@@ -334,6 +430,30 @@ def _check_finite(node: Any, path: tuple[Any, ...] = ()) -> None:
         )
 
 
+def _whole_integers(node: Any, sch: Mapping[str, Any]) -> None:
+    """Integer keys given as whole floats (``grid: {airspeed: 61.0}``) become ints.
+
+    JSON Schema calls 61.0 an integer, but numpy's ``linspace`` and ``range`` refuse a float.
+    """
+    if isinstance(node, dict):
+        props, extra = sch.get("properties", {}), sch.get("additionalProperties")
+        items = [(k, props.get(k, extra)) for k in node]
+    elif isinstance(node, list) and isinstance(sch.get("items"), Mapping):
+        items = [(i, sch["items"]) for i in range(len(node))]
+    else:
+        return
+    for key, sub in items:
+        if not isinstance(sub, Mapping):
+            continue
+        kind = sub.get("type")
+        kinds = {kind} if isinstance(kind, str) else set(kind or ())
+        value = node[key]
+        if "integer" in kinds and "number" not in kinds and isinstance(value, float):
+            node[key] = int(value)
+        else:
+            _whole_integers(value, sub)
+
+
 def _check_keys(node: Any, path: tuple[Any, ...] = ()) -> None:
     """ConfigError at the first mapping key that is not a string (YAML allows ``1: ...``)."""
     if isinstance(node, Mapping):
@@ -358,6 +478,7 @@ def _validate(raw: dict[str, Any], base: Path | None) -> None:
         _raise_first(errors)
     _check_finite(raw)
     _fill_defaults(raw, schema())
+    _whole_integers(raw, schema())
     errors = list(validator.iter_errors(raw))
     if errors:
         _raise_first(errors)

@@ -40,7 +40,7 @@ import scipy.stats
 import xarray as xr
 
 from stochsep.atmosphere import G0, air_density
-from stochsep.config import load_config
+from stochsep.config import axis_size, load_config
 from stochsep.engine import aircraft_pitch, evaluate, gust_points
 from stochsep.errors import ConfigError, InputError
 from stochsep.paper import KNOT
@@ -91,8 +91,7 @@ class ReleaseSettings:
 
 
 def _axis(lo: float, hi: float, step: float) -> np.ndarray:
-    n = math.floor((hi - lo) / step + 1e-9) + 1
-    return lo + step * np.arange(n)
+    return lo + step * np.arange(axis_size(lo, hi, step))
 
 
 def release_settings(cfg: Mapping[str, Any]) -> ReleaseSettings:

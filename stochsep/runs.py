@@ -258,6 +258,8 @@ def config_from_params(params: Sequence[str]) -> dict[str, Any]:
     # the default examples name the paper's stores: a rule that does not read the figures
     # gets none, so that the cross-check of examples against stores holds for any study
     raw.setdefault("figures", {}).setdefault("examples", [])
+    # likewise the default calibration names store I: a rule that does not read it gets none
+    raw.setdefault("calibrate", {}).setdefault("enabled", False)
     cfg = load_config(raw)
     if run is not None:
         cfg["run"] = run

@@ -12,7 +12,6 @@ and the least-squares change per 10 K.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -21,7 +20,7 @@ import xarray as xr
 
 from stochsep.atmosphere import isa_density
 from stochsep.calibration import envelope_grid_samples
-from stochsep.config import load_config
+from stochsep.config import axis_size, load_config
 from stochsep.engine import evaluate
 from stochsep.errors import ConfigError
 from stochsep.quadrature import _coarse_weights, trapezoid_weights
@@ -44,7 +43,7 @@ def temperature_offsets(cfg: Mapping[str, Any]) -> np.ndarray:
     sec = cfg["temperature"]
     lo, hi = (float(v) for v in sec["isa_offset"])
     step = float(sec["step"])
-    n = math.floor((hi - lo) / step + 1e-9) + 1 if hi > lo else 0
+    n = axis_size(lo, hi, step)
     if not 3 <= n <= 121:
         raise ConfigError(
             f"config key 'temperature.isa_offset': [{lo:g}, {hi:g}] K by temperature.step "

@@ -74,6 +74,10 @@ COUPLED = [
     {"aero.model", "aero.table", "aero.hold"},
     {"turbulence.altitude", "turbulence.spacing", "turbulence.paper_literal", "integration.dt"},
     {"integration.t_max", "integration.dt"},
+    {"release_limit.airspeed", "release_limit.step"},
+    {"temperature.isa_offset", "temperature.step"},
+    {"envelope.airspeed", "fields.airspeed_bin"},
+    {"envelope.alpha", "fields.alpha_bin"},
 ]
 
 odd_values = st.one_of(

@@ -152,11 +152,11 @@ def test_release_limit_is_the_last_airspeed_of_the_first_safe_run():
 @pytest.mark.parametrize(
     ("edit", "match"),
     [
-        ({"targets": [0.01, 0.0]}, r"release_limit.targets\[1\]': 0.0; allowed: \(0, 1\)"),
-        ({"targets": [1.0]}, r"release_limit.targets\[0\]': 1.0; allowed: \(0, 1\)"),
+        ({"targets": [0.01, 0.0]}, r"release_limit.targets\[1\]': 0.0 .* a number in \(0, 1\)"),
+        ({"targets": [1.0]}, r"release_limit.targets\[0\]': 1.0 .* a number in \(0, 1\)"),
         ({"airspeed": [25.0, 60.0]}, "release_limit.airspeed': at 25 m/s .* linear lift range"),
-        ({"airspeed": [60.0, 50.0]}, "the first must be below the second"),
-        ({"subset": {"p0": 0.7}}, r"release_limit.subset.p0': 0.7; allowed: \(0, 0.5\]"),
+        ({"airspeed": [60.0, 50.0]}, "the first below the second"),
+        ({"subset": {"p0": 0.7}}, r"release_limit.subset.p0': 0.7 .* a number in \(0, 0.5\]"),
         ({"subset": {"p0": 0.1, "n_per_level": 15}}, "n_per_level \\* p0 must be a whole"),
         ({"stores": ["IV"]}, r"release_limit.stores\[0\]': 'IV' is not one of the stores"),
         ({"step": 0.1}, "allowed: 2 to 128"),
@@ -164,9 +164,9 @@ def test_release_limit_is_the_last_airspeed_of_the_first_safe_run():
     ],
 )
 def test_bad_release_settings_name_the_key_and_range(edit, match):
-    cfg = stochsep.load_config({"release_limit": edit})
+    # refused by load_config where a key alone says so (before any job runs), the rest here
     with pytest.raises(ConfigError, match=match):
-        release_settings(cfg)
+        release_settings(stochsep.load_config({"release_limit": edit}))
 
 
 def test_flyable_envelope_starts_where_the_trim_lift_reaches_cl_max():

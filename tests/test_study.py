@@ -181,3 +181,22 @@ def test_rule_configs_of_a_study_of_other_stores_load():
         for key in ("stores", "figures", "sensitivity"):
             if any(s == key or s.startswith(key + ".") for s in RULE_SECTIONS[rule]):
                 assert part[key] == cfg[key] or key == "sensitivity", (rule, key)
+
+
+def test_rule_configs_of_a_study_calibrating_its_own_store_load():
+    """A rule that does not read the calibration is not refused for its default store I."""
+    from stochsep.runs import RULE_SECTIONS, config_from_params, rule_params
+
+    cfg = stochsep.load_config(
+        {
+            "stores": {"bundle": {"mass": 90.0, "length": 1.4, "diameter": 0.6}},
+            "figures": {"examples": []},
+            "calibrate": {"store": "bundle"},
+            "sensitivity": {"designs": {"b": {"kind": "relative", "stores": ["bundle"]}}},
+        }
+    )
+    with pytest.raises(stochsep.ConfigError, match=r"'calibrate\.store': 'I' is not one of"):
+        stochsep.load_config({**cfg, "calibrate": {"store": "I"}})
+    for rule in RULE_SECTIONS:
+        part = config_from_params(rule_params(cfg, rule))
+        assert part["calibrate"]["enabled"] == (rule == "calibrate"), rule

@@ -265,7 +265,7 @@ properties:
       enabled: {type: boolean, default: true, description: "run the release_limit rule"}
       airspeed:
         type: array
-        items: {type: number, exclusiveMinimum: 0}
+        items: {type: number, exclusiveMinimum: 0, maximum: 400}
         minItems: 2
         maxItems: 2
         default: [45.0, 80.0]
@@ -389,8 +389,8 @@ properties:
         additionalProperties: false
         required: [airspeed, alpha]
         properties:
-          airspeed: {type: integer, minimum: 2}
-          alpha: {type: integer, minimum: 2}
+          airspeed: {type: integer, minimum: 2, maximum: 100000}
+          alpha: {type: integer, minimum: 2, maximum: 100000}
   figures:
     type: object
     default: {}
@@ -409,7 +409,7 @@ properties:
           required: [store, airspeed, alpha]
           properties:
             store: {type: string}
-            airspeed: {type: number, exclusiveMinimum: 0}
+            airspeed: {type: number, exclusiveMinimum: 0, maximum: 400}
             alpha: {type: number, minimum: -90, maximum: 90}
             turbulence: {enum: [none, weak, moderate, strong], default: none}
   sensitivity:
@@ -429,8 +429,8 @@ properties:
         additionalProperties: false
         description: inner envelope grid evaluated for every sensitivity sample
         properties:
-          airspeed: {type: integer, minimum: 2, default: 11}
-          alpha: {type: integer, minimum: 2, default: 31}
+          airspeed: {type: integer, minimum: 2, maximum: 100000, default: 11}
+          alpha: {type: integer, minimum: 2, maximum: 100000, default: 31}
       designs:
         type: object
         default:
