@@ -436,9 +436,17 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_bad_config_stops_the_run_naming_the_key(tmp_path):
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("aircraft: {mass: -1}\n", ("aircraft", "mass")),  # Snakemake's validate
+        ("release_limit: {targets: [1.5]}\n", ("release_limit", "targets")),  # was the job's
+        ("calibrate: {store: IV}\n", ("'calibrate.store'",)),  # load_config; was the job's
+    ],
+)
+def test_bad_config_stops_the_run_naming_the_key(tmp_path, text, words):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("aircraft: {mass: -1}\n")
+    bad.write_text(text)
     cmd = [
         *SNAKEMAKE,
         "-s",
@@ -451,7 +459,7 @@ def test_bad_config_stops_the_run_naming_the_key(tmp_path):
     ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode != 0
-    assert "aircraft" in proc.stdout + proc.stderr and "mass" in proc.stdout + proc.stderr
+    assert all(w in proc.stdout + proc.stderr for w in words)
     assert not (tmp_path / "results").exists()
 
 
