@@ -12,6 +12,7 @@ import hashlib
 import json
 import math
 import os
+import re
 from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
@@ -283,6 +284,14 @@ def _check_stages(cfg: dict[str, Any]) -> None:
                 "name of a numeric config key (such as aircraft.tail.height)"
             )
     sens = cfg["sensitivity"]
+    for name, design in sens["designs"].items() if sens["enabled"] else ():
+        for i, s in enumerate(design.get("stores", stores) if design["kind"] == "relative" else []):
+            if not re.fullmatch(r"[A-Za-z0-9_-]+", s):
+                raise ConfigError(
+                    f"config key 'sensitivity.designs.{name}.stores[{i}]': {s!r} is not allowed "
+                    f"in a relative design; expected a store name of [A-Za-z0-9_-] (the design "
+                    f"{name}-{s} is a file name and the workflow's design wildcard)"
+                )
     n = sens["n_base"]
     if sens["enabled"] and n & (n - 1):
         raise ConfigError(

@@ -92,7 +92,7 @@ def schema_leaves(node: dict[str, Any], path: Path = ()) -> Iterator[tuple[Path,
             named = ("type", "minProperties", "additionalProperties")
             yield p, {k: v for k, v in sub.items() if k in named}
             if "propertyNames" in sub:
-                yield (*p, "<name>"), sub["propertyNames"]
+                yield (*p, "<name>"), {"type": "string", **sub["propertyNames"]}
             yield from schema_leaves(sub["additionalProperties"], (*p, REPRESENTATIVE[dotted(p)]))
         else:
             yield p, sub
@@ -201,16 +201,15 @@ CASES = [
 def _with(path: Path, value: Any) -> dict[str, Any]:
     """The extras and ``path``'s section of :data:`BASE`, with the value at ``path`` replaced.
 
-    The rest is left to the defaults (so that validation checks less twice). A name
-    (``<name>``) is replaced by the value.
+    The rest is left to the defaults (so that validation checks less twice). At a name
+    (``<name>``), an entry named by the value is added.
     """
     cfg = copy.deepcopy({**EXTRAS, path[0]: BASE[path[0]]})
     node: Any = cfg
     for part in path[:-1]:
         node = node[part]
-    if path[-1] == "<name>":  # rename the representative entry
-        first = next(iter(node))
-        node[value] = node.pop(first)
+    if path[-1] == "<name>":  # one more entry, a copy of the first, under the name
+        node[value] = copy.deepcopy(next(iter(node.values())))
     else:
         node[path[-1]] = value
     return cfg
@@ -261,6 +260,7 @@ def test_the_walk_reaches_every_kind_of_leaf():
         "envelope.grid.airspeed",
         "stores.I.mass",
         "stores.<name>",
+        "sensitivity.designs.<name>",
         "variants.v.stores",
         "sensitivity.designs.relative.spread",
         "figures.examples[0].airspeed",
@@ -478,6 +478,16 @@ def test_values_inside_load_and_values_outside_are_refused(case):
         ({"calibrate": {"grid": {"airspeed": 10**6, "alpha": 3}}}, r"'calibrate\.grid\.airspeed'"),
         ({"sensitivity": {"n_base": 1000}}, r"'sensitivity\.n_base': 1000 .* e\.g\. 512 or 1024"),
         ({"sensitivity": {"grid": {"airspeed": 10**6}}}, r"'sensitivity\.grid\.airspeed'"),
+        ({"sensitivity": {"designs": {"a/../b": {"kind": "relative"}}}}, r"'sensitivity\.designs'"),
+        (
+            {
+                "stores": {"Mk.82": {"mass": 230.0, "length": 2.2, "diameter": 0.27}},
+                "figures": {"examples": []},
+                "calibrate": {"enabled": False},
+                "sensitivity": {"designs": {"r": {"kind": "relative"}}},
+            },
+            r"'sensitivity\.designs\.r\.stores\[0\]': 'Mk\.82' is not allowed in a relative",
+        ),
         ({"figures": {"examples": [{"store": "I", "airspeed": 1e4, "alpha": 0}]}}, r"airspeed'"),
     ],
 )

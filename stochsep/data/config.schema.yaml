@@ -441,6 +441,7 @@ properties:
               mass: {distribution: uniform, lower: 33.0, upper: 57.0}
               length: {distribution: uniform, lower: 0.90, upper: 1.17}
               diameter: {distribution: uniform, lower: 0.30, upper: 0.40}
+        propertyNames: {pattern: "^[A-Za-z0-9_-]+$(?!\\n)", maxLength: 64, description: "a design's name is part of its file names and of the workflow's design wildcard"}
         additionalProperties:
           type: object
           required: [kind]
