@@ -5,9 +5,10 @@ yields every leaf key (a list's items and a mapping of names included, through a
 representative entry), and :func:`probes` turns each leaf's ``minimum``, ``maximum``,
 ``exclusiveMinimum``/``exclusiveMaximum``, ``minItems``/``maxItems``, ``minLength``/
 ``maxLength``, ``enum``, ``pattern`` and ``type`` into values at the bound (accepted) and just
-past it (refused), NaN and the infinities, and values of the wrong type. Each is set into a
-copy of the default configuration and given to :func:`stochsep.load_config`: an accepted value
-loads, a refused one raises a ConfigError that names the key and what is allowed.
+past it (refused), NaN and infinity, and values of the wrong type. Each is set into a copy of
+the key's section of the defaults and given to :func:`stochsep.load_config`: an accepted value
+loads, a refused one raises a ConfigError that names the key and what is allowed (past a
+numeric bound: the bound itself).
 
 A key whose bound the schema cannot reach alone (the tail's leading edge at x = -100 m needs a
 trailing edge aft of it) is listed in :data:`COUPLED_BOUNDS` with the rule that refuses it; a
