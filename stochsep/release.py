@@ -40,7 +40,7 @@ import scipy.stats
 import xarray as xr
 
 from stochsep.atmosphere import air_density
-from stochsep.config import load_config
+from stochsep.config import axis_size, load_config
 from stochsep.engine import evaluate, gust_points
 from stochsep.errors import ConfigError, InputError
 from stochsep.paper import KNOT
@@ -92,8 +92,7 @@ class ReleaseSettings:
 
 
 def _axis(lo: float, hi: float, step: float) -> np.ndarray:
-    n = math.floor((hi - lo) / step + 1e-9) + 1
-    return lo + step * np.arange(n)
+    return lo + step * np.arange(axis_size(lo, hi, step))
 
 
 def _release_cl_max(cfg: Mapping[str, Any]) -> float:
