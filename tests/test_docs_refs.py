@@ -38,7 +38,6 @@ ALLOWED: tuple[str, ...] = ()
 #: retired specification are replaced after the merge, and then this list is emptied. A
 #: directory ends in "/". The test below fails as soon as an entry no longer cites it.
 _PENDING_ELSEWHERE: tuple[str, ...] = (
-    "README.md",  # top-level README: being rewritten on another branch
     "stochsep/core/",  # the kernel: being split into new files on another branch
 )
 

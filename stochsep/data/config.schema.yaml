@@ -27,8 +27,8 @@ properties:
       wing_area: {type: number, exclusiveMinimum: 0, maximum: 2000, default: 162.1, description: "reference wing area (m^2)"}
       cl0: {type: number, minimum: -1, maximum: 4, default: 0.84, description: "lift coefficient at zero angle of attack, full flap (1)"}
       cl_alpha: {type: number, exclusiveMinimum: 0, maximum: 10, default: 5.16, description: "lift-curve slope (1/rad)"}
-      cl_max: {type: number, exclusiveMinimum: 0, default: 2.0, description: "largest trim lift coefficient the aircraft flies; an envelope airspeed that needs more is not flyable and is left out of every envelope integral (theory §2.3) [assumption]"}
-      stall_margin: {type: number, minimum: 1, default: 1.0, description: "factor k on the stall speed that the operators fly at least: flyable where the trim lift coefficient <= cl_max / k^2 (1)"}
+      cl_max: {type: number, exclusiveMinimum: 0, maximum: 5, default: 2.0, description: "largest trim lift coefficient the aircraft flies (at most 5, beyond any flapped wing's maximum lift); an envelope airspeed that needs more is not flyable and is left out of every envelope integral (theory §2.3) [assumption]"}
+      stall_margin: {type: number, minimum: 1, maximum: 2, default: 1.0, description: "factor k in [1, 2] on the stall speed that the operators fly at least: flyable where the trim lift coefficient <= cl_max / k^2 (1)"}
       pitch_attitude:
         type: [number, "null"]
         minimum: -30
