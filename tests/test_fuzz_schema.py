@@ -349,7 +349,12 @@ def _inside(sub: dict[str, Any]) -> st.SearchStrategy[Any] | None:
         )
     if "number" in kinds:
         return st.floats(
-            lo, hi, exclude_min="exclusiveMinimum" in sub, exclude_max="exclusiveMaximum" in sub
+            lo,
+            hi,
+            exclude_min="exclusiveMinimum" in sub,
+            exclude_max="exclusiveMaximum" in sub,
+            allow_nan=False,
+            allow_infinity=False,
         )
     return None
 

@@ -61,7 +61,10 @@ def test_reference_has_no_key_the_schema_lacks():
         ("stores.<name>.mass", ["(required)", "store mass (kg)"]),
         ("figures.examples[].turbulence", ["`none`", "one of none, weak, moderate, strong"]),
         ("envelope.airspeed", ["array of number", "exactly 2 items", "each item > 0"]),
-        ("study", ["string", "matches `^[A-Za-z0-9_.-]+$`"]),
+        (
+            "study",
+            ["string", "at most 64 characters", r"matches `^[A-Za-z0-9_][A-Za-z0-9_.-]*$(?!\n)`"],
+        ),
     ],
 )
 def test_a_row_shows_type_default_bounds_and_description(key, parts):
