@@ -1,6 +1,7 @@
 """Throughput benchmark of the trajectory engine; prints its figures.
 
     .venv/bin/python benchmarks/engine.py [--quick] [--threads N] [--compile-profile]
+    .venv/bin/python benchmarks/engine.py --ab [REV] [--b REV_B] [--rounds N] [--reps N] [--paths P,Q]
 
 Reports: the machine and its load; numba compilation time (first call in a fresh process with
 an empty, private numba cache, so the shared cache of the tree is neither used nor touched; and
@@ -11,6 +12,20 @@ building (``engine._build``) and the kernel (``engine._run``); a plain scipy ``s
 (RK45, rtol = atol = 1e-8, terminal event when the store leaves the tail region) on 500 cases;
 their ratio; and the peak memory (RSS high-water mark) of an N = 10^6 evaluation measured in a
 fresh subprocess (its VmHWM).
+
+With ``--ab [REV]`` it prints only an A/B comparison of this tree with git revision REV
+(default 8ef3649, extracted once by ``benchmarks/identity.py``'s :func:`ab_tree` and imported
+from there with this environment's packages): for each path (calm, strong turbulence, the
+pitch attitude held, free on rk45 and on rk4, ``trajectory``, steered innovations) the two
+trees run alternately, ``--rounds`` times each, every run a fresh process with its own empty
+numba cache (``benchmarks/ab_child.py``); it prints per path the compile time from the empty
+cache (the first, small call, imports included) and the rate (trajectories/s), best over the
+rounds (each rate itself best of ``--reps`` calls), of both trees and their ratios. With
+``--b REV_B`` the B side is revision REV_B's tree (extracted the same way) instead of this
+checkout, so that edits of the checkout during the run do not reach it (REV_B may also be a
+directory holding a tree). With ``--warm`` each run uses its tree's kept numba cache
+(``benchmarks/identity.py`` fills it), so that only the rates are compared: the compile
+column then shows the import and cache load.
 
 With ``--compile-profile`` it prints only where the compile time of every kernel path goes
 (one fresh process, empty private cache): seconds per path, the share in LLVM, and the
@@ -339,6 +354,122 @@ def compile_profile() -> None:
         print(f"  {sec:6.1f} s  {sec / total:4.0%}  {name}")
 
 
+# ------------------------------------------------------------------ A/B against another revision
+#: trajectories per timed call of each A/B path (calls of trajectory())
+AB_SIZES = {
+    "calm": 200_000,
+    "strong": 50_000,
+    "held": 50_000,
+    "free rk45": 50_000,
+    "free rk4": 50_000,
+    "trajectory": 200,
+    "steered": 20_000,
+}
+
+
+def _ab_run(tree: Path, path: str, n: int, reps: int, warm: bool = False) -> dict:
+    """One fresh process of ``ab_child.py`` on ``tree`` with an empty numba cache.
+
+    With ``warm`` the tree's kept cache instead (:func:`identity.tree_cache`): the rates
+    without the compile.
+    """
+    from identity import tree_cache, tree_env
+
+    with tempfile.TemporaryDirectory(prefix="stochsep-ab-cache-") as cache:
+        env = tree_env(tree, cache)
+        if warm:
+            kept = tree_cache(tree)
+            if kept is None:
+                env.pop("NUMBA_CACHE_DIR")
+            else:
+                env["NUMBA_CACHE_DIR"] = kept
+        done = subprocess.run(
+            [sys.executable, str(ROOT / "benchmarks" / "ab_child.py"), path, str(n), str(reps)],
+            cwd=tree,
+            env=env,
+            capture_output=True,
+            text=True,
+        )
+    if done.returncode:
+        sys.stderr.write(done.stderr)
+        raise SystemExit(f"ab: {path} failed on {tree}")
+    got = json.loads(done.stdout.strip().splitlines()[-1])
+    if Path(got["stochsep"]).resolve() != (tree / "stochsep" / "__init__.py").resolve():
+        raise SystemExit(f"ab: the child imported {got['stochsep']}, not the tree {tree}")
+    return got
+
+
+def ab(
+    rev: str,
+    rounds: int,
+    reps: int,
+    paths: list[str],
+    scale: float,
+    rev_b: str | None = None,
+    warm: bool = False,
+) -> None:
+    """Print the A/B comparison of this tree (or ``rev_b``'s) with ``rev`` (module docstring)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from ab_child import PATHS
+    from identity import ab_tree
+
+    unknown = sorted(set(paths) - set(PATHS))
+    if unknown:
+        raise SystemExit(f"ab: unknown paths {unknown}; known: {list(PATHS)}")
+    old = ab_tree(rev)
+    if rev_b is None:
+        new = ROOT
+        head = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        ).stdout.strip()
+        name = f"this tree ({head}{' + changes' if dirty else ''})"
+    elif Path(rev_b).is_dir():
+        new = Path(rev_b).resolve()
+        name = f"the tree {new}"
+    else:
+        new = ab_tree(rev_b)
+        name = f"{rev_b} ({new})"
+    print(f"== A/B: A = {rev} ({old}), B = {name}")
+    cache = "its tree's kept numba cache (no compile)" if warm else "an empty numba cache"
+    print(
+        f"each run a fresh process with {cache}; {rounds} rounds, A and B alternating "
+        f"(B first in even rounds); rates best of {reps} calls per run"
+    )
+    res: dict[tuple[str, str], list[dict]] = {}
+    for r in range(rounds):
+        for path in paths:
+            n = max(1, int(AB_SIZES[path] * scale))
+            order = (("A", old), ("B", new)) if r % 2 == 0 else (("B", new), ("A", old))
+            for side, tree in order:
+                got = _ab_run(tree, path, n, reps, warm)
+                res.setdefault((path, side), []).append(got)
+                print(
+                    f"  round {r + 1} {side} {path:>10s}: compile {got['compile']:6.1f} s, "
+                    f"{got['rate']:12,.0f} /s  ({load()})",
+                    flush=True,
+                )
+    print(f"== best of {rounds} rounds (ratios B / A; targets: compile <= 0.5, rate >= 0.9)")
+    print(
+        f"{'path':>10s} | {'compile A':>9s} {'compile B':>9s} {'B/A':>5s} | "
+        f"{'rate A /s':>11s} {'rate B /s':>11s} {'B/A':>5s}"
+    )
+    for path in paths:
+        a, b = res[(path, "A")], res[(path, "B")]
+        ca, cb = min(x["compile"] for x in a), min(x["compile"] for x in b)
+        ra, rb = max(x["rate"] for x in a), max(x["rate"] for x in b)
+        print(
+            f"{path:>10s} | {ca:8.1f}s {cb:8.1f}s {cb / ca:5.2f} | {ra:11,.0f} {rb:11,.0f} "
+            f"{rb / ra:5.2f}"
+        )
+    print(f"end: {load()}")
+
+
 # ------------------------------------------------------------------ scipy reference loop
 def scipy_loop(n: int, seed: int = 3) -> float:
     """Plain solve_ivp (RK45, rtol = atol = 1e-8) per case; returns cases/s.
@@ -405,6 +536,27 @@ def main() -> None:
         action="store_true",
         help="only profile the compilation of every kernel path (one process, empty cache)",
     )
+    ap.add_argument(
+        "--ab",
+        nargs="?",
+        const="8ef3649",
+        metavar="REV",
+        help="only compare with git revision REV (default 8ef3649), side by side",
+    )
+    ap.add_argument(
+        "--b", default=None, metavar="REV_B", help="A/B: B is revision REV_B (default this tree)"
+    )
+    ap.add_argument(
+        "--warm",
+        action="store_true",
+        help="A/B: each tree's kept numba cache, the rates only (its compile column is the load)",
+    )
+    ap.add_argument("--rounds", type=int, default=3, help="A/B rounds (default 3)")
+    ap.add_argument("--reps", type=int, default=3, help="A/B timed calls per run (default 3)")
+    ap.add_argument("--paths", default=None, help="A/B paths, comma-separated (default all)")
+    ap.add_argument(
+        "--scale", type=float, default=1.0, help="A/B: scale the timed calls' sizes (default 1)"
+    )
     ap.add_argument("--child", nargs="*", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child is not None:
@@ -432,6 +584,13 @@ def main() -> None:
         f"numba threads {threads} (of {numba.config.NUMBA_NUM_THREADS}), python {platform.python_version()}"
     )
     print(f"start: {load()}")
+    if a.ab is not None:
+        sys.path.insert(0, str(ROOT / "benchmarks"))
+        from ab_child import PATHS
+
+        paths = list(PATHS) if a.paths is None else [p.strip() for p in a.paths.split(",")]
+        ab(a.ab, a.rounds, a.reps, paths, a.scale, a.b, a.warm)
+        return
     if a.compile_profile:
         compile_profile()
         return
