@@ -8,8 +8,10 @@ process that loads both then runs one body for both.
 
 from __future__ import annotations
 
+import importlib
 import json
 import os
+import pkgutil
 import subprocess
 import sys
 from collections import Counter
@@ -18,8 +20,15 @@ from pathlib import Path
 import pytest
 from numba.core.registry import CPUDispatcher
 
+import stochsep.core
 from stochsep import turbulence
-from stochsep.core import gusts, kernel, layout, rng
+from stochsep.core import kernel
+
+#: every module of the compiled core (the kernel is split by concern over several files)
+CORE_MODULES = [
+    importlib.import_module(f"stochsep.core.{m.name}")
+    for m in pkgutil.iter_modules(stochsep.core.__path__)
+]
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -27,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_every_cached_kernel_has_its_own_name():
     dispatchers = {
         id(obj): obj
-        for module in (kernel, gusts, layout, rng, turbulence)
+        for module in (*CORE_MODULES, turbulence)
         for obj in vars(module).values()
         if isinstance(obj, CPUDispatcher)
     }

@@ -88,3 +88,13 @@ OUTPUT_NAMES = ("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")
 R_T, R_X, R_Z, R_VX, R_VZ, R_UG, R_WG, R_CLEARANCE, R_THETA, R_Q = range(10)
 #: columns of a record with the attitude (a record of 8 columns leaves out theta and q)
 NREC = 10
+
+# --- flags: int64 (n,), bits of a trajectory's outcome ---------------------------------------
+#: flag bit: the store struck the tail (min clearance <= 0)
+FLAG_IMPACT = 1
+#: flag bit: the angle of attack left the aerodynamic table (clamped)
+FLAG_TABLE = 2
+#: flag bit: the angle of attack left the tabulated C_m(alpha) (aero.moment.table; clamped)
+FLAG_CM_TABLE = 8
+#: flag bit (steered runs): the trajectory needed more gust grid points than its innovations hold
+FLAG_SHORT = 4

@@ -1,0 +1,506 @@
+"""The reference kernel: one trajectory, every mode, scalar (:func:`run_one`).
+
+Model (theory §4.1, §6). Earth (air-mass) frame E, x forward, z up. The door moves at
+``(V t, 0)``; the kernel integrates the store's position *relative to the door*
+``p = r - (V t, 0)`` and its earth-frame velocity ``v``::
+
+    w   = v - u_g(x_E)                       relative wind, x_E = p_x + V t
+    a   = (rho S / 2m) |w| (-C_D w + C_L J w) - (0, g),     J w = (-w_z, w_x)
+    p'  = v - (V, 0),   v' = a
+
+Fixed-step classical RK4; a free attitude (theory §4.2) by default on adaptive
+Dormand-Prince 5(4) steps instead (theory §4.3; G_PITCH_TOL > 0, a rejected step retried from
+the same state). Between steps the relative path is the cubic Hermite interpolant of (p, p')
+at the two ends (fourth-order accurate, like the integrator), and the distance to the tail
+chord (a fixed segment in the door-relative frame, because the aircraft flies straight at
+constant attitude) is minimised over it whenever the distance has an interior minimum in the
+step (theory §6.2, :mod:`stochsep.core.clearance`): a store that crosses the tail between two
+steps is caught. The trajectory ends aft of the trailing edge or at t_max (theory §6.3).
+
+The lane variants (:mod:`stochsep.core.lanes`) perform, per trajectory, exactly this
+kernel's floating-point operations in the same order; it runs the rows no lane takes
+(tabulated modes, a free attitude in turbulence or with a C_m table, steered innovations) and
+:func:`stochsep.trajectory`'s records.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from stochsep.core.air import (
+    _GUST_BUF,
+    _gust_at,
+    _start_gusts,
+    _start_gusts_given,
+)
+from stochsep.core.clearance import (
+    _hermite1,
+    _refine,
+    _seg_d2,
+)
+from stochsep.core.integrators import (
+    _DP_A,
+    _DP_C,
+    _DP_E,
+    _H_MIN,
+    _TURN_MAX,
+    _dp_err,
+    _dp_next,
+    _dp_stage,
+    _rk4_acc,
+    _stage,
+    _stage_x,
+    _turn,
+)
+from stochsep.core.layout import (
+    FLAG_IMPACT,
+    G_CM_N,
+    G_DT,
+    G_G,
+    G_HCD0,
+    G_HK,
+    G_PITCH_DT,
+    G_PITCH_TOL,
+    G_TMAX,
+    I_LEVEL,
+    I_MODE,
+    MODE_FREE_HOERNER,
+    NG,
+    NI,
+    NOUT,
+    NP_FREE,
+    NREC,
+    O_CLEARANCE,
+    O_STEPS,
+    O_T,
+    O_T_END,
+    O_THETA,
+    O_X,
+    O_Z,
+    P_AX,
+    P_AZ,
+    P_BX,
+    P_BZ,
+    P_CD,
+    P_CL,
+    P_CMQ,
+    P_COS_A,
+    P_CS,
+    P_DL,
+    P_KK,
+    P_KM,
+    P_LH,
+    P_MUNK,
+    P_Q0,
+    P_REACH,
+    P_SIN_A,
+    P_THETA,
+    P_V,
+    P_VX0,
+    P_VZ0,
+    P_X0,
+    P_XLIM,
+    P_Z0,
+    R_CLEARANCE,
+    R_Q,
+    R_T,
+    R_THETA,
+    R_UG,
+    R_VX,
+    R_VZ,
+    R_WG,
+    R_X,
+    R_Z,
+)
+from stochsep.core.physics import (
+    _free_rhs,
+    _rhs,
+)
+
+
+@njit(cache=True, error_model="numpy")
+def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
+    """Integrate one trajectory (the reference implementation; see :func:`run_batch`).
+
+    Parameters
+    ----------
+    p : float64 array, shape (NP,) or (NP_FREE,)
+        Parameter row (:mod:`stochsep.core.layout`; NP_FREE rows for a free attitude).
+    ip : int64 array, shape (NI,)
+        Integer row.
+    G : float64 array, shape (NG,) or (NG + 5 n - 4,)
+        Globals (the pitch step only read for a free attitude), followed by a tabulated
+        C_m(alpha) of n breakpoints when ``G[G_CM_N]`` = n > 0 (:mod:`stochsep.core.layout`).
+    tb, tcl, tcd : float64 arrays, shapes (m,), (4, m-1), (4, m-1)
+        Aerodynamic table as piecewise cubics over alpha (rad); unused unless a table mode.
+    gust_table : float64 array, shape (n_levels, n_gust_params)
+        Gust-model parameter vectors (see :func:`stochsep.turbulence.gust_parameters`).
+    seed_words : uint32 array
+        The study seed as 32-bit words (the stream's SeedSequence entropy).
+    out : float64 array, shape (NOUT,)
+        Written: min clearance, t_closest, x_closest, z_closest, t_end, steps, theta_closest.
+    rec : float64 array, shape (n_rec, 8) or (n_rec, NREC)
+        When n_rec > 0, row j receives the state after j steps: t, door-relative x, z,
+        earth-frame vx, vz, u_g, w_g at the store, clearance, and with NREC columns the
+        attitude theta (rad) and pitch rate q (rad/s); recording stops at n_rec rows.
+    ws : Workspace
+        Scratch arrays from :func:`workspace`, reused across trajectories (no allocation in
+        the loop). Its last entry ``Z`` (``float64[K, 3]``) holds the gust innovations of a
+        steered run (:func:`run_steered`); K = 0 (the default) draws them from the seeded stream.
+
+    Returns
+    -------
+    int
+        Flags: bit 0 impact, bit 1 the angle of attack left the aerodynamic table, bit 3 it
+        left the C_m table.
+    """
+    V = p[P_V]
+    kk = p[P_KK]
+    cl = p[P_CL]
+    cd = p[P_CD]
+    theta = p[P_THETA]
+    reach = p[P_REACH]
+    ax = p[P_AX]
+    az = p[P_AZ]
+    ex = p[P_BX] - ax
+    ez = p[P_BZ] - az
+    iee = 1.0 / (ex * ex + ez * ez)
+    ca = p[P_COS_A]
+    sa = p[P_SIN_A]
+    x_lim = p[P_XLIM]
+    mode = ip[I_MODE]
+    level = ip[I_LEVEL]
+    dt = G[G_DT]
+    t_max = G[G_TMAX]
+    g = G[G_G]
+    hk = G[G_HK]
+    hcd0 = G[G_HCD0]
+    flags = 0
+    free = mode >= MODE_FREE_HOERNER
+    cmode = mode - 2 if free else mode  # the coefficient model: Hoerner or table
+    sth = 0.0
+    cth = 0.0
+    if mode != 0:
+        sth = math.sin(theta)
+        cth = math.cos(theta)
+    q = 0.0
+    km = dl = munk = cmq0 = csd = lh = 0.0
+    if free:
+        dt = G[G_PITCH_DT]
+        q = p[P_Q0]
+        km = p[P_KM]
+        dl = p[P_DL]
+        munk = p[P_MUNK]
+        cmq0 = p[P_CMQ]
+        csd = p[P_CS]
+        lh = p[P_LH]
+    th = theta
+
+    turbulent = level >= 0
+    bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o, Z = ws
+    row = max(level, 0)
+    dxg = gust_table[row, 0]
+    if turbulent:
+        if Z.shape[0] > 0:
+            _start_gusts_given(gust_table[row], Z, gst[0], bufs[0], nbuf)
+        else:
+            _start_gusts(
+                ip, gust_table[row], seed_words, spawn, pool, rngs[0], gst[0], bufs[0], nbuf, 0
+            )
+
+    t = 0.0
+    px = p[P_X0]
+    pz = p[P_Z0]
+    vx = p[P_VX0]
+    vz = p[P_VZ0]
+    ug = 0.0
+    wg = 0.0
+    if turbulent:
+        ug, wg = _gust_at(px, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+    d0, n0x, n0z = _seg_d2(px, pz, ax, az, ex, ez, iee)
+    best = d0  # squared distances until the end
+    tbest = 0.0
+    bpx = px
+    bpz = pz
+    bth = th
+    nrec = rec.shape[0]
+    if nrec > 0:
+        rec[0, R_T] = t
+        rec[0, R_X] = px
+        rec[0, R_Z] = pz
+        rec[0, R_VX] = vx
+        rec[0, R_VZ] = vz
+        rec[0, R_UG] = ug
+        rec[0, R_WG] = wg
+        rec[0, R_CLEARANCE] = math.sqrt(d0) - reach
+        if rec.shape[1] >= NREC:
+            rec[0, R_THETA] = th
+            rec[0, R_Q] = q
+    # the tabulated C_m(alpha) of a free attitude, from G's tail (layout.G_CM_N)
+    ncm = int(G[G_CM_N]) if free else 0
+    cmt = ncm > 0
+    cmb = tb
+    cmc = tcl
+    if cmt:
+        cmb = G[NG : NG + ncm]
+        cmc = G[NG + ncm : NG + ncm + 4 * (ncm - 1)].reshape((4, ncm - 1))
+    steps = 0
+    c0 = 1.0
+    s0 = 0.0
+    if free:
+        c0 = math.cos(th)
+        s0 = math.sin(th)
+    # a free attitude's adaptive Dormand-Prince 5(4) (G_PITCH_TOL > 0): its next step, whether
+    # the last attempt was rejected, and the rates at the step's start (first same as last)
+    dp = free and G[G_PITCH_TOL] > 0.0
+    tol = G[G_PITCH_TOL]
+    K = np.empty((6, 7))  # the stages' rates of (x, z, vx, vz, theta, q)
+    inc = np.empty(6)  # a stage's increments of them
+    hmax = G[G_DT]
+    hdp = dt
+    rejected = False
+    a1x = a1z = qd1 = 0.0
+    if dp:
+        _v, _w, _q, _c, _s, a1x, a1z, qd1, f = _dp_stage(
+            (px, pz, vx, vz, q, c0, s0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+            (V, kk, g, hk, hcd0), cmode, tb, tcl, tcd, (km, dl, munk, cmq0, csd, lh),
+            cmt, cmb, cmc, turbulent, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        )  # fmt: skip
+        flags |= f
+    while t < t_max - 1e-12:
+        h = hdp if dp else dt
+        if t + h > t_max:
+            h = t_max - t
+        qa = q  # (the pitch rate at the step's start: theta's path over the step)
+        if dp:
+            # _free_dp_step's stages as a loop (one inlined stage, a seventh of the code to
+            # compile), each sum in its order and without its zero terms: the same arithmetic
+            K[0, 0] = vx - V
+            K[1, 0] = vz
+            K[2, 0] = a1x
+            K[3, 0] = a1z
+            K[4, 0] = q
+            K[5, 0] = qd1
+            y0 = (px, pz, vx, vz, q, c0, s0, t)
+            c1 = s1 = a7x = a7z = qd7 = 0.0
+            f = 0
+            for i in range(1, 7):
+                for r in range(6):
+                    acc = (h * _DP_A[i, 0]) * K[r, 0]
+                    for j in range(1, i):
+                        if _DP_A[i, j] != 0.0:
+                            acc = acc + (h * _DP_A[i, j]) * K[r, j]
+                    inc[r] = acc
+                vsx, vsz, qs, cs, ss, a_x, a_z, qd, fs = _dp_stage(
+                    y0, (_DP_C[i] * h, inc[0], inc[2], inc[3], inc[5], inc[4]),
+                    (V, kk, g, hk, hcd0), cmode, tb, tcl, tcd, (km, dl, munk, cmq0, csd, lh),
+                    cmt, cmb, cmc, turbulent, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+                )  # fmt: skip
+                f |= fs
+                K[0, i] = vsx - V
+                K[1, i] = vsz
+                K[2, i] = a_x
+                K[3, i] = a_z
+                K[4, i] = qs
+                K[5, i] = qd
+                if i == 6:
+                    p1x = px + inc[0]
+                    p1z = pz + inc[1]
+                    v1x = vsx
+                    v1z = vsz
+                    dth = inc[4]
+                    th1 = th + dth
+                    q1 = qs
+                    c1 = cs
+                    s1 = ss
+                    a7x = a_x
+                    a7z = a_z
+                    qd7 = qd
+            for r in range(6):
+                acc = (h * _DP_E[0]) * K[r, 0]
+                for j in range(2, 7):
+                    acc = acc + (h * _DP_E[j]) * K[r, j]
+                inc[r] = acc  # (the error estimates, in the order of the states)
+            num, den = _dp_err(
+                (inc[0], inc[1], inc[2], inc[3], inc[4], inc[5]),
+                (px, pz, vx, vz, th, q),
+                (p1x, p1z, v1x, v1z, th1, q1),
+                tol,
+            )
+            ok = not (num > den) or h <= _H_MIN  # (the step is taken)
+            hdp = _dp_next(h, num, den, rejected or not ok, hmax)
+            if not ok:
+                rejected = True
+                continue
+            rejected = False
+            flags |= f
+            a1x = a7x
+            a1z = a7z
+            qd1 = qd7
+            c0 = c1
+            s0 = s1
+            if abs(dth) > _TURN_MAX:
+                c0 = math.cos(th1)
+                s0 = math.sin(th1)
+            q = q1
+        else:
+            # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x.
+            # Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the
+            # previous stage's rates; the sums accumulate k1 + 2 k2 + 2 k3 + k4 as _rk4_sum does.
+            # A free attitude's stages take the cos and sin of their theta by turning those of the
+            # step's start (:func:`_turn`), and the step's end turns them on by the step's change
+            # of theta (from libm after a turn of more than _TURN_MAX): no libm call in the lanes'
+            # step loop (:func:`_lane_free_step`).
+            a_x = a_z = kx = qs = qd = 0.0
+            skx = skz = sax = saz = sq = sqd = 0.0
+            cs = c0
+            ss = s0
+            for s in range(4):
+                ch = h if s == 3 else 0.5 * h
+                if s == 0:
+                    vsx = vx
+                    vsz = vz
+                    xs = px + V * t
+                    qs = q
+                else:
+                    vsx = _stage(vx, ch, a_x)
+                    vsz = _stage(vz, ch, a_z)
+                    xs = _stage_x(px, t, V, ch, kx)
+                    cs, ss = _turn(c0, s0, ch * qs)  # (theta + ch q of the previous stage)
+                    qs = _stage(q, ch, qd)
+                if turbulent:
+                    ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+                if free:
+                    a_x, a_z, qd, f = _free_rhs(
+                        vsx, vsz, ug, wg, qs, ss, cs, kk, cmode, g, hk, hcd0, tb, tcl, tcd,
+                        km, dl, munk, cmq0, csd, lh, cmt, cmb, cmc,
+                    )  # fmt: skip
+                else:
+                    a_x, a_z, _sa, _ca, _cl, _cd, _wn, f = _rhs(
+                        vsx, vsz, ug, wg, kk, cl, cd, mode != 0, mode,
+                        sth, cth, g, hk, hcd0, tb, tcl, tcd,
+                    )  # fmt: skip
+                flags |= f
+                kx = vsx - V
+                skx = _rk4_acc(skx, s, kx)
+                skz = _rk4_acc(skz, s, vsz)
+                sax = _rk4_acc(sax, s, a_x)
+                saz = _rk4_acc(saz, s, a_z)
+                sq = _rk4_acc(sq, s, qs)
+                sqd = _rk4_acc(sqd, s, qd)
+            h6 = h / 6.0
+            p1x = px + h6 * skx
+            p1z = pz + h6 * skz
+            v1x = vx + h6 * sax
+            v1z = vz + h6 * saz
+            th1 = th
+            if free:
+                dth = h6 * sq
+                th1 = th + dth
+                c0, s0 = _turn(c0, s0, dth)
+                if abs(dth) > _TURN_MAX:
+                    c0 = math.cos(th1)
+                    s0 = math.sin(th1)
+                q = q + h6 * sqd
+        q0x = vx - V
+        q0z = vz
+        q1x = v1x - V
+        q1z = v1z
+        # --- continuous clearance check over the step ---
+        d1, n1x, n1z = _seg_d2(p1x, p1z, ax, az, ex, ez, iee)
+        if d1 < best:
+            best = d1
+            tbest = t + h
+            bpx = p1x
+            bpz = p1z
+            bth = th1
+        if n0x * q0x + n0z * q0z < 0.0 and n1x * q1x + n1z * q1z > 0.0:
+            # the distance has an interior minimum: safeguarded Newton on its derivative
+            dm, sm, x, z = _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+            if dm < best:
+                best = dm
+                tbest = t + sm * h
+                bpx = x
+                bpz = z
+                bth = _hermite1(sm, h, th, qa, th1, q)  # (cubic in the step, as the path)
+        t += h
+        steps += 1
+        px = p1x
+        pz = p1z
+        vx = v1x
+        vz = v1z
+        th = th1
+        n0x = n1x
+        n0z = n1z
+        if nrec > 0 and steps < nrec:
+            rec[steps, R_T] = t
+            rec[steps, R_X] = px
+            rec[steps, R_Z] = pz
+            rec[steps, R_VX] = vx
+            rec[steps, R_VZ] = vz
+            if turbulent:
+                ug, wg = _gust_at(px + V * t, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+            rec[steps, R_UG] = ug if turbulent else 0.0
+            rec[steps, R_WG] = wg if turbulent else 0.0
+            rec[steps, R_CLEARANCE] = math.sqrt(d1) - reach
+            if rec.shape[1] >= NREC:
+                rec[steps, R_THETA] = th
+                rec[steps, R_Q] = q
+        # --- termination: aft of the trailing edge by more than R + 1 m ---
+        if ca * px + sa * pz < x_lim:
+            break
+    best = math.sqrt(best)
+    out[O_CLEARANCE] = best - reach
+    out[O_T] = tbest
+    out[O_X] = ca * bpx + sa * bpz
+    out[O_Z] = -sa * bpx + ca * bpz
+    out[O_T_END] = t
+    out[O_STEPS] = steps
+    out[O_THETA] = bth
+    if best <= reach:
+        flags |= FLAG_IMPACT
+    return flags
+
+
+@njit(cache=True, error_model="numpy")
+def workspace():
+    """Scratch arrays for :func:`run_one` and :func:`run_column`.
+
+    For :func:`run_one`: gust ring buffer, counter, gust state, RNG pool, RNG state and spawn
+    key; one parameter, integer and output column for :func:`run_column`; and the (empty)
+    gust innovations, which select the seeded stream.
+    """
+    return (
+        np.empty((1, _GUST_BUF, 2)),
+        np.zeros(1, np.int64),
+        np.zeros((1, 8)),
+        np.zeros(4, np.uint64),
+        np.zeros((1, 4), np.uint64),
+        np.zeros(4, np.uint32),
+        np.zeros(NP_FREE),
+        np.zeros(NI, np.int64),
+        np.zeros(NOUT),
+        np.zeros((0, 3)),
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
+    """:func:`run_one` on column i of P (NP, n) and I (NI, n), writing column i of out (NOUT, n).
+
+    Returns the flags. The column goes through ``ws``'s contiguous scratch rows.
+    """
+    prow = ws[6]
+    irow = ws[7]
+    orow = ws[8]
+    for k in range(P.shape[0]):
+        prow[k] = P[k, i]
+    for k in range(NI):
+        irow[k] = I[k, i]
+    fl = run_one(prow, irow, G, tb, tcl, tcd, gust_table, seed_words, orow, rec, ws)
+    for k in range(NOUT):
+        out[k, i] = orow[k]
+    return fl
