@@ -1,7 +1,7 @@
 """The trajectory engine's public layer: samples + config -> arrays -> kernel -> Dataset.
 
 Conversions (degrees to radians, config to SI arrays, trim, tail geometry) happen once here;
-:mod:`stochsep.core.kernel` does the arithmetic.
+:mod:`stochsep.core` does the arithmetic.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import xarray as xr
 from stochsep import aero as aero_mod
 from stochsep.atmosphere import G0, air_density, isa_density
 from stochsep.config import load_config
-from stochsep.core import kernel, layout
+from stochsep.core import drivers, layout, reference
 from stochsep.core.rng import seed_words
 from stochsep.errors import ConfigError, InputError
 from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
@@ -293,7 +293,7 @@ def _coefficients(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Constant C_L, C_D of the ``cfd-paper`` and ``tabulated`` models.
 
-    Hoerner's are computed by :func:`stochsep.core.kernel.fill_params`.
+    Hoerner's are computed by :func:`stochsep.core.drivers.fill_params`.
     """
     if aero["model"] == "cfd-paper":
         cl, cd = aero_mod.cfd_paper_coefficients(alpha)
@@ -332,7 +332,7 @@ def _check_gust_spacing(turb: Mapping[str, Any], level: str, spacing: float) -> 
 class AeroMode(IntEnum):
     """How the kernel gets C_L, C_D: row 0 of its integer columns ``I`` (``I[0]``).
 
-    See :mod:`stochsep.core.kernel`; the codes are the kernel's, only named here.
+    See :mod:`stochsep.core.layout`; the codes are the kernel's, only named here.
     """
 
     #: constant coefficients of each trajectory, taken from ``P`` (angle of attack held, or
@@ -484,7 +484,7 @@ def _row_density(cfg: Mapping[str, Any], rows: Mapping[str, np.ndarray]) -> Any:
 def _constant_coefficients(
     v: Mapping[str, np.ndarray], alpha: np.ndarray, aero: Mapping[str, Any], table: Any
 ) -> tuple[np.ndarray, np.ndarray, bool]:
-    """The cl, cd columns :func:`stochsep.core.kernel.fill_params` takes, and its ``hoerner``.
+    """The cl, cd columns :func:`stochsep.core.drivers.fill_params` takes, and its ``hoerner``.
 
     Zeros where the kernel computes the coefficients: in flight (modes HOERNER, TABLE), or in
     ``fill_params`` from alpha (Hoerner's model with the angle of attack held).
@@ -532,30 +532,31 @@ def _param_columns(
     te_z = key("aircraft.tail.trailing_edge.1", tail["trailing_edge"][1])
     if "aircraft.tail.height" in rows:
         le_z = te_z = rows["aircraft.tail.height"]
-    columns = [
-        rho,
-        0.5 * key("aircraft.tail.thickness", tail["thickness"]),
-        key("aircraft.tail.leading_edge.0", tail["leading_edge"][0]),
-        le_z,
-        key("aircraft.tail.trailing_edge.0", tail["trailing_edge"][0]),
-        te_z,
-        key("release.offset.0", cfg["release"]["offset"][0]),
-        key("release.offset.1", cfg["release"]["offset"][1]),
-        key("release.velocity.0", cfg["release"]["velocity"][0]),
-        key("release.velocity.1", cfg["release"]["velocity"][1]),
-        key("aero.k", aero["k"]),
-        key("aero.cd0", aero["cd0"]) + key("aero.delta_cd0", aero["delta_cd0"]),
-    ]
-    # (N_CONSTS, 1) for one value each, (N_CONSTS, n) when a key varies per trajectory
-    m = alpha.size if any(np.ndim(c) for c in columns) else 1
-    consts = np.empty((len(columns), m))
-    for j, c in enumerate(columns):
+    columns = {
+        layout.C_RHO: rho,
+        layout.C_HALF_T: 0.5 * key("aircraft.tail.thickness", tail["thickness"]),
+        layout.C_LE_X: key("aircraft.tail.leading_edge.0", tail["leading_edge"][0]),
+        layout.C_LE_Z: le_z,
+        layout.C_TE_X: key("aircraft.tail.trailing_edge.0", tail["trailing_edge"][0]),
+        layout.C_TE_Z: te_z,
+        layout.C_X0: key("release.offset.0", cfg["release"]["offset"][0]),
+        layout.C_Z0: key("release.offset.1", cfg["release"]["offset"][1]),
+        layout.C_VX0: key("release.velocity.0", cfg["release"]["velocity"][0]),
+        layout.C_VZ0: key("release.velocity.1", cfg["release"]["velocity"][1]),
+        layout.C_HK: key("aero.k", aero["k"]),
+        layout.C_HCD0: key("aero.cd0", aero["cd0"]) + key("aero.delta_cd0", aero["delta_cd0"]),
+    }
+    assert sorted(columns) == list(range(layout.NC))  # (every row of layout.C_* once)
+    # (NC, 1) for one value each, (NC, n) when a key varies per trajectory
+    m = alpha.size if any(np.ndim(c) for c in columns.values()) else 1
+    consts = np.empty((layout.NC, m))
+    for j, c in columns.items():
         consts[j] = c
     if m > 1:
         _check_tail_rows(consts)
     free = aero_mode(aero) >= AeroMode.FREE_HOERNER
     P = np.empty((layout.NP_FREE if free else layout.NP, alpha.size))
-    kernel.fill_params(
+    drivers.fill_params(
         P,
         v["airspeed"],
         v["mass"],
@@ -671,12 +672,12 @@ def _free_rows(P: np.ndarray, v: Mapping[str, Any], cfg: Mapping[str, Any], rho:
 
 def _check_tail_rows(consts: np.ndarray) -> None:
     """InputError where a per-trajectory tail chord has no length or points forward."""
-    bad = consts[4] >= consts[2]
+    bad = consts[layout.C_TE_X] >= consts[layout.C_LE_X]
     if bad.any():
         i = int(np.argmax(bad))
         raise InputError(
             f"samples variables 'aircraft.tail.*': at sample position {i} the trailing edge "
-            f"x = {consts[4, i]:g} m is not aft of the leading edge x = {consts[2, i]:g} m"
+            f"x = {consts[layout.C_TE_X, i]:g} m is not aft of the leading edge x = {consts[layout.C_LE_X, i]:g} m"
         )
 
 
@@ -703,18 +704,19 @@ def _int_columns(
 ) -> np.ndarray:
     """The kernel's integer columns I (NI, n): aero mode, gust row, random-stream key words."""
     codes = v["codes"]
-    ints = np.zeros((kernel.NI, codes.size), dtype=np.int64)
-    ints[0] = aero_mode(cfg["aero"])
-    ints[1] = row_of_code[codes]
-    ints[2] = _study_key(cfg["study"])
+    ints = np.zeros((layout.NI, codes.size), dtype=np.int64)
+    ints[layout.I_MODE] = aero_mode(cfg["aero"])
+    ints[layout.I_LEVEL] = row_of_code[codes]
+    ints[layout.I_STUDY] = _study_key(cfg["study"])
     stores = v["stores"]
     if stores is not None and stores.size and bool(np.all(stores == stores[0])):
-        ints[3] = _study_key(str(stores[0]))  # one store (a study's blocks): no sort of n strings
+        # one store (a study's blocks): no sort of n strings
+        ints[layout.I_STORE] = _study_key(str(stores[0]))
     elif stores is not None:
         uniq, inv = np.unique(stores, return_inverse=True)
-        ints[3] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
-    ints[4] = codes
-    ints[5] = v["index"]
+        ints[layout.I_STORE] = np.array([_study_key(s) for s in uniq], dtype=np.int64)[inv]
+    ints[layout.I_CODE] = codes
+    ints[layout.I_SAMPLE] = v["index"]
     return ints
 
 
@@ -723,11 +725,11 @@ def _check_gust_buffer(P: np.ndarray, cfg: Mapping[str, Any], turbulent: bool) -
     spacing = _gust_spacing(cfg)
     dt = cfg["integration"]["dt"]
     vmax = float(np.max(np.abs(P[layout.P_VX0]))) if P.shape[1] else 0.0
-    if turbulent and 2.0 * vmax * dt > 0.9 * kernel._GUST_BUF * spacing:
+    if turbulent and 2.0 * vmax * dt > 0.9 * layout.GUST_BUF * spacing:
         raise InputError(
             f"config key 'turbulence.spacing': {spacing} m is too fine for dt = "
             f"{dt} s at {vmax:.0f} m/s; allowed: > "
-            f"{2 * vmax * dt / (0.9 * kernel._GUST_BUF):.3g} m"
+            f"{2 * vmax * dt / (0.9 * layout.GUST_BUF):.3g} m"
         )
 
 
@@ -831,7 +833,7 @@ _KernelInputs = tuple[_Arr, _Arr, _Arr, _Arr, _Arr, _Arr, _Arr, _Arr]
 
 
 def _kernel_inputs(arrays: Mapping[str, Any]) -> _KernelInputs:
-    """The kernel's leading arguments (see :mod:`stochsep.core.kernel`) from :func:`_build`."""
+    """The kernel's leading arguments (see :mod:`stochsep.core.drivers`) from :func:`_build`."""
     P, ints, G, tb, tcl, tcd, gust_table, seed_words_ = (arrays[k] for k in _KERNEL_INPUTS)
     return P, ints, G, tb, tcl, tcd, gust_table, seed_words_
 
@@ -841,13 +843,13 @@ def _run(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Run the lane kernel over all trajectories; ``block`` per call only with a progress bar.
 
-    :func:`stochsep.core.kernel.run_batch` schedules small chunks dynamically over the threads
+    :func:`stochsep.core.drivers.run_batch` schedules small chunks dynamically over the threads
     and its results do not depend on the thread count or the blocking, so without a bar all
     trajectories go in one call (one parallel launch, no idle thread at block ends).
     Returns the kernel outputs ``out`` (NOUT, n) and ``flags`` (n,).
     """
     n = arrays["P"].shape[1]
-    out = np.zeros((kernel.NOUT, n))
+    out = np.zeros((layout.NOUT, n))
     flags = np.zeros(n, dtype=np.int64)
     old = numba.get_num_threads()
     if threads is not None:
@@ -859,7 +861,11 @@ def _run(
         bar = tqdm(total=n, unit="traj", desc="trajectories", mininterval=2.0)
     step = max(1, int(block)) if bar is not None else max(n, 1)
     # a calm batch on the lanes only: its driver compiles one variant (a short cold start)
-    run = kernel.run_batch_calm if kernel.calm_batch(arrays["I"], arrays["G"]) else kernel.run_batch
+    run = (
+        drivers.run_batch_calm
+        if drivers.calm_batch(arrays["I"], arrays["G"])
+        else drivers.run_batch
+    )
     try:
         for lo in range(0, n, step):
             hi = min(n, lo + step)
@@ -876,23 +882,23 @@ def _run(
 def _run_steered(
     arrays: dict[str, Any], Z: np.ndarray, threads: int | None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Run :func:`stochsep.core.kernel.run_steered` on the innovations Z (n, K, 3).
+    """Run :func:`stochsep.core.drivers.run_steered` on the innovations Z (n, K, 3).
 
     Returns ``out`` and ``flags`` as :func:`_run`; InputError when a trajectory needs more
     grid points than Z holds.
     """
     n = arrays["P"].shape[1]
-    out = np.zeros((kernel.NOUT, n))
+    out = np.zeros((layout.NOUT, n))
     flags = np.zeros(n, dtype=np.int64)
     need = np.zeros(n, dtype=np.int64)
     old = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))  # type: ignore[attr-defined]
     try:
-        kernel.run_steered(*_kernel_inputs(arrays), Z, out, flags, need)
+        drivers.run_steered(*_kernel_inputs(arrays), Z, out, flags, need)
     finally:
         numba.set_num_threads(old)
-    short = (flags & kernel.FLAG_SHORT) != 0
+    short = (flags & layout.FLAG_SHORT) != 0
     if short.any():
         i = int(np.argmax(short))
         raise InputError(
@@ -954,7 +960,7 @@ def gust_points(
     reach = max(float(rel["offset"][0]), 0.0) + (
         float(np.max(v["airspeed"])) + abs(float(rel["velocity"][0])) + 10.0
     ) * float(cfg["integration"]["t_max"])
-    return math.ceil(reach / _gust_spacing(cfg)) + kernel._GUST_AHEAD + 3
+    return math.ceil(reach / _gust_spacing(cfg)) + layout.GUST_AHEAD + 3
 
 
 def innovations(
@@ -993,7 +999,7 @@ def innovations(
     arrays = _build(ds, cfg)
     n = arrays["P"].shape[1]
     Z = np.zeros((n, K, 3))
-    kernel.draw_innovations(arrays["I"], arrays["gust_table"], arrays["seed_words"], Z)
+    drivers.draw_innovations(arrays["I"], arrays["gust_table"], arrays["seed_words"], Z)
     return xr.DataArray(
         Z,
         dims=INNOVATION_DIMS,
@@ -1079,7 +1085,7 @@ def evaluate(
         data[name] = xr.Variable(
             "sample", arrays["rows"][name], {"long_name": f"config key {name}"}
         )
-    values = {"impact": (flags & kernel.FLAG_IMPACT) != 0}
+    values = {"impact": (flags & layout.FLAG_IMPACT) != 0}
     for j, name in enumerate(layout.OUTPUT_NAMES):
         values[name] = out[j]
     for name, attrs in OUTPUT_ATTRS.items():
@@ -1102,8 +1108,8 @@ def _check_table_flags(
     """
     flags = np.atleast_1d(np.asarray(flags))
     for bit, name, key in (
-        (kernel.FLAG_TABLE, "table", "aerodynamic table"),
-        (kernel.FLAG_CM_TABLE, "moment_table", "C_m table (aero.moment.table)"),
+        (layout.FLAG_TABLE, "table", "aerodynamic table"),
+        (layout.FLAG_CM_TABLE, "moment_table", "C_m table (aero.moment.table)"),
     ):
         bad = (flags & bit) != 0
         if bad.any():
@@ -1180,14 +1186,14 @@ def trajectory(
     inputs = _kernel_inputs(arrays)
     while True:
         rec = np.full((nrec, layout.NREC), np.nan)
-        out = np.zeros(kernel.NOUT)
-        flags = kernel.run_one(
+        out = np.zeros(layout.NOUT)
+        flags = reference.run_one(
             np.ascontiguousarray(inputs[0][:, 0]),
             np.ascontiguousarray(inputs[1][:, 0]),
             *inputs[2:],
             out,
             rec,
-            kernel.workspace(),
+            reference.workspace(),
         )
         if int(out[layout.O_STEPS]) < nrec:
             break
@@ -1221,7 +1227,7 @@ def trajectory(
     tail = cfg["aircraft"]["tail"]
     res.attrs.update(
         {
-            "impact": int(bool(flags & kernel.FLAG_IMPACT)),
+            "impact": int(bool(flags & layout.FLAG_IMPACT)),
             **{name: out[j] for j, name in enumerate(layout.OUTPUT_NAMES)},
             "pitch_attitude_deg": math.degrees(arrays["pitch"][0]),
             "hold": cfg["aero"]["hold"],

@@ -120,13 +120,23 @@ def test_lanes_independent_of_order_and_splits(levels, hold):
     _assert_bit_identical((np.hstack(pieces_out), np.concatenate(pieces_fl)), ref)
 
 
+def _run_chunk(*args):
+    """Rows [lo, hi) as :func:`run_batch` runs them, on one thread (args: run_batch's)."""
+    old = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        kernel.run_batch(*args)
+    finally:
+        numba.set_num_threads(old)
+
+
 def test_run_chunk_arbitrary_ranges_and_lane_counts():
     args = _arrays(("none", "weak"), "angle_of_attack", seed=17, n=500)
     ref = _reference(args)
     out = np.full((kernel.NOUT, 500), np.nan)
     fl = np.full(500, -1, np.int64)
     for lo, hi in [(0, 3), (3, 3), (3, 4), (4, 11), (11, 500)]:
-        kernel.run_chunk(*args, out, fl, lo, hi)
+        _run_chunk(*args, out, fl, lo, hi)
     _assert_bit_identical((out, fl), ref)
 
 
@@ -147,7 +157,7 @@ def test_turbulent_path_overrun_falls_back_to_the_general_path():
 
     The turbulent lane path generates each step's gust points up to a bound on the step's
     advance and reads them from an 8-point window; a stage outside either makes it give up
-    (returning the step it reached), and run_chunk then runs the rows on the general path.
+    (returning the step it reached), and run_batch then runs the rows on the general path.
     """
     args = _arrays(("weak", "strong"), "angle_of_attack", seed=31, n=300)
     ref = _reference(args)

@@ -33,14 +33,28 @@ from stochsep.core.lanes import (
     _lanes_turb,
 )
 from stochsep.core.layout import (
+    C_HALF_T,
+    C_HCD0,
+    C_HK,
+    C_LE_X,
+    C_LE_Z,
+    C_RHO,
+    C_TE_X,
+    C_TE_Z,
+    C_VX0,
+    C_VZ0,
+    C_X0,
+    C_Z0,
     FLAG_SHORT,
     G_CM_N,
     G_PITCH_TOL,
     G_TMAX,
     I_LEVEL,
     I_MODE,
+    I_SPAWN,
     MODE_FREE_HOERNER,
     MODE_HOERNER,
+    N_SPAWN,
     P_AX,
     P_AZ,
     P_BX,
@@ -74,17 +88,18 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
     Parameters
     ----------
     P : float64 array, shape (NP, n)
-        Written (see the module docstring for the rows).
+        Written (the rows ``P_*`` of :mod:`stochsep.core.layout`).
     V, m, L, D : float64 arrays, shape (n,)
         Airspeed (m/s), store mass (kg), length (m), diameter (m).
     alpha, pitch : float64 arrays, shape (n,)
         Store angle of attack or attitude (rad); aircraft pitch attitude (rad).
     cl, cd : float64 arrays, shape (n,) (or any length when ``hoerner``)
         Constant lift and drag coefficients (1; zero when the kernel computes them in flight).
-    consts : float64 array, shape (12, 1) or (12, n)
-        rho (kg/m^3), tail half-thickness (m), leading edge x_A, z_A, trailing edge x_A, z_A
-        (m), release offset x, z (m), release velocity x, z (m/s, relative to the aircraft),
-        Hoerner k and C_D0 + dC_D0 (1); one column for all trajectories, or one each.
+    consts : float64 array, shape (NC, 1) or (NC, n)
+        The rows ``C_*`` of :mod:`stochsep.core.layout`: rho (kg/m^3), tail half-thickness
+        (m), leading and trailing edge x_A, z_A (m), release offset x, z (m), release velocity
+        x, z (m/s, relative to the aircraft), Hoerner k and C_D0 + dC_D0 (1); one column for
+        all trajectories, or one each.
     hoerner : bool
         Compute the constant coefficients from alpha with Hoerner's model (:func:`_hoerner`)
         instead of taking cl, cd.
@@ -92,12 +107,12 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
     stride = 1 if consts.shape[1] > 1 else 0  # column of trajectory i: i * stride
     for i in prange(P.shape[1]):
         j = i * stride
-        rho = consts[0, j]
-        half_t = consts[1, j]
-        lex = consts[2, j]
-        lez = consts[3, j]
-        tex = consts[4, j]
-        tez = consts[5, j]
+        rho = consts[C_RHO, j]
+        half_t = consts[C_HALF_T, j]
+        lex = consts[C_LE_X, j]
+        lez = consts[C_LE_Z, j]
+        tex = consts[C_TE_X, j]
+        tez = consts[C_TE_Z, j]
         R = 0.5 * math.hypot(L[i], D[i])
         c = math.cos(pitch[i])
         s = math.sin(pitch[i])
@@ -105,7 +120,7 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         P[P_KK, i] = rho * (L[i] * D[i]) / (2.0 * m[i])
         if hoerner:
             P[P_CL, i], P[P_CD, i] = _hoerner(
-                math.sin(alpha[i]), math.cos(alpha[i]), consts[10, j], consts[11, j]
+                math.sin(alpha[i]), math.cos(alpha[i]), consts[C_HK, j], consts[C_HCD0, j]
             )
         else:
             P[P_CL, i] = cl[i]
@@ -120,10 +135,10 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         P[P_COS_A, i] = c
         P[P_SIN_A, i] = s
         P[P_XLIM, i] = tex - R - 1.0
-        P[P_X0, i] = consts[6, j]
-        P[P_Z0, i] = consts[7, j]
-        P[P_VX0, i] = V[i] + consts[8, j]
-        P[P_VZ0, i] = consts[9, j]
+        P[P_X0, i] = consts[C_X0, j]
+        P[P_Z0, i] = consts[C_Z0, j]
+        P[P_VX0, i] = V[i] + consts[C_VX0, j]
+        P[P_VZ0, i] = consts[C_VZ0, j]
 
 
 #: trajectories per parallel work item (many small items: costs vary with airspeed and alpha;
@@ -307,16 +322,6 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
             _drive_general(*args, general, hi)
 
 
-def run_chunk(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi):
-    """Rows [lo, hi) as :func:`run_batch` runs them, on one thread."""
-    old = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi)
-    finally:
-        numba.set_num_threads(old)
-
-
 def calm_batch(I, G):
     """Whether :func:`run_batch_calm` may run the batch: mode 0, no turbulence, t_max > 0."""
     return bool(np.all(I[I_MODE] == 0) and np.all(I[I_LEVEL] < 0) and G[G_TMAX] - 1e-12 > 0.0)
@@ -370,7 +375,7 @@ def draw_innovations(I, gust_table, seed_words, Z):
 
     ``Z`` (``float64[n, K, 3]``) receives, for every turbulent column i of I (gust row >= 0,
     level with nonzero intensities), the first 3 K deviates of its stream keyed as run_one
-    keys it (spawn key ``I[2:6, i]``), in the generator's order; other rows get zeros.
+    keys it (spawn key ``I[I_SPAWN:, i]``), in the generator's order; other rows get zeros.
     """
     spawn = np.zeros(4, np.uint32)
     pool = np.zeros(4, np.uint64)
@@ -383,7 +388,7 @@ def draw_innovations(I, gust_table, seed_words, Z):
                 Z[i, k, 1] = 0.0
                 Z[i, k, 2] = 0.0
             continue
-        for q in range(4):
-            spawn[q] = np.uint32(I[2 + q, i])
+        for q in range(N_SPAWN):
+            spawn[q] = np.uint32(I[I_SPAWN + q, i])
         init_stream_into(seed_words, spawn, pool, rng)
         draw_uw_innovations(rng, Z[i])

@@ -10,7 +10,7 @@ working for the tests and benchmarks that use it.
 
 from __future__ import annotations
 
-from stochsep.core.air import _GUST_AHEAD, _GUST_BUF, _gust_fill, _start_gusts_key
+from stochsep.core.air import _gust_fill, _start_gusts_key
 from stochsep.core.clearance import _hermite, _refine, _refine_sequential, _seg_d2
 from stochsep.core.drivers import (
     _CHUNK,
@@ -20,7 +20,6 @@ from stochsep.core.drivers import (
     fill_params,
     run_batch,
     run_batch_calm,
-    run_chunk,
     run_serial,
     run_steered,
 )
@@ -77,8 +76,6 @@ __all__ = [
     "O_THETA",
     "P_THETA",
     "_CHUNK",
-    "_GUST_AHEAD",
-    "_GUST_BUF",
     "_SLACK",
     "_STEP_AHEAD",
     "_TURN_MAX",
@@ -105,7 +102,6 @@ __all__ = [
     "fill_params",
     "run_batch",
     "run_batch_calm",
-    "run_chunk",
     "run_one",
     "run_serial",
     "run_steered",

@@ -17,9 +17,9 @@ import numpy as np
 from numba import njit
 
 from stochsep.core.air import (
-    _GUST_AHEAD,
     _GUST_MASK,
     _NO_Z,
+    GUST_AHEAD,
     _gust_fill,
     _gust_pos,
 )
@@ -47,8 +47,10 @@ from stochsep.core.layout import (
     G_TMAX,
     I_LEVEL,
     I_MODE,
+    I_SPAWN,
     MODE_FREE_HOERNER,
     MODE_HOERNER,
+    N_SPAWN,
     O_CLEARANCE,
     O_STEPS,
     O_T,
@@ -113,31 +115,41 @@ from stochsep.core.rng import COLS, streams_into_cols
 #: trajectories advanced in lockstep by the lane kernel
 LANES = 8
 # float lane rows
+# (each group of rows starts after the last row of the group before it: _after)
+
+
+def _after(last: int, n: int) -> range:
+    """The n lane rows after row ``last``."""
+    return range(last + 1, last + 1 + n)
+
+
 _PX, _PZ, _VX, _VZ, _T, _STEPS, _BEST, _TBEST, _BPX, _BPZ, _N0X, _N0Z = range(12)
-_V, _KK, _CL, _CD, _REACH, _AX, _AZ, _EX, _EZ, _CA, _SA, _XLIM, _STH, _CTH = range(12, 26)
-_OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE = range(26, 38)
+_V, _KK, _CL, _CD, _REACH, _AX, _AZ, _EX, _EZ, _CA, _SA, _XLIM, _STH, _CTH = _after(_N0Z, 14)
+_OPX, _OPZ, _OQX, _OQZ, _OT, _H, _REF, _DONE, _UG, _WG, _GDX, _IEE = _after(_CTH, 12)
 #: the general path's previous RK stage (acceleration, x rate) and running RK4 sums
-_PAX, _PAZ, _PKX, _SKX, _SKZ, _SAX, _SAZ = range(38, 45)
-_GK, _GF, _KB, _NBF = range(45, 49)
+_PAX, _PAZ, _PKX, _SKX, _SKZ, _SAX, _SAZ = _after(_IEE, 7)
+_GK, _GF, _KB, _NBF = _after(_SAZ, 4)
 #: the turbulent path's gust window: grid points kb .. kb + _WIN - 1 of each lane, u then w
 _WIN = 8
-_WU = 49
+_WU = _NBF + 1
 _WW = _WU + _WIN
 #: the turbulent path's 1 / spacing (1/m), for its bound on a step's cells (a bound needs no
 #: exact division; the stages' cells and fractions are run_one's, by division)
 _IDX = _WW + _WIN
 #: the free path's attitude (theta at the step's end and start, at the closest approach), pitch
 #: rate and pitch coefficients (run_one's km, dl, munk, cmq0, csd, lh)
-_TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = range(_IDX + 1, _IDX + 12)
+_TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = _after(_IDX, 11)
 #: the step just taken (s), for the refinement inside it (_H is by then the next step's)
-_OH = _IDX + 12
+(_OH,) = _after(_DTH, 1)
 #: the free path's pitch rate at the step's start; with the adaptive step (G_PITCH_TOL > 0)
 #: the rates at the step's start (first same as last) and whether the last attempt failed
-_OQ, _A1X, _A1Z, _QD1, _REJ = range(_IDX + 13, _IDX + 18)
-_NF = _IDX + 18
+_OQ, _A1X, _A1Z, _QD1, _REJ = _after(_OH, 5)
+#: float rows of a lane
+_NF = _REJ + 1
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
-_NIL = 7
+#: int rows of a lane
+_NIL = _GROW + 1
 #: ``nbuf`` of a lane without turbulence on the turbulent path (its grid never runs out)
 _NO_END = 1 << 60
 #: grid points generated beyond a step's bound per refill on the turbulent path
@@ -356,8 +368,8 @@ def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
         ``float64[>= 2 * kcol[0] * COLS]``: grid point k of column c, u_g at ``2 (k COLS + c)``
         and w_g at the next index (m/s).
     """
-    streams_into_cols(seed_words, I[2:6], cols, n, U)
-    gust_cols_params(gust_table, I[1], cols, n, Fv)
+    streams_into_cols(seed_words, I[I_SPAWN : I_SPAWN + N_SPAWN], cols, n, U)
+    gust_cols_params(gust_table, I[I_LEVEL], cols, n, Fv)
     gust_cols_fill(Fv, U, cg, kcol, n, 0, kcol[0] if n > 0 else 0)
 
 
@@ -430,7 +442,7 @@ def _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs):
             k = int(F[_GK * LANES + l])
             if nbuf[l] <= k + 1:
                 _gust_fill(
-                    gbuf, nbuf, l, k + 1 + _GUST_AHEAD, gust_table, L[_GLEV * LANES + l], rngs, gst
+                    gbuf, nbuf, l, k + 1 + GUST_AHEAD, gust_table, L[_GLEV * LANES + l], rngs, gst
                 )
 
 

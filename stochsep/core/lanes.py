@@ -13,8 +13,8 @@ import numpy as np
 from numba import njit
 
 from stochsep.core.air import (
-    _GUST_BUF,
     _NO_Z,
+    GUST_BUF,
 )
 from stochsep.core.clearance import (
     _hermite1,
@@ -168,7 +168,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
         L = np.zeros(_NIL * LANES, np.int64)
         # the general path's gust ring buffers (row LANES: zeros, for its calm lanes)
         if GENERAL:
-            gbuf = np.zeros((LANES + 1, _GUST_BUF, 2))
+            gbuf = np.zeros((LANES + 1, GUST_BUF, 2))
         else:
             gbuf = np.empty((LANES + 1, 1, 2))
         gst = np.zeros((LANES, 8))

@@ -43,7 +43,15 @@ NP_FREE = 25
 # --- I: int64 (NI, n) ------------------------------------------------------------------------
 I_MODE = 0  #: aerodynamic mode (:data:`MODE_CONSTANT` ...)
 I_LEVEL = 1  #: turbulence row in the gust table, -1 none
-I_KEY = 2  #: first of the four 32-bit spawn-key words of the trajectory's random stream
+# the trajectory's spawn key (theory §5.4): the four 32-bit words, rows I_SPAWN ..
+# I_SPAWN + N_SPAWN - 1 in this order, that key its random stream
+I_STUDY = 2  #: hash of the study name (:func:`stochsep.engine.stream_key`)
+I_STORE = 3  #: hash of the store name (0 without one)
+I_CODE = 4  #: turbulence level code (its index in :data:`stochsep.turbulence.LEVELS`)
+I_SAMPLE = 5  #: global sample index
+#: the first row of the spawn key, and its rows
+I_SPAWN = I_STUDY
+N_SPAWN = 4
 NI = 6
 
 #: coefficients constant along the trajectory, taken from P (angle of attack held)
@@ -56,6 +64,22 @@ MODE_TABLE = 2
 MODE_FREE_HOERNER = 3
 #: the aerodynamic table, attitude free
 MODE_FREE_TABLE = 4
+
+# --- consts: float64 (NC, 1) or (NC, n), the study's constants that fill_params takes -------
+#: (one column for all trajectories, or one each when a config key varies per row)
+C_RHO = 0  #: air density (kg/m^3)
+C_HALF_T = 1  #: tail half-thickness (m)
+C_LE_X = 2  #: tail leading edge x, aircraft axes from the door (m)
+C_LE_Z = 3  #: tail leading edge z (m)
+C_TE_X = 4  #: tail trailing edge x (m)
+C_TE_Z = 5  #: tail trailing edge z (m)
+C_X0 = 6  #: release offset x (m)
+C_Z0 = 7  #: release offset z (m)
+C_VX0 = 8  #: release velocity x, relative to the aircraft (m/s)
+C_VZ0 = 9  #: release velocity z (m/s)
+C_HK = 10  #: Hoerner k (1)
+C_HCD0 = 11  #: C_D0 + dC_D0 (1)
+NC = 12
 
 # --- G: float64 globals ----------------------------------------------------------------------
 G_DT = 0  #: RK4 step (s)
@@ -88,6 +112,12 @@ OUTPUT_NAMES = ("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")
 R_T, R_X, R_Z, R_VX, R_VZ, R_UG, R_WG, R_CLEARANCE, R_THETA, R_Q = range(10)
 #: columns of a record with the attitude (a record of 8 columns leaves out theta and q)
 NREC = 10
+
+# --- the reference kernel's gust grid ------------------------------------------------------
+#: gust ring-buffer length (grid points); points are generated lazily as the store advances
+GUST_BUF = 1024
+#: gust grid points generated per refill beyond the one needed (amortises the call)
+GUST_AHEAD = 7
 
 # --- flags: int64 (n,), bits of a trajectory's outcome ---------------------------------------
 #: flag bit: the store struck the tail (min clearance <= 0)

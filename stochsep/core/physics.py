@@ -109,9 +109,11 @@ def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, 
     ax, az : float
         Acceleration (m/s^2).
     sa, ca : float
-        sin and cos of the angle of attack (0, 1 when not ``held`` or |w| = 0).
+        sin and cos of the angle of attack with a table (0, 1 when not ``held``, with
+        Hoerner's model, or |w| = 0: no caller reads them there).
     cl, cd : float
-        The coefficients used.
+        The coefficients used (0, 0 with Hoerner's model and the attitude held, whose
+        acceleration :func:`_crossflow` computes without them).
     wn : float
         |w| (m/s).
     flag : int
@@ -124,14 +126,14 @@ def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, 
     sa = 0.0
     ca = 1.0
     if held and wn > 0.0:
+        if cmode == MODE_HOERNER:
+            # (the normal-force form needs no angle: sa, ca, cl, cd are returned as 0, 1, 0, 0)
+            a_x, a_z, _S, _C = _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0)
+            return a_x, a_z - g, sa, ca, 0.0, 0.0, wn, flag
         cg = wx / wn
         sg = wz / wn
         sa = st * cg - ct * sg  # sin(theta - gamma)
         ca = ct * cg + st * sg  # cos(theta - gamma)
-        if cmode == MODE_HOERNER:
-            cl, cd = _hoerner(sa, ca, hk, hcd0)
-            a_x, a_z, _S, _C = _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0)
-            return a_x, a_z - g, sa, ca, cl, cd, wn, flag
         cl, cd, flag = _table_coefficients(sa, ca, tb, tcl, tcd)
     f = kk * wn
     return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, sa, ca, cl, cd, wn, flag

@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 
 from stochsep.core.air import (
-    _GUST_BUF,
+    GUST_BUF,
     _gust_at,
     _start_gusts,
     _start_gusts_given,
@@ -474,7 +474,7 @@ def workspace():
     gust innovations, which select the seeded stream.
     """
     return (
-        np.empty((1, _GUST_BUF, 2)),
+        np.empty((1, GUST_BUF, 2)),
         np.zeros(1, np.int64),
         np.zeros((1, 8)),
         np.zeros(4, np.uint64),
