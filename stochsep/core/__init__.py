@@ -1,5 +1,27 @@
 """The compiled numba core: the trajectory kernel, the gust generator and the random streams.
 
+The files, by concern (each a short module of numba functions on raw float arrays, SI units):
+
+- :mod:`~stochsep.core.layout`: the names of every row, column and constant that crosses the
+  boundary with :mod:`stochsep.engine` (``P_*``, ``I_*``, ``C_*``, ``G_*``, ``O_*``, ``R_*``,
+  the flags, the gust buffer's size); no code.
+- :mod:`~stochsep.core.rng`, :mod:`~stochsep.core.gusts`: the random streams (theory §5.4)
+  and the exact Dryden gust generation (theory §5.2, §5.3).
+- :mod:`~stochsep.core.physics`: the aerodynamic coefficients, force and moment, and the
+  right-hand sides (theory §3.1, §3.2, §4.1, §4.2).
+- :mod:`~stochsep.core.integrators`: RK4's stage arithmetic and Dormand-Prince 5(4)
+  (theory §4.3).
+- :mod:`~stochsep.core.air`: the reference kernel's gust grid, the air at a point.
+- :mod:`~stochsep.core.clearance`: the distance to the tail chord and its minimum inside a
+  step (theory §6.2).
+- :mod:`~stochsep.core.reference`: the reference kernel :func:`run_one` (every mode, one
+  trajectory; theory §6.3 for its end and outputs).
+- :mod:`~stochsep.core.lane_steps` and :mod:`~stochsep.core.lanes`: the SIMD lane variants
+  (their state rows, loading, gusts and steps; the variants themselves).
+- :mod:`~stochsep.core.drivers`: :func:`fill_params`, the parallel drivers and the routing of
+  rows to them (:func:`run_batch`, :func:`run_steered`).
+- :mod:`~stochsep.core.kernel`: a re-export of the names above, for the tests and benchmarks.
+
 Numba's on-disk cache checks only the source file of the function it compiled, not its callees
 in other modules: after an edit of :mod:`stochsep.core.gusts` or :mod:`stochsep.core.rng` it
 would load a kernel with the old callees inlined. So the cache directory is keyed by a hash of
