@@ -29,7 +29,7 @@ P_VX0 = 16  #: initial earth-frame velocity x (m/s)
 P_VZ0 = 17  #: initial earth-frame velocity z (m/s)
 #: rows of every trajectory
 NP = 18
-# rows read only when the attitude is free (aero.hold: free; MODEL.md §8a)
+# rows read only when the attitude is free (aero.hold: free; theory §4.2)
 P_KM = 18  #: rho S L / (2 I_yy) (1/m^2): q' = P_KM |w|^2 (C_m + C_mq q L / (2 |w|))
 P_DL = 19  #: cg_offset / L (1): static moment -C_N(alpha) cg_offset / L
 P_MUNK = 20  #: munk_factor (k2 - k1) Vol / (S L) (1): Munk couple P_MUNK sin 2 alpha

@@ -75,7 +75,7 @@ def _table_coefficients(sa, ca, tb, tcl, tcd):
 def _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0):
     """Hoerner's aerodynamic acceleration (m/s^2) on the attitude (st, ct), in normal-force form.
 
-    MODEL.md §5 with Eq. 4's C_L = k sin(alpha)|sin(alpha)| cos(alpha) and C_D = k|sin(alpha)|^3
+    theory §4.1 with Eq. 4's C_L = k sin(alpha)|sin(alpha)| cos(alpha) and C_D = k|sin(alpha)|^3
     + cd0 multiplied out: with S = st wx - ct wz = |w| sin(alpha) (the crossflow) and
     C = ct wx + st wz = |w| cos(alpha), kk |w| (-C_D w + C_L w_perp) is
     -kk (k S|S| (st, -ct) + cd0 |w| w): the crossflow force normal to the axis, the parasitic
@@ -95,7 +95,7 @@ def _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0):
 def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, tcd):
     """The translation's right-hand side: earth-frame acceleration (m/s^2) of the store.
 
-    MODEL.md §5: a = kk |w| (-C_D w + C_L w_perp) - g e_z with the relative wind w = v - u_g.
+    theory §4.1: a = kk |w| (-C_D w + C_L w_perp) - g e_z with the relative wind w = v - u_g.
     With ``held`` the coefficients follow the attitude (st, ct: sin, cos of theta; the angle of
     attack is theta - gamma_w): ``cmode`` MODE_HOERNER, Hoerner's crossflow model, otherwise the
     table; without it they are the row's constants ``cl``, ``cd`` (the angle of attack held).
@@ -145,7 +145,7 @@ def _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc)
 
     The form of the tabulated aerodynamics (:func:`_free_rhs`; Hoerner's model has its own).
 
-    MODEL.md §8a: ``q' = km |w| (|w| C_m + C_mq q lh)`` with ``C_m = -C_N dl + munk sin 2
+    theory §4.2: ``q' = km |w| (|w| C_m + C_mq q lh)`` with ``C_m = -C_N dl + munk sin 2
     alpha`` (C_N = C_L cos alpha + C_D sin alpha, the normal-force coefficient), plus with
     ``cmt`` the tabulated C_m(alpha) (breaks ``cmb``, pieces ``cmc``; the engine then sets
     dl = munk = 0), and ``C_mq = cmq0 - cs |sin alpha|``; 0 when |w| = 0. The coefficients are
