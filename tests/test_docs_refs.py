@@ -34,13 +34,6 @@ SPEC_REF = re.compile(r"\b" + _SPEC + r"\b")
 #: Paths allowed to keep citing the retired specification: empty, and to stay empty.
 ALLOWED: tuple[str, ...] = ()
 
-#: Paths that other branches are rewriting while this one is unmerged; their citations of the
-#: retired specification are replaced after the merge, and then this list is emptied. A
-#: directory ends in "/". The test below fails as soon as an entry no longer cites it.
-_PENDING_ELSEWHERE: tuple[str, ...] = (
-    "stochsep/core/",  # the kernel: being split into new files on another branch
-)
-
 #: ``# 4. Title`` (a chapter) and ``## 4.2 Title``, ``### 4.2.1 Title`` (sections).
 HEADING = re.compile(r"^(#{1,6}) (\d+(?:\.\d+)*)(\.?) \S")
 
@@ -168,9 +161,7 @@ def _spec_citations() -> list[str]:
     hits = []
     for path in _tracked_files():
         rel = _rel(path)
-        if rel in ALLOWED or any(
-            rel == p or (p.endswith("/") and rel.startswith(p)) for p in _PENDING_ELSEWHERE
-        ):
+        if rel in ALLOWED:
             continue
         for i, line in enumerate(_lines(path), 1):
             if SPEC_REF.search(line):
@@ -182,18 +173,6 @@ def test_no_citation_of_the_retired_specification():
     """Cite the manual (``theory §N.M``), not the design specification it replaces."""
     hits = _spec_citations()
     assert not hits, "cite 'theory §N.M' instead:\n" + "\n".join(hits)
-
-
-@pytest.mark.parametrize("entry", _PENDING_ELSEWHERE)
-def test_pending_entries_still_pending(entry):
-    """An entry of _PENDING_ELSEWHERE that cites the specification no more must be removed."""
-    paths = [
-        p
-        for p in _tracked_files()
-        if _rel(p) == entry or (entry.endswith("/") and _rel(p).startswith(entry))
-    ]
-    cites = any(SPEC_REF.search(line) for p in paths for line in _lines(p))
-    assert cites, f"{entry!r} no longer cites the specification: remove it from _PENDING_ELSEWHERE"
 
 
 def test_manual_labels_and_refs_resolve():
