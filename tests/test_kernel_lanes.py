@@ -146,6 +146,7 @@ def _turb_blocks(args, out, fl, slack):
     Returns the largest step count at which a block gave up (0: none did).
     """
     n = args[0].shape[1]
+    kernel._blocks(args[1], args[2], 0, n)  # (the routing writes the rows' routes)
     return max(
         kernel._lanes_turb(*args, out, fl, b, min(n, b + kernel.COLS), kernel.LANES, slack)
         for b in range(0, n, kernel.COLS)

@@ -18,8 +18,12 @@ The files, by concern (each a short module of numba functions on raw float array
   trajectory; theory §6.3 for its end and outputs).
 - :mod:`~stochsep.core.lane_steps` and :mod:`~stochsep.core.lanes`: the SIMD lane variants
   (their state rows, loading, gusts and steps; the variants themselves).
-- :mod:`~stochsep.core.drivers`: :func:`fill_params`, the parallel drivers and the routing of
-  rows to them (:func:`run_batch`, :func:`run_steered`).
+- :mod:`~stochsep.core.routing`: routing by capability (plain NumPy): each row's features
+  from its inputs, each variant's declared features, and the route written into the row
+  (``I[I_ROUTE]``) that the lanes load by; a feature no variant declares runs on the
+  reference kernel.
+- :mod:`~stochsep.core.drivers`: :func:`fill_params` and the parallel drivers of the routed
+  blocks (:func:`run_batch`, :func:`run_steered`).
 - :mod:`~stochsep.core.kernel`: a re-export of the names above, for the tests and benchmarks.
 
 Numba's on-disk cache checks only the source file of the function it compiled, not its callees

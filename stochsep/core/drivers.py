@@ -14,6 +14,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+from stochsep.core import routing
 from stochsep.core.air import (
     _NO_Z,
 )
@@ -46,14 +47,10 @@ from stochsep.core.layout import (
     C_X0,
     C_Z0,
     FLAG_SHORT,
-    G_CM_N,
     G_PITCH_TOL,
-    G_TMAX,
     I_LEVEL,
-    I_MODE,
+    I_ROUTE,
     I_SPAWN,
-    MODE_FREE_HOERNER,
-    MODE_HOERNER,
     N_SPAWN,
     P_AX,
     P_AZ,
@@ -73,6 +70,7 @@ from stochsep.core.layout import (
     P_X0,
     P_XLIM,
     P_Z0,
+    ROUTE_LANES,
 )
 from stochsep.core.physics import (
     _hoerner,
@@ -250,40 +248,15 @@ _NO_NEED = np.zeros(0, np.int64)
 
 
 def _blocks(I, G, lo, hi):
-    """The routing of rows [lo, hi) (see :func:`run_batch`).
+    """The routing of rows [lo, hi) (:func:`stochsep.core.routing.route`; see :func:`run_batch`).
 
-    Returns the rows no lane takes (:func:`_lane_eligible`: tabulated modes, free-attitude
-    rows with turbulence or a C_m table, or no step to take), and the starts (int64) of the
-    column blocks of COLS rows from lo that hold a lane row, for the plain, turbulent, general
-    and free variants: general where a lane row of the block has the Hoerner mode with the
-    attitude held, else turbulent where a lane row has turbulence, else plain; free where a
-    block holds a calm free Hoerner row. A block without lane rows goes to no variant.
+    Writes each row's route into ``I[I_ROUTE, lo:hi]`` and returns the rows for the reference
+    kernel (tabulated modes, free-attitude rows with turbulence or a C_m table, no step to take)
+    and the starts (int64) of the column blocks of COLS rows from lo for the plain, turbulent,
+    general and free variants.
     """
-    mode = I[I_MODE, lo:hi]
-    steps = 0.0 < G[G_TMAX] - 1e-12
-    lane = (mode <= MODE_HOERNER) & steps
-    free = (mode == MODE_FREE_HOERNER) & (I[I_LEVEL, lo:hi] < 0) & steps
-    if G[G_CM_N] > 0:
-        free[:] = False
-    off = np.flatnonzero(~lane & ~free).astype(np.int64) + lo
-    starts = np.arange(lo, hi, COLS, dtype=np.int64)
-    nb = starts.size
-    pad = np.zeros(nb * COLS - (hi - lo), bool)
-
-    def any_in_block(rows):
-        return np.concatenate((rows, pad)).reshape(nb, COLS).any(axis=1)
-
-    used = any_in_block(lane)
-    general = any_in_block(lane & (mode == MODE_HOERNER))
-    turb = any_in_block(lane & (I[I_LEVEL, lo:hi] >= 0))
-    plain = used & ~general & ~turb
-    return (
-        off,
-        starts[plain],
-        starts[used & ~general & turb],
-        starts[used & general],
-        starts[any_in_block(free)],
-    )
+    r = routing.route(I, G, lo, hi)
+    return r["columns"], r["plain"], r["turb"], r["general"], r["free"]
 
 
 def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
@@ -323,8 +296,11 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
 
 
 def calm_batch(I, G):
-    """Whether :func:`run_batch_calm` may run the batch: mode 0, no turbulence, t_max > 0."""
-    return bool(np.all(I[I_MODE] == 0) and np.all(I[I_LEVEL] < 0) and G[G_TMAX] - 1e-12 > 0.0)
+    """Whether :func:`run_batch_calm` may run the batch (:func:`stochsep.core.routing.calm`).
+
+    It may when no row has a feature: mode 0, no turbulence, a step to take.
+    """
+    return routing.calm(I, G)
 
 
 def run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, hi=None):
@@ -337,6 +313,7 @@ def run_batch_calm(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo
         hi = P.shape[1]
     if hi <= lo:
         return
+    I[I_ROUTE, lo:hi] = ROUTE_LANES  # (every row's route, as routing.route writes it)
     with numba.parallel_chunksize(1):
         _drive_plain(
             P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags,

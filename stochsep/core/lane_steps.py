@@ -47,8 +47,8 @@ from stochsep.core.layout import (
     G_TMAX,
     I_LEVEL,
     I_MODE,
+    I_ROUTE,
     I_SPAWN,
-    MODE_FREE_HOERNER,
     MODE_HOERNER,
     N_SPAWN,
     O_CLEARANCE,
@@ -82,6 +82,8 @@ from stochsep.core.layout import (
     P_X0,
     P_XLIM,
     P_Z0,
+    ROUTE_FREE,
+    ROUTE_LANES,
 )
 from stochsep.core.physics import (
     _free_rhs,
@@ -190,25 +192,24 @@ def _lane_finish(F, L, l, out, flags, P):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_eligible(I, i, t_max, free):
-    """Whether trajectory i runs on a lane: mode 0 or 1 and at least one step to take.
+def _lane_eligible(I, i, free):
+    """Whether trajectory i runs on a lane of this family (free lanes with ``free``).
 
-    With ``free`` (the free path): a calm Hoerner row with the attitude free instead (the
-    caller, :func:`_blocks`, sends no free row to it when there is a C_m table). The others
-    (tabulated modes, a turbulent free row, or t_max <= 0) are run by :func:`run_column` before
-    the lanes start, so that the lane loader holds no call: a call site passing a dozen arrays
-    costs hundreds of nanoseconds per load in reference counting even when its branch is not
-    taken.
+    It does when its route (``I[I_ROUTE]``, written by :func:`stochsep.core.routing.route`) is
+    the free lanes' with ``free``, else the held lanes'.
+
+    The others (tabulated modes, a turbulent free row, a C_m table, or t_max <= 0) are run by
+    :func:`run_column` before the lanes start, so that the lane loader holds no call: a call site
+    passing a dozen arrays costs hundreds of nanoseconds per load in reference counting even when
+    its branch is not taken.
     """
-    if free:
-        return I[I_MODE, i] == MODE_FREE_HOERNER and I[I_LEVEL, i] < 0 and 0.0 < t_max - 1e-12
-    return I[I_MODE, i] <= MODE_HOERNER and 0.0 < t_max - 1e-12
+    return I[I_ROUTE, i] == (ROUTE_FREE if free else ROUTE_LANES)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_next(I, nxt, hi, t_max, free):
-    """The first lane-eligible trajectory index in [nxt, hi), or hi."""
-    while nxt < hi and not _lane_eligible(I, nxt, t_max, free):
+def _lane_next(I, nxt, hi, free):
+    """The first trajectory index in [nxt, hi) of this lane family (:func:`_lane_eligible`), or hi."""
+    while nxt < hi and not _lane_eligible(I, nxt, free):
         nxt += 1
     return nxt
 

@@ -193,7 +193,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
         else:
             cg = np.empty(0)
         capf = float(cap)
-        nxt = _lane_next(I, lo, hi, t_max, FREE)
+        nxt = _lane_next(I, lo, hi, FREE)
         nact = 0
         for l in range(LANES):
             if nxt < hi:
@@ -208,7 +208,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     )
                 if TURB:
                     _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
-                nxt = _lane_next(I, nxt + 1, hi, t_max, FREE)
+                nxt = _lane_next(I, nxt + 1, hi, FREE)
             else:
                 _lane_idle(F, L, l)
             nact += L[_ACTIVE * LANES + l]
@@ -458,7 +458,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                             )
                         if TURB:
                             _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
-                        nxt = _lane_next(I, nxt + 1, hi, t_max, FREE)
+                        nxt = _lane_next(I, nxt + 1, hi, FREE)
                     else:
                         _lane_idle(F, L, l)
                     nact += L[_ACTIVE * LANES + l] - 1

@@ -52,7 +52,16 @@ I_SAMPLE = 5  #: global sample index
 #: the first row of the spawn key, and its rows
 I_SPAWN = I_STUDY
 N_SPAWN = 4
-NI = 6
+#: the row's route (:data:`ROUTE_COLUMNS` ...), written by the routing
+#: (:func:`stochsep.core.routing.route`) before any lane runs; a lane loads only its own rows
+I_ROUTE = 6
+NI = 7
+
+#: routes: the reference kernel (every input), the held-attitude lanes (plain, turbulent,
+#: general), the free-attitude lanes
+ROUTE_COLUMNS = 0
+ROUTE_LANES = 1
+ROUTE_FREE = 2
 
 #: coefficients constant along the trajectory, taken from P (angle of attack held)
 MODE_CONSTANT = 0

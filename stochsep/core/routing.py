@@ -1,0 +1,151 @@
+"""Routing by capability: which compiled variant may run each trajectory.
+
+Each row's inputs give it a set of *features* (:func:`row_features`: the attitude held on
+Hoerner's model, turbulence, the attitude free, tabulated aerodynamics, a tabulated C_m, no
+step to take). Each variant declares the features it can run (:data:`VARIANTS`); the reference
+kernel (:func:`stochsep.core.reference.run_column`) runs every row. A row goes to the lane
+family whose widest variant holds all its features, else to the reference kernel; a column
+block of the held-attitude family goes to the first of its variants that holds the union of
+its rows' features. The route is written into the row (``I[I_ROUTE]``) and the lanes load only
+the rows of their own route, so a row can reach no variant that lacks one of its features.
+
+A new per-row input (a flow field, a moving aircraft) is a new feature bit set in
+:func:`row_features`: until a variant declares it, its rows run on the reference kernel.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from stochsep.core.layout import (
+    G_CM_N,
+    G_TMAX,
+    I_LEVEL,
+    I_MODE,
+    I_ROUTE,
+    MODE_CONSTANT,
+    MODE_FREE_HOERNER,
+    MODE_FREE_TABLE,
+    MODE_HOERNER,
+    MODE_TABLE,
+    ROUTE_COLUMNS,
+    ROUTE_FREE,
+    ROUTE_LANES,
+)
+from stochsep.core.rng import COLS
+
+#: Hoerner's model at the instantaneous angle of attack, the attitude held (mode 1)
+FEAT_HELD_HOERNER = 1
+#: turbulence (a gust row, I_LEVEL >= 0)
+FEAT_TURB = 2
+#: the attitude free (modes 3, 4)
+FEAT_FREE = 4
+#: tabulated aerodynamics (modes 2, 4)
+FEAT_TABLE = 8
+#: a tabulated C_m(alpha) on a free-attitude row (G_CM_N > 0)
+FEAT_CM_TABLE = 16
+#: no step to take (t_max <= 0)
+FEAT_NO_STEP = 32
+#: an aerodynamic mode no variant knows
+FEAT_UNKNOWN_MODE = 64
+
+#: the features of each aerodynamic mode
+MODE_FEATURES = {
+    MODE_CONSTANT: 0,
+    MODE_HOERNER: FEAT_HELD_HOERNER,
+    MODE_TABLE: FEAT_TABLE,
+    MODE_FREE_HOERNER: FEAT_FREE,
+    MODE_FREE_TABLE: FEAT_FREE | FEAT_TABLE,
+}
+
+
+class Variant(NamedTuple):
+    """A compiled lane variant: its name, its route (family) and the features it runs."""
+
+    name: str
+    route: int
+    features: int
+
+
+#: the lane variants, each family's narrowest first (a block takes the first that holds its
+#: rows' features); the turbulent variant's fallback, the general one, holds all of its features
+VARIANTS: tuple[Variant, ...] = (
+    Variant("plain", ROUTE_LANES, 0),
+    Variant("turb", ROUTE_LANES, FEAT_TURB),
+    Variant("general", ROUTE_LANES, FEAT_HELD_HOERNER | FEAT_TURB),
+    Variant("free", ROUTE_FREE, FEAT_FREE),
+)
+
+#: the widest variant of each lane family: a row goes to the first family whose widest holds it
+FAMILIES: tuple[tuple[int, int], ...] = tuple(
+    (route, max(v.features for v in VARIANTS if v.route == route))
+    for route in (ROUTE_LANES, ROUTE_FREE)
+)
+
+
+def row_features(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> np.ndarray:
+    """The features of rows [lo, hi): int64 (hi - lo,), a sum of the ``FEAT_*`` bits.
+
+    Parameters
+    ----------
+    I : int64 array, shape (NI, n)
+        The kernel's integer rows (:mod:`stochsep.core.layout`).
+    G : float64 array, shape (NG,)
+        The study's integration constants.
+    lo, hi : int
+        The rows.
+    """
+    mode = I[I_MODE, lo:hi]
+    feats = np.full(hi - lo, FEAT_UNKNOWN_MODE, np.int64)
+    for m, f in MODE_FEATURES.items():
+        feats[mode == m] = f
+    feats |= np.where(I[I_LEVEL, lo:hi] >= 0, FEAT_TURB, 0)
+    if G[G_CM_N] > 0:
+        feats |= np.where(feats & FEAT_FREE, FEAT_CM_TABLE, 0)
+    if not 0.0 < G[G_TMAX] - 1e-12:
+        feats |= FEAT_NO_STEP
+    return feats
+
+
+def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarray]:
+    """Route rows [lo, hi), writing each row's route into ``I[I_ROUTE, lo:hi]``.
+
+    Returns
+    -------
+    dict
+        ``"columns"``: the rows (int64, absolute) for the reference kernel; for each variant of
+        :data:`VARIANTS` by name, the starts (int64) of the column blocks of COLS rows from lo
+        that it runs (a block of the held-attitude family takes the first variant holding every
+        feature of its rows of that family; a block without such rows, none).
+    """
+    feats = row_features(I, G, lo, hi)
+    routes = np.full(hi - lo, ROUTE_COLUMNS, np.int64)
+    for fam, held in reversed(FAMILIES):  # (the first family wins)
+        routes[(feats & ~held) == 0] = fam
+    I[I_ROUTE, lo:hi] = routes
+    starts = np.arange(lo, hi, COLS, dtype=np.int64)
+    nb = starts.size
+    pad = np.zeros(nb * COLS - (hi - lo), np.int64)
+
+    def by_block(a: np.ndarray) -> np.ndarray:
+        return np.concatenate((a, pad)).reshape(nb, COLS)
+
+    blocks: dict[str, np.ndarray] = {"columns": np.flatnonzero(routes == ROUTE_COLUMNS) + lo}
+    for fam, _held in FAMILIES:
+        mine = by_block((routes == fam).astype(np.int64)).any(axis=1)
+        union = np.bitwise_or.reduce(by_block(np.where(routes == fam, feats, 0)), axis=1)
+        left = mine.copy()
+        for v in VARIANTS:
+            if v.route != fam:
+                continue
+            take = left & ((union & ~v.features) == 0)
+            blocks[v.name] = starts[take]
+            left &= ~take
+    return blocks
+
+
+def calm(I: np.ndarray, G: np.ndarray) -> bool:
+    """Whether every row of the batch has no feature (the plain variant runs them all)."""
+    return bool(np.all(row_features(I, G, 0, I.shape[1]) == 0))
