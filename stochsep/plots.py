@@ -319,6 +319,10 @@ def plot_release_limit(ds: xr.Dataset, *, floor: float = 1e-9) -> Figure:
 def plot_temperature(ds: xr.Dataset) -> Figure:
     """Calm envelope impact probability (%) against the ISA offset (K), a line per store.
 
+    Offsets at which the aircraft cannot fly the whole envelope (``flyable_fraction`` < 1,
+    theory §2.3: the probability is then over the flyable airspeeds only) are hatched, as in
+    :func:`plot_release_limit`, and the legend says so.
+
     Parameters
     ----------
     ds : xarray.Dataset
@@ -327,6 +331,19 @@ def plot_temperature(ds: xr.Dataset) -> Figure:
     fig = _figure(figsize=(6.4, 4.2), layout="constrained")
     ax = fig.subplots()
     dT = ds["isa_offset"].values
+    if "flyable_fraction" in ds:
+        frac = np.asarray(ds["flyable_fraction"].values, dtype=float)
+        half = 0.5 * (dT[1] - dT[0]) if dT.size > 1 else 0.5
+        for j, k in enumerate(np.flatnonzero(~(frac >= 1.0))):
+            ax.axvspan(
+                dT[k] - half,
+                dT[k] + half,
+                facecolor="none",
+                hatch="//",
+                edgecolor="0.8",
+                zorder=0,
+                label=None if j else "part of the envelope not flyable",
+            )
     for st in ds["store"].values:
         c = ds.sel(store=st)
         p = 100.0 * c["impact_probability"].values

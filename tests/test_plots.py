@@ -44,3 +44,69 @@ def test_import_and_save_leave_the_backend_alone(tmp_path):
     assert proc.stdout.strip() == "svg"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not list(tmp_path.glob(".*.part"))
+
+
+def _hatched(ax):
+    """The (x0, x1, y0, y1) extents of an axes' hatched patches."""
+    out = []
+    for p in ax.patches:
+        if p.get_hatch():
+            box = p.get_extents().transformed(ax.transData.inverted())
+            out.append((box.x0, box.x1, box.y0, box.y1))
+    return out
+
+
+def test_the_temperature_figure_hatches_the_offsets_not_wholly_flyable():
+    import numpy as np
+    import xarray as xr
+
+    from stochsep.plots import plot_temperature
+
+    dT = np.array([-20.0, -10.0, 0.0, 10.0])
+    ds = xr.Dataset(
+        {
+            "impact_probability": (("store", "isa_offset"), [[0.2, 0.21, 0.22, 0.25]]),
+            "discretisation_error": (("store", "isa_offset"), [[0.01] * 4]),
+            "change_per_10K": ("store", [0.01]),
+            "air_density": ("isa_offset", [1.31, 1.27, 1.225, 1.18]),
+            "flyable_fraction": ("isa_offset", [1.0, 1.0, 0.75, 0.5]),
+        },
+        coords={"store": ["II"], "isa_offset": dT},
+    )
+    ax = plot_temperature(ds).axes[0]
+    boxes = sorted(_hatched(ax))
+    assert [(round(b[0], 6), round(b[1], 6)) for b in boxes] == [(-5.0, 5.0), (5.0, 15.0)]
+    assert "part of the envelope not flyable" in ax.get_legend_handles_labels()[1]
+    ds["flyable_fraction"][:] = 1.0
+    assert _hatched(plot_temperature(ds).axes[0]) == []
+
+
+def test_the_impact_field_hatches_the_bins_with_unflyable_trajectories():
+    import numpy as np
+    import xarray as xr
+
+    from stochsep.plots import plot_impact_field
+
+    ve = np.array([50.0, 60.0, 70.0, 80.0])
+    ae = np.array([0.0, 45.0, 90.0])
+    shape = (1, 1, 3, 2)
+    frac = np.ones(shape)
+    frac[0, 0, 0, :] = 0.4  # the slowest airspeed bin, both alpha bins
+    frac[0, 0, 1, 1] = 0.9
+    field = xr.Dataset(
+        {
+            "impact_probability": (
+                ("store", "turbulence", "airspeed", "alpha"),
+                np.full(shape, 0.1),
+            ),
+            "flyable_fraction": (("store", "turbulence", "airspeed", "alpha"), frac),
+            "n_trials": (("store", "turbulence", "airspeed", "alpha"), np.full(shape, 10)),
+            "n_impacts": (("store", "turbulence", "airspeed", "alpha"), np.full(shape, 1)),
+            "airspeed_bnds": (("airspeed", "nv"), np.c_[ve[:-1], ve[1:]]),
+            "alpha_bnds": (("alpha", "nv"), np.c_[ae[:-1], ae[1:]]),
+        },
+        coords={"store": ["II"], "turbulence": ["none"]},
+    )
+    ax = plot_impact_field(field).axes[0]
+    boxes = sorted((round(b[0], 6), round(b[2], 6)) for b in _hatched(ax))
+    assert boxes == [(50.0, 0.0), (50.0, 45.0), (60.0, 45.0)]
