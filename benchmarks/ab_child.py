@@ -19,7 +19,7 @@ import sys
 import time
 
 #: the A/B paths, in the order printed
-PATHS = ("calm", "strong", "held", "free rk45", "free rk4", "trajectory", "steered")
+PATHS = ("calm", "strong", "held", "held strong", "free rk45", "free rk4", "trajectory", "steered")
 
 
 def _samples(n: int, seed: int, level: str):
@@ -48,7 +48,7 @@ def _config(path: str):
     base = stochsep.load_config()
     aero = dict(base["aero"])
     integ = dict(base["integration"])
-    if path == "held":
+    if path.startswith("held"):
         aero["hold"] = "pitch_attitude"
     elif path.startswith("free"):
         aero["hold"] = "free"
@@ -90,7 +90,7 @@ def _job(path: str, n: int):
                 )
 
         return run
-    level = "strong" if path in ("strong", "steered") else "none"
+    level = "strong" if path in ("strong", "held strong", "steered") else "none"
     ds = _samples(n, 1, level)
     if path == "steered":
         Z = engine.innovations(ds, cfg)

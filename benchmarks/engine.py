@@ -13,19 +13,19 @@ building (``engine._build``) and the kernel (``engine._run``); a plain scipy ``s
 their ratio; and the peak memory (RSS high-water mark) of an N = 10^6 evaluation measured in a
 fresh subprocess (its VmHWM).
 
-With ``--ab [REV]`` it prints only an A/B comparison of this tree with git revision REV
-(default 8ef3649, extracted once by ``benchmarks/identity.py``'s :func:`ab_tree` and imported
-from there with this environment's packages): for each path (calm, strong turbulence, the
-pitch attitude held, free on rk45 and on rk4, ``trajectory``, steered innovations) the two
-trees run alternately, ``--rounds`` times each, every run a fresh process with its own empty
-numba cache (``benchmarks/ab_child.py``); it prints per path the compile time from the empty
-cache (the first, small call, imports included) and the rate (trajectories/s), best over the
-rounds (each rate itself best of ``--reps`` calls), of both trees and their ratios. With
-``--b REV_B`` the B side is revision REV_B's tree (extracted the same way) instead of this
-checkout, so that edits of the checkout during the run do not reach it (REV_B may also be a
-directory holding a tree). With ``--warm`` each run uses its tree's kept numba cache
-(``benchmarks/identity.py`` fills it), so that only the rates are compared: the compile
-column then shows the import and cache load.
+With ``--ab [REV]`` it prints only an A/B comparison of this tree with git revision REV (default
+8ef3649, extracted once by ``benchmarks/identity.py``'s :func:`ab_tree` and imported from there
+with this environment's packages): for each path (calm, strong turbulence, the pitch attitude
+held calm and in strong turbulence, free on rk45 and on rk4, ``trajectory``, steered
+innovations) the two trees run alternately, ``--rounds`` times each, every run a fresh process
+with its own empty numba cache (``benchmarks/ab_child.py``); it prints per path the compile time
+from the empty cache (the first, small call, imports included) and the rate (trajectories/s),
+best over the rounds (each rate itself best of ``--reps`` calls), of both trees and their
+ratios. With ``--b REV_B`` the B side is revision REV_B's tree (extracted the same way) instead
+of this checkout, so that edits of the checkout during the run do not reach it (REV_B may also
+be a directory holding a tree). With ``--warm`` each run uses its tree's kept numba cache
+(``benchmarks/identity.py`` fills it), so that only the rates are compared: the compile column
+then shows the import and cache load.
 
 With ``--compile-profile`` it prints only where the compile time of every kernel path goes
 (one fresh process, empty private cache): seconds per path, the share in LLVM, and the
@@ -360,6 +360,7 @@ AB_SIZES = {
     "calm": 200_000,
     "strong": 50_000,
     "held": 50_000,
+    "held strong": 50_000,
     "free rk45": 50_000,
     "free rk4": 50_000,
     "trajectory": 200,
