@@ -61,6 +61,10 @@ MODE_FEATURES = {
 }
 
 
+#: :data:`MODE_FEATURES` as a table by mode (modes 0 .. 4)
+_MODE_LUT = np.array([MODE_FEATURES[m] for m in range(len(MODE_FEATURES))], np.int64)
+
+
 class Variant(NamedTuple):
     """A compiled lane variant: its name, its route (family) and the features it runs."""
 
@@ -98,12 +102,11 @@ def row_features(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> np.ndarray:
         The rows.
     """
     mode = I[I_MODE, lo:hi]
-    feats = np.full(hi - lo, FEAT_UNKNOWN_MODE, np.int64)
-    for m, f in MODE_FEATURES.items():
-        feats[mode == m] = f
-    feats |= np.where(I[I_LEVEL, lo:hi] >= 0, FEAT_TURB, 0)
+    known = (mode >= 0) & (mode < _MODE_LUT.size)
+    feats = np.where(known, _MODE_LUT[np.where(known, mode, 0)], FEAT_UNKNOWN_MODE)
+    feats |= (I[I_LEVEL, lo:hi] >= 0) * FEAT_TURB
     if G[G_CM_N] > 0:
-        feats |= np.where(feats & FEAT_FREE, FEAT_CM_TABLE, 0)
+        feats |= (feats & FEAT_FREE != 0) * FEAT_CM_TABLE
     if not 0.0 < G[G_TMAX] - 1e-12:
         feats |= FEAT_NO_STEP
     return feats
@@ -126,16 +129,16 @@ def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarra
         routes[(feats & ~held) == 0] = fam
     I[I_ROUTE, lo:hi] = routes
     starts = np.arange(lo, hi, COLS, dtype=np.int64)
-    nb = starts.size
-    pad = np.zeros(nb * COLS - (hi - lo), np.int64)
-
-    def by_block(a: np.ndarray) -> np.ndarray:
-        return np.concatenate((a, pad)).reshape(nb, COLS)
-
+    first = starts - lo  # (each block's first row in the batch)
     blocks: dict[str, np.ndarray] = {"columns": np.flatnonzero(routes == ROUTE_COLUMNS) + lo}
     for fam, _held in FAMILIES:
-        mine = by_block((routes == fam).astype(np.int64)).any(axis=1)
-        union = np.bitwise_or.reduce(by_block(np.where(routes == fam, feats, 0)), axis=1)
+        of_fam = routes == fam
+        if hi <= lo:
+            mine = np.zeros(0, bool)
+            union = np.zeros(0, np.int64)
+        else:
+            mine = np.logical_or.reduceat(of_fam, first)
+            union = np.bitwise_or.reduceat(np.where(of_fam, feats, 0), first)
         left = mine.copy()
         for v in VARIANTS:
             if v.route != fam:
