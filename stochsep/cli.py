@@ -92,6 +92,7 @@ def _trajectory(args: argparse.Namespace) -> None:
         f"t_closest={a['t_closest']:.3f} s x_closest={a['x_closest']:.3f} m "
         f"z_closest={a['z_closest']:.3f} m t_end={a['t_end']:.3f} s "
         f"pitch_attitude={a['pitch_attitude_deg']:.2f} deg"
+        + (f" trim_cl={a['trim_cl']:.3f} flyable={bool(a['flyable'])}" if "trim_cl" in a else "")
         + (f" theta_closest={a['theta_closest_deg']:.2f} deg" if "theta_closest_deg" in a else "")
     )
     if args.output:

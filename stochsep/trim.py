@@ -96,7 +96,10 @@ def level_flight(
     def key(name: str) -> Any:
         return rows.get(f"aircraft.{name}", ac[name])
 
-    cl = np.asarray(key("mass") * G0 / (0.5 * rho * v**2 * key("wing_area")), dtype=float)
+    # (an airspeed so small or so large that V^2 under- or overflows gives C_L = inf or 0: the
+    # row is then marked unflyable or computed as it stands, without a floating-point warning)
+    with np.errstate(divide="ignore", over="ignore", under="ignore"):
+        cl = np.asarray(key("mass") * G0 / (0.5 * rho * v**2 * key("wing_area")), dtype=float)
     if ac.get("pitch_attitude") is not None:
         pitch = np.full_like(v, math.radians(ac["pitch_attitude"]))
     else:

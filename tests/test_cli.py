@@ -57,3 +57,18 @@ def test_a_bad_config_writes_nothing(tmp_path, capsys, config, key):
     assert len(err) == 1 and err[0].startswith(f"stochsep: error: config key {key}"), err
     assert list(out.iterdir()) == []
     assert sorted(p.name for p in src.parent.iterdir()) == ["c.yaml", "s.nc"]
+
+
+def test_trajectory_prints_the_aircraft_trim_and_whether_it_can_fly(tmp_path, capsys):
+    # 45 t at 75 m/s, the config's density 1.189 kg/m^3: C_L = m g / (rho V^2 S / 2)
+    cl = 45000.0 * 9.80665 / (0.5 * 1.189 * 75.0**2 * 162.1)  # 0.814
+    store = ["--mass", "41.5", "--length", "1.17", "--diameter", "0.3", "--alpha", "55"]
+    main(["trajectory", *store, "--airspeed", "75"])
+    out = capsys.readouterr().out
+    assert f"trim_cl={cl:.3f} flyable=True" in out
+    # 70 t at 50 m/s cannot fly (C_L > cl_max = 2.0), and is computed all the same
+    cfg = tmp_path / "heavy.yaml"
+    cfg.write_text("aircraft:\n  mass: 70000.0\n")
+    main(["trajectory", "--config", str(cfg), *store, "--airspeed", "50"])
+    out = capsys.readouterr().out
+    assert "flyable=False" in out and "min_clearance=" in out
