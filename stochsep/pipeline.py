@@ -234,18 +234,36 @@ def step_tables(statistics: Mapping[str, str], params: Sequence[str], csv: str, 
     log(f"table with {len(table)} rows -> {csv}, {md}")
 
 
-def step_field_figure(field: str, outputs: Sequence[str], title: str) -> None:
-    """Figure 3 / Figure 5 analogue, written to every path in ``outputs`` (PNG, SVG)."""
+def step_field_figure(
+    field: str, outputs: Sequence[str], title: str, table: str | None = None
+) -> None:
+    """Figure 3 / Figure 5 analogue, written to every path in ``outputs`` (PNG, SVG).
+
+    ``table``: the study's ``tables/impact_probability.csv``; its envelope probabilities of the
+    field's run and aerodynamic model (Table 2's cells) title the panels.
+    """
+    import pandas as pd
+
     from stochsep.plots import plot_impact_field, save_figure
 
     ds = open_dataset(field, what="impact field")
+    totals = None
+    if table is not None:
+        t = pd.read_csv(table, dtype={"store": str, "turbulence": str})
+        mine = t[
+            (t["run"] == ds.attrs.get("run")) & (t["aero_model"] == ds.attrs.get("aero_model"))
+        ]
+        totals = {
+            (str(r.store), str(r.turbulence)): float(r.impact_percent)
+            for r in mine.itertuples(index=False)
+        }
     pap: dict[tuple[str, str], float] = {
         (s, lv): v for s, row in paper.TABLE2.items() for lv, v in row.items()
     }
     if ds.attrs.get("aero_model") == "cfd-paper":
         pap = {(paper.FIGURE5_STORE, paper.FIGURE5_LEVEL): paper.FIGURE5_PERCENT}
     for out in outputs:
-        save_figure(plot_impact_field(ds, suptitle=title, paper=pap), out)
+        save_figure(plot_impact_field(ds, suptitle=title, paper=pap, totals=totals), out)
     log(f"figure -> {', '.join(outputs)}")
 
 

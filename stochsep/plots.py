@@ -175,14 +175,18 @@ def plot_impact_field(
     levels: Sequence[str] | None = None,
     suptitle: str | None = None,
     paper: dict[tuple[str, str], float] | None = None,
+    totals: dict[tuple[str, str], float] | None = None,
 ) -> Figure:
     """Figure 3 analogue: impact probability (%) over airspeed (m/s and KTAS) x alpha.
 
     One panel per store (rows) and turbulence level (columns); each bin is annotated with its
-    percentage where non-zero. ``paper`` maps (store, level) to the paper's total (%), shown
-    in the panel title beside ours. Bins with trajectories whose aircraft cannot fly
-    (``flyable_fraction`` < 1, theory §2.3) are hatched, as in :func:`plot_release_limit`;
-    the probabilities are over the flyable trajectories only.
+    percentage where non-zero. ``totals`` maps (store, level) to our envelope impact probability
+    (%, the integral of Table 2: theory §7.1), shown in the panel title; without it the title
+    gives the share of the field's (flyable) trajectories that strike, which weights the grid's
+    edge points as fully as its inner ones and so differs from the integral. ``paper`` maps
+    (store, level) to the paper's total (%), shown beside ours. Bins with trajectories whose
+    aircraft cannot fly (``flyable_fraction`` < 1, theory §2.3) are hatched, as in
+    :func:`plot_release_limit`; the probabilities are over the flyable trajectories only.
     """
     from stochsep.paper import KNOT
 
@@ -231,8 +235,11 @@ def plot_impact_field(
                 if "n_flyable" in f
                 else ("n_impacts", "n_trials")
             )
-            tot = 100.0 * float(f[k].sum()) / max(float(f[n].sum()), 1.0)
-            ttl = f"store {s}, {lv}: {tot:.2f} %"
+            if totals is not None and (s, lv) in totals:
+                ttl = f"store {s}, {lv}: {totals[(s, lv)]:.2f} %"
+            else:
+                tot = 100.0 * float(f[k].sum()) / max(float(f[n].sum()), 1.0)
+                ttl = f"store {s}, {lv}: {tot:.2f} % of trajectories"
             if paper and (s, lv) in paper:
                 ttl += f" (paper {paper[(s, lv)]:.2f} %)"
             ax.set_title(ttl, fontsize=9)

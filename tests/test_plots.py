@@ -81,11 +81,9 @@ def test_the_temperature_figure_hatches_the_offsets_not_wholly_flyable():
     assert _hatched(plot_temperature(ds).axes[0]) == []
 
 
-def test_the_impact_field_hatches_the_bins_with_unflyable_trajectories():
+def _field():
     import numpy as np
     import xarray as xr
-
-    from stochsep.plots import plot_impact_field
 
     ve = np.array([50.0, 60.0, 70.0, 80.0])
     ae = np.array([0.0, 45.0, 90.0])
@@ -93,20 +91,50 @@ def test_the_impact_field_hatches_the_bins_with_unflyable_trajectories():
     frac = np.ones(shape)
     frac[0, 0, 0, :] = 0.4  # the slowest airspeed bin, both alpha bins
     frac[0, 0, 1, 1] = 0.9
-    field = xr.Dataset(
+    dims = ("store", "turbulence", "airspeed", "alpha")
+    return xr.Dataset(
         {
-            "impact_probability": (
-                ("store", "turbulence", "airspeed", "alpha"),
-                np.full(shape, 0.1),
-            ),
-            "flyable_fraction": (("store", "turbulence", "airspeed", "alpha"), frac),
-            "n_trials": (("store", "turbulence", "airspeed", "alpha"), np.full(shape, 10)),
-            "n_impacts": (("store", "turbulence", "airspeed", "alpha"), np.full(shape, 1)),
+            "impact_probability": (dims, np.full(shape, 0.1)),
+            "flyable_fraction": (dims, frac),
+            "n_trials": (dims, np.full(shape, 10)),
+            "n_impacts": (dims, np.full(shape, 1)),
             "airspeed_bnds": (("airspeed", "nv"), np.c_[ve[:-1], ve[1:]]),
             "alpha_bnds": (("alpha", "nv"), np.c_[ae[:-1], ae[1:]]),
         },
         coords={"store": ["II"], "turbulence": ["none"]},
+        attrs={"run": "envelope", "aero_model": "hoerner"},
     )
-    ax = plot_impact_field(field).axes[0]
+
+
+def test_the_impact_field_hatches_the_bins_with_unflyable_trajectories():
+    from stochsep.plots import plot_impact_field
+
+    ax = plot_impact_field(_field()).axes[0]
     boxes = sorted((round(b[0], 6), round(b[2], 6)) for b in _hatched(ax))
     assert boxes == [(50.0, 0.0), (50.0, 45.0), (60.0, 45.0)]
+
+
+def test_the_field_figure_titles_its_panels_with_table_2s_envelope_probability(
+    tmp_path, monkeypatch
+):
+    import stochsep.plots as plots
+    from stochsep.io import write_netcdf
+    from stochsep.pipeline import step_field_figure
+
+    field = tmp_path / "field.nc"
+    write_netcdf(_field(), field)
+    table = tmp_path / "impact_probability.csv"
+    table.write_text(
+        "store,turbulence,aero_model,run,impact_percent\n"
+        "II,none,hoerner,envelope,12.3456\n"
+        "II,none,cfd-paper,cfd-paper,99.0\n"
+    )
+    titles = []
+    monkeypatch.setattr(
+        plots, "save_figure", lambda fig, path: titles.append(fig.axes[0].get_title())
+    )
+    step_field_figure(str(field), [str(tmp_path / "f.png")], "t", table=str(table))
+    assert titles == ["store II, none: 12.35 % (paper 26.09 %)"]
+    titles.clear()
+    step_field_figure(str(field), [str(tmp_path / "f.png")], "t")  # without the table: the share
+    assert titles == ["store II, none: 10.00 % of trajectories (paper 26.09 %)"]

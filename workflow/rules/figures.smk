@@ -1,6 +1,7 @@
 rule figure3:
     input:
-        f"{R}/fields/impact_field.nc",
+        field=f"{R}/fields/impact_field.nc",
+        table=f"{R}/tables/impact_probability.csv",
     output:
         png=report(
             f"{R}/figures/figure3_impact_field.png",
@@ -26,7 +27,8 @@ rule figure3:
 
 rule variant_figure:
     input:
-        field_of_figure,
+        field=field_of_figure,
+        table=f"{R}/tables/impact_probability.csv",
     output:
         png=report(
             f"{R}/figures/{{figure}}.png",

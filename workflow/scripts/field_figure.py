@@ -6,5 +6,8 @@ from stochsep.pipeline import step_field_figure
 
 sys.stderr = open(snakemake.log[0], "w", buffering=1)
 step_field_figure(
-    snakemake.input[0], [snakemake.output.png, snakemake.output.svg], snakemake.params.title
+    snakemake.input.field,
+    [snakemake.output.png, snakemake.output.svg],
+    snakemake.params.title,
+    table=snakemake.input.table,
 )
