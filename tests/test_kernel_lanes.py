@@ -244,9 +244,9 @@ def test_the_normal_force_form_equals_hoerners_lift_and_drag():
         cmq0, cs, lh, q = rng.uniform(-2.0, 0.0), rng.uniform(0.0, 1.0), rng.uniform(0.5, 1.5), rng.uniform(-10.0, 10.0)  # fmt: skip
         st, ct = math.sin(th), math.cos(th)
         ax, az, qd, flag = kernel._free_rhs(
-            wx, wz, 0.0, 0.0, q, st, ct, kk, kernel.MODE_HOERNER, g, k, cd0,
-            np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1)),
-            km, dl, munk, cmq0, cs, lh, False, np.zeros(2), np.zeros((4, 1)),
+            wx, wz, 0.0, 0.0, (q, st, ct), kk, kernel.MODE_HOERNER, (g, k, cd0),
+            (np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))),
+            (km, dl, munk, cmq0, cs, lh), (False, np.zeros(2), np.zeros((4, 1))),
         )  # fmt: skip
         wn = math.hypot(wx, wz)
         al = th - math.atan2(wz, wx)
@@ -262,9 +262,9 @@ def test_the_normal_force_form_equals_hoerners_lift_and_drag():
         assert flag == 0
     # no wind: gravity alone, no pitch acceleration
     assert kernel._free_rhs(
-        0.0, 0.0, 0.0, 0.0, 3.0, 0.5, 0.8, 0.01, kernel.MODE_HOERNER, g, k, cd0,
-        np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1)),
-        0.1, 0.05, 0.5, -1.0, 0.5, 1.0, False, np.zeros(2), np.zeros((4, 1)),
+        0.0, 0.0, 0.0, 0.0, (3.0, 0.5, 0.8), 0.01, kernel.MODE_HOERNER, (g, k, cd0),
+        (np.zeros(2), np.zeros((4, 1)), np.zeros((4, 1))),
+        (0.1, 0.05, 0.5, -1.0, 0.5, 1.0), (False, np.zeros(2), np.zeros((4, 1))),
     )[:3] == (0.0, -g, 0.0)  # fmt: skip
 
 
@@ -337,13 +337,14 @@ def test_refinement_agrees_with_bisection(h):
         q0 = np.array([rng.uniform(-40.0, -5.0), rng.uniform(-15.0, 15.0)])
         q1 = q0 + rng.normal(0, 3.0, 2)
         p1 = p0 + h * 0.5 * (q0 + q1) + rng.normal(0, 0.01, 2)
-        d0, n0x, n0z = kernel._seg_d2(p0[0], p0[1], ax, az, ex, ez, iee)
-        d1, n1x, n1z = kernel._seg_d2(p1[0], p1[1], ax, az, ex, ez, iee)
+        tail = (ax, az, ex, ez, iee)
+        d0, n0x, n0z = kernel._seg_d2(p0[0], p0[1], tail)
+        d1, n1x, n1z = kernel._seg_d2(p1[0], p1[1], tail)
         if not (n0x * q0[0] + n0z * q0[1] < 0.0 and n1x * q1[0] + n1z * q1[1] > 0.0):
             continue
-        args = (h, p0[0], p0[1], q0[0], q0[1], p1[0], p1[1], q1[0], q1[1], ax, az, ex, ez, iee)
-        d_nw, s_nw, *_ = kernel._refine(*args)
-        d_bi, s_bi, *_ = kernel._refine_sequential(*args)
+        path = (h, p0[0], p0[1], q0[0], q0[1], p1[0], p1[1], q1[0], q1[1])
+        d_nw, s_nw, *_ = kernel._refine(path, tail)
+        d_bi, s_bi, *_ = kernel._refine_sequential(path, tail)
         assert np.sqrt(d_nw) == pytest.approx(np.sqrt(d_bi), abs=1e-10)
         assert d_nw <= min(d0, d1) + 1e-15
         if d_bi > 1e-12:  # a unique smooth minimum: same place

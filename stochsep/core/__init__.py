@@ -16,8 +16,9 @@ The files, by concern (each a short module of numba functions on raw float array
   step (theory §6.2).
 - :mod:`~stochsep.core.reference`: the reference kernel :func:`run_one` (every mode, one
   trajectory; theory §6.3 for its end and outputs).
-- :mod:`~stochsep.core.lane_steps` and :mod:`~stochsep.core.lanes`: the SIMD lane variants
-  (their state rows, loading, gusts and steps; the variants themselves).
+- :mod:`~stochsep.core.lane_steps`, :mod:`~stochsep.core.lane_rk` and
+  :mod:`~stochsep.core.lanes`: the SIMD lane variants (their state rows, loading and gusts;
+  their steps; the variants themselves).
 - :mod:`~stochsep.core.routing`: routing by capability (plain NumPy): each row's features
   from its inputs, each variant's declared features, and the route written into the row
   (``I[I_ROUTE]``) that the lanes load by; a feature no variant declares runs on the

@@ -6,6 +6,11 @@ interpolant of (p, p') at the step's ends (:func:`_hermite`); where the distance
 interior minimum in the step (its slope changes sign from negative to positive) it is found
 by a safeguarded Newton iteration (:func:`_refine`). Every path (the reference kernel and the
 lane variants) calls these functions.
+
+Two records travel together through them: ``tail`` = (ax, az, ex, ez, iee), the chord as the
+segment a + [0, 1] e in the door-relative frame (m) with ``iee = 1 / |e|^2`` (1/m^2); and
+``path`` = (h, p0x, p0z, q0x, q0z, p1x, p1z, q1x, q1z), a step of h seconds with the position
+(m) and rate (m/s) at its ends.
 """
 
 from __future__ import annotations
@@ -14,8 +19,8 @@ from numba import njit
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _seg_d2(px, pz, ax, az, ex, ez, iee):
-    """Squared distance from point p to segment a + [0, 1] e, and a vector from it to p.
+def _seg_d2(px, pz, tail):
+    """Squared distance from point p to the tail chord a + [0, 1] e, and a vector from it to p.
 
     The vector is the (unnormalised) one from the segment's nearest point to p (zero when the
     distance is zero).
@@ -24,6 +29,7 @@ def _seg_d2(px, pz, ax, az, ex, ez, iee):
     which the distance changes), so it needs no normalisation, and minima of the squared distance
     are minima of the distance: the hot loop needs no sqrt and no division here.
     """
+    ax, az, ex, ez, iee = tail
     u = ((px - ax) * ex + (pz - az) * ez) * iee
     if u < 0.0:
         u = 0.0
@@ -38,8 +44,9 @@ def _seg_d2(px, pz, ax, az, ex, ez, iee):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _hermite(s, h, p0x, p0z, q0x, q0z, p1x, p1z, q1x, q1z):
-    """Cubic Hermite position and its s-derivative at s in [0, 1] over a step of h seconds."""
+def _hermite(s, path):
+    """Cubic Hermite position and its s-derivative at s in [0, 1] over the step ``path``."""
+    h, p0x, p0z, q0x, q0z, p1x, p1z, q1x, q1z = path
     s2 = s * s
     s3 = s2 * s
     h00 = 2.0 * s3 - 3.0 * s2 + 1.0
@@ -71,22 +78,24 @@ def _hermite1(s, h, y0, d0, y1, d1):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _slope(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+def _slope(s, path, tail):
     """Squared distance at s on the Hermite path and the sign-carrying slope of the distance."""
-    x, z, dx, dz = _hermite(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
-    dm, nmx, nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    x, z, dx, dz = _hermite(s, path)
+    dm, nmx, nmz = _seg_d2(x, z, tail)
     return dm, nmx * dx + nmz * dz
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _slope2(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+def _slope2(s, path, tail):
     """:func:`_slope` and the slope's s-derivative, for Newton's method.
 
     With ``n = p(s) - c(s)`` (c: nearest point of the chord) the slope is ``g = n . p'``; its
     derivative is ``g' = |p'_n|^2 + n . p''``, where ``p'_n`` is p' itself when the nearest point
     is an end point and the component of p' normal to the chord when it is interior.
     """
-    x, z, dx, dz = _hermite(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
+    h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z = path
+    ax, az, ex, ez, iee = tail
+    x, z, dx, dz = _hermite(s, path)
     a00 = 12.0 * s - 6.0
     a10 = (6.0 * s - 4.0) * h
     a11 = (6.0 * s - 2.0) * h
@@ -109,7 +118,7 @@ def _slope2(s, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
 
 
 @njit(cache=True, error_model="numpy")
-def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+def _refine(path, tail):
     """Interior distance minimum over a step: the root of the distance's slope on [0, 1].
 
     The slope ``g(s) = (p(s) - c(s)) . p'(s)`` (c: nearest point of the chord, p: the Hermite
@@ -125,13 +134,13 @@ def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
     """
     lo = 0.0
     hi = 1.0
-    _dlo, glo, _ = _slope2(0.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
-    _dhi, ghi, _ = _slope2(1.0, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+    _dlo, glo, _ = _slope2(0.0, path, tail)
+    _dhi, ghi, _ = _slope2(1.0, path, tail)
     sm = 0.5
     if glo < 0.0 and ghi > 0.0:
         sm = (lo * ghi - hi * glo) / (ghi - glo)
         for _ in range(100):
-            dm, gm, gp = _slope2(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+            dm, gm, gp = _slope2(sm, path, tail)
             if dm == 0.0 or gm == 0.0:
                 break
             if gm < 0.0:
@@ -147,19 +156,19 @@ def _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
                 sm = sn  # quadratic convergence: this point is within ~1e-15 of the root
                 break
             sm = sn
-    x, z, _dx, _dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
-    dm, _nmx, _nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    x, z, _dx, _dz = _hermite(sm, path)
+    dm, _nmx, _nmz = _seg_d2(x, z, tail)
     return dm, sm, x, z
 
 
 @njit(cache=True, error_model="numpy")
-def _refine_sequential(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee):
+def _refine_sequential(path, tail):
     """Bisection (40 halvings of [0, 1]) for the same minimum as :func:`_refine`; for tests."""
     lo = 0.0
     hi = 1.0
     for _ in range(40):
         mid = 0.5 * (lo + hi)
-        dm, gm = _slope(mid, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+        dm, gm = _slope(mid, path, tail)
         if dm == 0.0:
             lo = mid
             hi = mid
@@ -169,6 +178,6 @@ def _refine_sequential(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, 
         else:
             hi = mid
     sm = 0.5 * (lo + hi)
-    x, z, _dx, _dz = _hermite(sm, h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z)
-    dm, _nmx, _nmz = _seg_d2(x, z, ax, az, ex, ez, iee)
+    x, z, _dx, _dz = _hermite(sm, path)
+    dm, _nmx, _nmz = _seg_d2(x, z, tail)
     return dm, sm, x, z

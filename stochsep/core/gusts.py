@@ -223,12 +223,14 @@ def gust_next_uw(params, rng, gstate):
 
 
 @njit(cache=True, inline="always")
-def _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2):
-    """One grid step of u (AR(1)) and of the w filter state, the parameters in locals.
+def _uw_step(coef, u, w1, w2, z_u, z_w1, z_w2):
+    """One grid step of u (AR(1)) and of the w filter state.
 
-    The operations of :func:`gust_next_uw` (and :func:`_so_step`) in their order. Returns the
-    new (u_g, w state 1, w state 2).
+    ``coef`` = (phi, bu, p0, p1, p2, p3, q0, q2, q3), the level's step parameters. The
+    operations of :func:`gust_next_uw` (and :func:`_so_step`) in their order. Returns the new
+    (u_g, w state 1, w state 2).
     """
+    phi, bu, p0, p1, p2, p3, q0, q2, q3 = coef
     n1 = p0 * w1 + p1 * w2 + q0 * z_w1
     n2 = p2 * w1 + p3 * w2 + q2 * z_w1 + q3 * z_w2
     return phi * u + bu * z_u, n1, n2
@@ -287,7 +289,7 @@ def gust_fill_uw(table, row, rngs, gstates, bufs, l, k0, k1, mask):
     s3 = rngs[l, 3]
     for k in range(k0 + 1, k1 + 1):
         z_u, z_w1, z_w2, s0, s1, s2, s3 = _three_local(s0, s1, s2, s3)
-        u, w1, w2 = _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2)
+        u, w1, w2 = _uw_step((phi, bu, p0, p1, p2, p3, q0, q2, q3), u, w1, w2, z_u, z_w1, z_w2)
         bufs[l, k & mask, 0] = u
         bufs[l, k & mask, 1] = c0 * w1 + c1 * w2
     gstates[l, 0] = u
@@ -342,7 +344,7 @@ def gust_fill_uw_given(table, row, Z, gstates, bufs, l, k0, k1, mask):
             z_u = Z[k, 0]
             z_w1 = Z[k, 1]
             z_w2 = Z[k, 2]
-        u, w1, w2 = _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2)
+        u, w1, w2 = _uw_step((phi, bu, p0, p1, p2, p3, q0, q2, q3), u, w1, w2, z_u, z_w1, z_w2)
         bufs[l, k & mask, 0] = u
         bufs[l, k & mask, 1] = c0 * w1 + c1 * w2
     gstates[l, 0] = u
@@ -622,7 +624,7 @@ def gust_col_extend(Fv, U, cg, j, k0, k1):
     s3 = U[3 * COLS + j]
     for k in range(k0, k1):
         z_u, z_w1, z_w2, s0, s1, s2, s3 = _three_local(s0, s1, s2, s3)
-        u, w1, w2 = _uw_step(phi, bu, p0, p1, p2, p3, q0, q2, q3, u, w1, w2, z_u, z_w1, z_w2)
+        u, w1, w2 = _uw_step((phi, bu, p0, p1, p2, p3, q0, q2, q3), u, w1, w2, z_u, z_w1, z_w2)
         cg[2 * (k * COLS + j)] = u
         cg[2 * (k * COLS + j) + 1] = c0 * w1 + c1 * w2
     Fv[GC_U * COLS + j] = u

@@ -114,22 +114,26 @@ _H_MIN = 1e-6
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _dp_stage(y, inc, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z):  # fmt: skip
+def _dp_stage(y, inc, ae, cmode, tab, co, cmtab, gusty, gs):
     """A Dormand-Prince stage of a free attitude at t + ch, from the step's start.
 
     The start advanced by the stage's increments (dx of the door-relative x for its gust; dvx,
-    dvz, dq; dth of theta, the cos and sin turned by :func:`_turn`). ``gusty``: the gust at the
-    stage's earth x.
+    dvz, dq; dth of theta, the cos and sin turned by :func:`_turn`).
 
-    The floats travel in tuples (a call of more than 30 arguments is compiled as a call with
-    ``*args``, which numba's inliner refuses): y = (px, pz, vx, vz, q, c0, s0, t) of the step's
-    start, inc = (ch, dx, dvx, dvz, dq, dth), ae = (V, kk, g, hk, hcd0), co = (km, dl, munk,
-    cmq0, csd, lh). Returns the stage's velocity (m/s), q (rad/s), cos and sin of theta,
+    The arguments travel in records (tuples; a call of more than 30 arguments is compiled as a
+    call with ``*args``, which numba's inliner refuses): y = (px, pz, vx, vz, q, c0, s0, t) of
+    the step's start, inc = (ch, dx, dvx, dvz, dq, dth), ae = (V, kk, g, hk, hcd0), tab and
+    cmtab the aerodynamic and C_m tables (:func:`_rhs`, :func:`_pitch_rhs`), co = (km, dl,
+    munk, cmq0, csd, lh), and the gust source gs = (dxg, row, bufs, nbuf, gust_table, rngs,
+    gst, Z) of :func:`_gust_at`, read only with ``gusty`` (the gust at the stage's earth x; an
+    argument of its own, so that a literal False prunes the branch and ``gs`` need not type
+    there). Returns the stage's velocity (m/s), q (rad/s), cos and sin of theta,
     acceleration (m/s^2), q' (rad/s^2) and flag (:func:`_free_rhs`).
     """
     px, _pz, vx, vz, q, c0, s0, t = y
     ch, dx, dvx, dvz, dq, dth = inc
     V, kk, g, hk, hcd0 = ae
+    dxg, row, bufs, nbuf, gust_table, rngs, gst, Z = gs
     vsx = vx + dvx
     vsz = vz + dvz
     qs = q + dq
@@ -139,9 +143,8 @@ def _dp_stage(y, inc, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, ro
     if gusty:
         ug, wg = _gust_at(px + dx + V * (t + ch), dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
     a_x, a_z, qd, f = _free_rhs(
-        vsx, vsz, ug, wg, qs, ss, cs, kk, cmode, g, hk, hcd0, tb, tcl, tcd,
-        co[0], co[1], co[2], co[3], co[4], co[5], cmt, cmb, cmc,
-    )  # fmt: skip
+        vsx, vsz, ug, wg, (qs, ss, cs), kk, cmode, (g, hk, hcd0), tab, co, cmtab
+    )
     return vsx, vsz, qs, cs, ss, a_x, a_z, qd, f
 
 
@@ -184,7 +187,7 @@ def _dp_err(e, y0, y1, tol):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z):  # fmt: skip
+def _free_dp_step(y, k1, t, h, tol, ae, cmode, tab, co, cmtab, gusty, gs):
     """One Dormand-Prince 5(4) step of h seconds of a free attitude, from (p, v, theta, q).
 
     The rates at the step's start (a1x, a1z, qd1) are the previous step's last stage (FSAL).
@@ -197,8 +200,8 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
     end (a7x, a7z, qd7), the squared RMS of the error estimate over the six states on the
     scales tol (1 + |y|) as num, den (:func:`_dp_err`; the step is accepted when num <= den),
     and the stages' flags.
-    y = (px, pz, vx, vz, theta, q, c0, s0), k1 = (a1x, a1z, qd1); ae and co as
-    :func:`_dp_stage`'s.
+    y = (px, pz, vx, vz, theta, q, c0, s0), k1 = (a1x, a1z, qd1); ae, tab, co, cmtab, gusty
+    and gs as :func:`_dp_stage`'s.
     """
     px, pz, vx, vz, th, q, c0, s0 = y
     a1x, a1z, qd1 = k1
@@ -221,7 +224,7 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
             b21 * a1z,
             b21 * qd1,
             b21 * q,
-        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        ), ae, cmode, tab, co, cmtab, gusty, gs,
     )  # fmt: skip
     k2x = v2x - V
     v3x, v3z, q3, _c, _s, a3x, a3z, qd3, f3 = _dp_stage(
@@ -232,7 +235,7 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
             b31 * a1z + b32 * a2z,
             b31 * qd1 + b32 * qd2,
             b31 * q + b32 * q2,
-        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        ), ae, cmode, tab, co, cmtab, gusty, gs,
     )  # fmt: skip
     k3x = v3x - V
     v4x, v4z, q4, _c, _s, a4x, a4z, qd4, f4 = _dp_stage(
@@ -243,7 +246,7 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
             b41 * a1z + b42 * a2z + b43 * a3z,
             b41 * qd1 + b42 * qd2 + b43 * qd3,
             b41 * q + b42 * q2 + b43 * q3,
-        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        ), ae, cmode, tab, co, cmtab, gusty, gs,
     )  # fmt: skip
     k4x = v4x - V
     v5x, v5z, q5, _c, _s, a5x, a5z, qd5, f5 = _dp_stage(
@@ -254,7 +257,7 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
             b51 * a1z + b52 * a2z + b53 * a3z + b54 * a4z,
             b51 * qd1 + b52 * qd2 + b53 * qd3 + b54 * qd4,
             b51 * q + b52 * q2 + b53 * q3 + b54 * q4,
-        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        ), ae, cmode, tab, co, cmtab, gusty, gs,
     )  # fmt: skip
     k5x = v5x - V
     v6x, v6z, q6, _c, _s, a6x, a6z, qd6, f6 = _dp_stage(
@@ -265,7 +268,7 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
             b61 * a1z + b62 * a2z + b63 * a3z + b64 * a4z + b65 * a5z,
             b61 * qd1 + b62 * qd2 + b63 * qd3 + b64 * qd4 + b65 * qd5,
             b61 * q + b62 * q2 + b63 * q3 + b64 * q4 + b65 * q5,
-        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        ), ae, cmode, tab, co, cmtab, gusty, gs,
     )  # fmt: skip
     k6x = v6x - V
     dx = w1 * k1x + w3 * k3x + w4 * k4x + w5 * k5x + w6 * k6x
@@ -278,7 +281,7 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, 
             w1 * a1z + w3 * a3z + w4 * a4z + w5 * a5z + w6 * a6z,
             w1 * qd1 + w3 * qd3 + w4 * qd4 + w5 * qd5 + w6 * qd6,
             dth,
-        ), ae, cmode, tb, tcl, tcd, co, cmt, cmb, cmc, gusty, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+        ), ae, cmode, tab, co, cmtab, gusty, gs,
     )  # fmt: skip
     p1x = px + dx
     p1z = pz + (w1 * vz + w3 * v3z + w4 * v4z + w5 * v5z + w6 * v6z)

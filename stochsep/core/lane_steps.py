@@ -2,11 +2,8 @@
 
 The lane kernel (:mod:`stochsep.core.lanes`) advances LANES trajectories in lockstep; its
 state is a flat float array ``F`` (row k of lane l at ``k * LANES + l``) and an int array
-``L`` whose rows are named here. A lane's step is :func:`_lane_step` (constant coefficients,
-calm or from a gust window), :func:`_lane_free_step` (RK4, free attitude) or the general
-path's :func:`_general_stage` per stage, each on :mod:`stochsep.core.physics`'s right-hand
-sides and :mod:`stochsep.core.integrators`' stage arithmetic; :func:`_lane_close_step` is the
-clearance and end test of a step (theory §6.2, §6.3).
+``L`` whose rows are named here. A lane's step is in :mod:`stochsep.core.lane_rk`;
+:func:`_lane_close_step` is the clearance and end test of a step (theory §6.2, §6.3).
 """
 
 from __future__ import annotations
@@ -18,7 +15,6 @@ from numba import njit
 
 from stochsep.core.air import (
     _GUST_MASK,
-    _NO_Z,
     GUST_AHEAD,
     _gust_fill,
     _gust_pos,
@@ -33,12 +29,7 @@ from stochsep.core.gusts import (
     gust_cols_params,
 )
 from stochsep.core.integrators import (
-    _dp_stage,
-    _rk4_acc,
-    _rk4_sum,
-    _stage,
     _stage_x,
-    _turn,
 )
 from stochsep.core.layout import (
     FLAG_IMPACT,
@@ -49,7 +40,6 @@ from stochsep.core.layout import (
     I_MODE,
     I_ROUTE,
     I_SPAWN,
-    MODE_HOERNER,
     N_SPAWN,
     O_CLEARANCE,
     O_STEPS,
@@ -84,10 +74,6 @@ from stochsep.core.layout import (
     P_Z0,
     ROUTE_FREE,
     ROUTE_LANES,
-)
-from stochsep.core.physics import (
-    _free_rhs,
-    _rhs,
 )
 from stochsep.core.rng import COLS, streams_into_cols
 
@@ -255,7 +241,7 @@ def _lane_load(F, L, l, i, P, I, G, free):
     F[_VZ * LANES + l] = P[P_VZ0, i]
     F[_T * LANES + l] = 0.0
     F[_STEPS * LANES + l] = 0.0
-    d0, n0x, n0z = _seg_d2(px, pz, P[P_AX, i], P[P_AZ, i], ex, ez, iee)
+    d0, n0x, n0z = _seg_d2(px, pz, (P[P_AX, i], P[P_AZ, i], ex, ez, iee))
     F[_BEST * LANES + l] = d0
     F[_TBEST * LANES + l] = 0.0
     F[_BPX * LANES + l] = px
@@ -375,13 +361,17 @@ def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_gusts_load(F, L, l, i, lo, I, gust_table, U, Fv, cg, colof, rngs, gst, gbuf, nbuf):
+def _lane_gusts_load(F, L, l, i, lo, I, gust_table, block, lane_gusts):
     """The gust side of loading trajectory i into lane l on the general path.
 
     Take its stream state and grid point 0 from its column of :func:`_chunk_block`'s block (one
     point a column), or, without turbulence, point the lane at the zero buffer row with a grid
-    that never runs out.
+    that never runs out. ``block`` = (U, Fv, cg, colof): the column block's stream words,
+    filter states, grid points and the column of each row; ``lane_gusts`` = (rngs, gst, gbuf,
+    nbuf): the lanes' streams, filter states, ring buffers and point counts.
     """
+    U, Fv, cg, colof = block
+    rngs, gst, gbuf, nbuf = lane_gusts
     if I[I_LEVEL, i] >= 0:
         L[_GROW * LANES + l] = l
         j = colof[i - lo]
@@ -564,26 +554,34 @@ def _lane_state(F, l):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, acc):
-    """End-point clearance and the refinement / termination tests of a step to (p1, v1).
-
-    Also the size of the lane's next step (as :func:`_lane_h`, dt the unclipped one). ``acc``:
-    whether the step is taken (True but for a rejected adaptive step, which leaves the lane's
-    state, time and step count as they were and only sets the next step's size).
-    """
-    q0x = vx - V
-    q0z = vz
-    q1x = v1x - V
-    q1z = v1z
-    d1, n1x, n1z = _seg_d2(
-        p1x,
-        p1z,
+def _lane_tail(F, l):
+    """Lane l's tail record (ax, az, ex, ez, iee) of :mod:`stochsep.core.clearance`."""
+    return (
         F[_AX * LANES + l],
         F[_AZ * LANES + l],
         F[_EX * LANES + l],
         F[_EZ * LANES + l],
         F[_IEE * LANES + l],
     )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_close_step(F, l, y0, y1, t, h, V, t_max, dt, acc):
+    """End-point clearance and the refinement / termination tests of a step from y0 to y1.
+
+    ``y0``, ``y1`` = (px, pz, vx, vz): the door-relative position (m) and earth velocity (m/s)
+    at the step's start and end, t (s) its start and h (s) its size. Also the size of the lane's
+    next step (as :func:`_lane_h`, dt the unclipped one). ``acc``: whether the step is taken
+    (True but for a rejected adaptive step, which leaves the lane's state, time and step count
+    as they were and only sets the next step's size).
+    """
+    px, pz, vx, vz = y0
+    p1x, p1z, v1x, v1z = y1
+    q0x = vx - V
+    q0z = vz
+    q1x = v1x - V
+    q1z = v1z
+    d1, n1x, n1z = _seg_d2(p1x, p1z, _lane_tail(F, l))
     best = F[_BEST * LANES + l]
     better = (d1 < best) & acc
     tn = t + h if acc else t
@@ -618,156 +616,6 @@ def _lane_close_step(F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, d
     F[_H * LANES + l] = hn
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _lane_stage(px, t, V, vx, vz, ch, kx, ax, az, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win):  # fmt: skip
-    """RK4 stage 2-4 of :func:`_lane_step`: velocity v + ch a_prev, gust at its earth x, accel.
-
-    Returns the stage's velocity (m/s), acceleration (m/s^2), the gust (m/s; ``ug``, ``wg``
-    unchanged when not ``gusty``) and its window cell j (0 when not ``gusty``).
-    """
-    vsx = _stage(vx, ch, ax)
-    vsz = _stage(vz, ch, az)
-    j = 0.0
-    if gusty:
-        j, ug, wg = _win_gust(_stage_x(px, t, V, ch, kx), win)
-    a_x, a_z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-        vsx, vsz, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
-    )
-    return vsx, vsz, a_x, a_z, ug, wg, j
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _lane_step(px, pz, vx, vz, t, h, h6, V, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win):
-    """One RK4 step of a constant-coefficient lane: :func:`run_one`'s stages, straight-line.
-
-    ``gusty`` (a constant of the caller): the gusts from the lane's window ``win`` = (dxg, kb,
-    f, u0..u7, w0..w7), stage 1 in window cell 0 at fraction f (:func:`_win_gust`); otherwise
-    calm. Returns the end state p1x, p1z, v1x, v1z and the lowest and highest window cell the
-    stages used (0, 0 when calm).
-    """
-    ug = 0.0
-    wg = 0.0
-    if gusty:
-        f = win[2]
-        ug = win[3] + f * (win[4] - win[3])
-        wg = win[11] + f * (win[12] - win[11])
-    a1x, a1z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-        vx, vz, ug, wg, kk, cl, cd, False, MODE_HOERNER, 0.0, 0.0, g, hk, hcd0, tb, tcl, tcd
-    )
-    k1px = vx - V
-    ch = 0.5 * h
-    v2x, v2z, a2x, a2z, ug, wg, j2 = _lane_stage(
-        px, t, V, vx, vz, ch, k1px, a1x, a1z, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win
-    )  # fmt: skip
-    k2px = v2x - V
-    v3x, v3z, a3x, a3z, ug, wg, j3 = _lane_stage(
-        px, t, V, vx, vz, ch, k2px, a2x, a2z, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win
-    )  # fmt: skip
-    k3px = v3x - V
-    v4x, v4z, a4x, a4z, ug, wg, j4 = _lane_stage(
-        px, t, V, vx, vz, h, k3px, a3x, a3z, ug, wg, kk, cl, cd, g, hk, hcd0, tb, tcl, tcd, gusty, win
-    )  # fmt: skip
-    k4px = v4x - V
-    return (
-        _rk4_sum(px, h6, k1px, k2px, k3px, k4px),
-        _rk4_sum(pz, h6, vz, v2z, v3z, v4z),
-        _rk4_sum(vx, h6, a1x, a2x, a3x, a4x),
-        _rk4_sum(vz, h6, a1z, a2z, a3z, a4z),
-        min(min(min(0.0, j2), j3), j4),
-        max(max(max(0.0, j2), j3), j4),
-    )
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _lane_free_stage(vx, vz, q, c0, s0, ch, pax, paz, pq, pth, kk, g, hk, hcd0, co, tb, tcl, tcd):  # fmt: skip
-    """RK4 stage 2-4 of :func:`_lane_free_step` (calm, Hoerner): run_one's free stage.
-
-    From the step's start (vx, vz, q; c0, s0: cos and sin of theta) advanced by ch along the
-    previous stage's rates (pax, paz: acceleration; pq: q'; pth: theta', its pitch rate).
-    ``co``: the pitch coefficients (km, dl, munk, cmq0, csd, lh). Returns the stage's velocity,
-    q, and its acceleration and q'.
-    """
-    vsx = _stage(vx, ch, pax)
-    vsz = _stage(vz, ch, paz)
-    cs, ss = _turn(c0, s0, ch * pth)
-    qs = _stage(q, ch, pq)
-    a_x, a_z, qd, _f = _free_rhs(
-        vsx, vsz, 0.0, 0.0, qs, ss, cs, kk, MODE_HOERNER, g, hk, hcd0, tb, tcl, tcd,
-        co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl,
-    )  # fmt: skip
-    return vsx, vsz, qs, a_x, a_z, qd
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _lane_free_step(px, pz, vx, vz, th, q, c0, s0, h, h6, V, kk, g, hk, hcd0, co, tb, tcl, tcd):
-    """One RK4 step of a calm free-attitude Hoerner lane: :func:`run_one`'s stages, straight-line.
-
-    ``c0``, ``s0``: cos and sin of theta at the step's start; ``co``: the pitch coefficients
-    (:func:`_lane_free_stage`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1, the
-    cos and sin of theta1 (turned on from c0, s0 by the step's change of theta) and that change.
-    """
-    a1x, a1z, qd1, _f = _free_rhs(
-        vx, vz, 0.0, 0.0, q, s0, c0, kk, MODE_HOERNER, g, hk, hcd0, tb, tcl, tcd,
-        co[0], co[1], co[2], co[3], co[4], co[5], False, tb, tcl,
-    )  # fmt: skip
-    ch = 0.5 * h
-    v2x, v2z, q2, a2x, a2z, qd2 = _lane_free_stage(
-        vx, vz, q, c0, s0, ch, a1x, a1z, qd1, q, kk, g, hk, hcd0, co, tb, tcl, tcd
-    )
-    v3x, v3z, q3, a3x, a3z, qd3 = _lane_free_stage(
-        vx, vz, q, c0, s0, ch, a2x, a2z, qd2, q2, kk, g, hk, hcd0, co, tb, tcl, tcd
-    )
-    v4x, v4z, q4, a4x, a4z, qd4 = _lane_free_stage(
-        vx, vz, q, c0, s0, h, a3x, a3z, qd3, q3, kk, g, hk, hcd0, co, tb, tcl, tcd
-    )
-    dth = h6 * (q + 2.0 * q2 + 2.0 * q3 + q4)  # (_rk4_sum's increment)
-    c1, s1 = _turn(c0, s0, dth)
-    return (
-        _rk4_sum(px, h6, vx - V, v2x - V, v3x - V, v4x - V),
-        _rk4_sum(pz, h6, vz, v2z, v3z, v4z),
-        _rk4_sum(vx, h6, a1x, a2x, a3x, a4x),
-        _rk4_sum(vz, h6, a1z, a2z, a3z, a4z),
-        th + dth,
-        _rk4_sum(q, h6, qd1, qd2, qd3, qd4),
-        c1,
-        s1,
-        dth,
-    )
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _general_stage(F, L, s, nl, g, hk, hcd0, tb, tcl, tcd):
-    """RK4 stage s (0-3) of the general path's lanes, their gusts at the stage in F[_UG, _WG].
-
-    Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the previous
-    stage's acceleration; it leaves its own acceleration and x rate for the next stage and
-    adds its rates to the running RK4 sums (:func:`_rk4_acc`).
-    """
-    for l in range(nl):
-        vx = F[_VX * LANES + l]
-        vz = F[_VZ * LANES + l]
-        h = F[_H * LANES + l]
-        ch = h if s == 3 else 0.5 * h
-        pax = F[_PAX * LANES + l]
-        paz = F[_PAZ * LANES + l]
-        vsx = vx if s == 0 else _stage(vx, ch, pax)
-        vsz = vz if s == 0 else _stage(vz, ch, paz)
-        a_x, a_z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-            vsx, vsz, F[_UG * LANES + l], F[_WG * LANES + l],
-            F[_KK * LANES + l], F[_CL * LANES + l], F[_CD * LANES + l],
-            L[_MODE * LANES + l] != 0, MODE_HOERNER,
-            F[_STH * LANES + l], F[_CTH * LANES + l], g, hk, hcd0, tb, tcl, tcd,
-        )  # fmt: skip
-        kx = vsx - F[_V * LANES + l]
-        F[_PAX * LANES + l] = a_x
-        F[_PAZ * LANES + l] = a_z
-        F[_PKX * LANES + l] = kx
-        F[_SKX * LANES + l] = _rk4_acc(F[_SKX * LANES + l], s, kx)
-        F[_SKZ * LANES + l] = _rk4_acc(F[_SKZ * LANES + l], s, vsz)
-        F[_SAX * LANES + l] = _rk4_acc(F[_SAX * LANES + l], s, a_x)
-        F[_SAZ * LANES + l] = _rk4_acc(F[_SAZ * LANES + l], s, a_z)
-
-
 @njit(cache=True, error_model="numpy")
 def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
     """Grid points per row of the turbulent path's column block.
@@ -789,21 +637,3 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
         return _STEP_AHEAD + 3 * _WIN
     span = max(x0 + max(t_max, 0.0) * (1.25 * (1.5 * vmax + 30.0) + slack), 0.0)
     return int(span / dx) + _STEP_AHEAD + 3 * _WIN
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _lane_free_rates(F, l, g, hk, hcd0, tb, tcl, tcd, gbuf, nbuf, gust_table, rngs, gst):
-    """The rates at lane l's loaded state: the adaptive free step's first (first same as last)."""
-    _v, _w, _q, _c, _s, a1x, a1z, qd1, _f = _dp_stage(
-        (F[_PX * LANES + l], F[_PZ * LANES + l], F[_VX * LANES + l], F[_VZ * LANES + l],
-         F[_Q * LANES + l], F[_CTH * LANES + l], F[_STH * LANES + l], 0.0),
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (F[_V * LANES + l], F[_KK * LANES + l], g, hk, hcd0),
-        MODE_HOERNER, tb, tcl, tcd,
-        (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
-         F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
-        False, tb, tcl, False, 1.0, 0, gbuf, nbuf, gust_table, rngs, gst, _NO_Z,
-    )  # fmt: skip
-    F[_A1X * LANES + l] = a1x
-    F[_A1Z * LANES + l] = a1z
-    F[_QD1 * LANES + l] = qd1
-    F[_REJ * LANES + l] = 0.0

@@ -30,12 +30,16 @@ from stochsep.core.integrators import (
     _dp_next,
     _free_dp_step,
 )
+from stochsep.core.lane_rk import (
+    _general_stage,
+    _lane_free_rates,
+    _lane_free_step,
+    _lane_step,
+)
 from stochsep.core.lane_steps import (
     _A1X,
     _A1Z,
     _ACTIVE,
-    _AX,
-    _AZ,
     _BEST,
     _BPX,
     _BPZ,
@@ -48,15 +52,12 @@ from stochsep.core.lane_steps import (
     _DL,
     _DONE,
     _DTH,
-    _EX,
-    _EZ,
     _GDX,
     _GF,
     _GK,
     _GROW,
     _H,
     _IDX,
-    _IEE,
     _KB,
     _KK,
     _KM,
@@ -97,22 +98,19 @@ from stochsep.core.lane_steps import (
     _WW,
     LANES,
     _chunk_block,
-    _general_stage,
     _gust_cap,
     _gust_plan,
     _gust_pos_f,
     _lane_close_step,
     _lane_cols_load,
     _lane_finish,
-    _lane_free_rates,
-    _lane_free_step,
     _lane_gusts,
     _lane_gusts_load,
     _lane_idle,
     _lane_load,
     _lane_next,
     _lane_state,
-    _lane_step,
+    _lane_tail,
     _lanes_extend,
 )
 from stochsep.core.layout import (
@@ -174,6 +172,8 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
         gst = np.zeros((LANES, 8))
         rngs = np.zeros((LANES, 4), np.uint64)
         nbuf = np.zeros(LANES, np.int64)
+        # the free lanes' gust source for the Dormand-Prince stages (calm: never read)
+        calm_gs = (1.0, 0, gbuf, nbuf, gust_table, rngs, gst, _NO_Z)
         # the chunk's column block: every row's stream and first gust points. The turbulent
         # path generates each row's estimated points (_gust_plan), its lanes read them in
         # place, and cap bounds the points a row may have before the path gives up; the
@@ -199,12 +199,10 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
             if nxt < hi:
                 _lane_load(F, L, l, nxt, P, I, G, FREE)
                 if FREE and DP:
-                    _lane_free_rates(
-                        F, l, g, hk, hcd0, tb, tcl, tcd, gbuf, nbuf, gust_table, rngs, gst
-                    )
+                    _lane_free_rates(F, l, (g, hk, hcd0), (tb, tcl, tcd), calm_gs)
                 if GENERAL:
                     _lane_gusts_load(
-                        F, L, l, nxt, lo, I, gust_table, U, Fv, cg, colof, rngs, gst, gbuf, nbuf
+                        F, L, l, nxt, lo, I, gust_table, (U, Fv, cg, colof), (rngs, gst, gbuf, nbuf)
                     )
                 if TURB:
                     _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
@@ -270,8 +268,8 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     w7 = F[(_WW + 7) * LANES + l]
                     # stage 1 is in window cell 0 by the window's construction
                     p1x, p1z, v1x, v1z, jmin, jmax = _lane_step(
-                        px, pz, vx, vz, t, h, h / 6.0, V, kk, cl, cd, g, hk, hcd0,
-                        tb, tcl, tcd, True,
+                        (px, pz, vx, vz), t, h, h / 6.0, V, (kk, cl, cd), (g, hk, hcd0),
+                        (tb, tcl, tcd), True,
                         (dxg, kb, F[_GF * LANES + l], u0, u1, u2, u3, u4, u5, u6, u7,
                          w0, w1, w2, w3, w4, w5, w6, w7),
                     )  # fmt: skip
@@ -281,7 +279,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                         | (kb + jmax + 1.0 >= F[_NBF * LANES + l])
                     )
                     _lane_close_step(
-                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, True
+                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, dt, True
                     )
                 if miss > 0:
                     return steps
@@ -298,10 +296,10 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     qd1 = F[_QD1 * LANES + l]
                     p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, a7x, a7z, qd7, num, den, _f = _free_dp_step(
                         (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), t, h, tol,
-                        (V, F[_KK * LANES + l], g, hk, hcd0), MODE_HOERNER, tb, tcl, tcd,
+                        (V, F[_KK * LANES + l], g, hk, hcd0), MODE_HOERNER, (tb, tcl, tcd),
                         (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
                          F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
-                        False, tb, tcl, False, 1.0, 0, gbuf, nbuf, gust_table, rngs, gst, _NO_Z,
+                        (False, tb, tcl), False, calm_gs,
                     )  # fmt: skip
                     acc = (not (num > den)) | (h <= _H_MIN)
                     hn = _dp_next(h, num, den, (F[_REJ * LANES + l] != 0.0) | (not acc), hmax)
@@ -317,7 +315,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     F[_QD1 * LANES + l] = qd7 if acc else qd1
                     F[_REJ * LANES + l] = 0.0 if acc else 1.0
                     _lane_close_step(
-                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, hn, acc
+                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, hn, acc
                     )
                     # the closest end point moved to this step's end exactly when its time did
                     tn = t + h
@@ -329,12 +327,12 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     h = F[_H * LANES + l]
                     th = F[_TH * LANES + l]
                     p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth = _lane_free_step(
-                        px, pz, vx, vz, th, F[_Q * LANES + l],
-                        F[_CTH * LANES + l], F[_STH * LANES + l], h, h / 6.0, V,
-                        F[_KK * LANES + l], g, hk, hcd0,
+                        (px, pz, vx, vz),
+                        (th, F[_Q * LANES + l], F[_CTH * LANES + l], F[_STH * LANES + l]),
+                        h, h / 6.0, V, F[_KK * LANES + l], (g, hk, hcd0),
                         (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
                          F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
-                        tb, tcl, tcd,
+                        (tb, tcl, tcd),
                     )  # fmt: skip
                     F[_OTH * LANES + l] = th
                     F[_OQ * LANES + l] = F[_Q * LANES + l]
@@ -344,7 +342,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     F[_STH * LANES + l] = s1
                     F[_DTH * LANES + l] = dth
                     _lane_close_step(
-                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, True
+                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, dt, True
                     )
                     # the closest end point moved to this step's end exactly when its time did
                     tn = t + h
@@ -358,13 +356,13 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     cd = F[_CD * LANES + l]
                     h = F[_H * LANES + l]
                     p1x, p1z, v1x, v1z, _jmin, _jmax = _lane_step(
-                        px, pz, vx, vz, t, h, h / 6.0, V, kk, cl, cd, g, hk, hcd0,
-                        tb, tcl, tcd, False,
+                        (px, pz, vx, vz), t, h, h / 6.0, V, (kk, cl, cd), (g, hk, hcd0),
+                        (tb, tcl, tcd), False,
                         (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
                     )  # fmt: skip
                     _lane_close_step(
-                        F, l, px, pz, vx, vz, p1x, p1z, v1x, v1z, t, h, V, t_max, dt, True
+                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, dt, True
                     )
             else:
                 # one lane loop per RK stage, the gust points generated stage by stage (the
@@ -384,9 +382,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     vz = F[_VZ * LANES + l]
                     h6 = F[_H * LANES + l] / 6.0
                     _lane_close_step(
-                        F, l, px, pz, vx, vz,
-                        px + h6 * F[_SKX * LANES + l], pz + h6 * F[_SKZ * LANES + l],
-                        vx + h6 * F[_SAX * LANES + l], vz + h6 * F[_SAZ * LANES + l],
+                        F, l, (px, pz, vx, vz),
+                        (px + h6 * F[_SKX * LANES + l], pz + h6 * F[_SKZ * LANES + l],
+                         vx + h6 * F[_SAX * LANES + l], vz + h6 * F[_SAZ * LANES + l]),
                         F[_T * LANES + l], F[_H * LANES + l], F[_V * LANES + l], t_max, dt, True,
                     )  # fmt: skip
             # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
@@ -399,20 +397,18 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                 if F[_REF * LANES + l] != 0.0:
                     V = F[_V * LANES + l]
                     dm, sm, x, z = _refine(
-                        F[_OH * LANES + l],
-                        F[_OPX * LANES + l],
-                        F[_OPZ * LANES + l],
-                        F[_OQX * LANES + l],
-                        F[_OQZ * LANES + l],
-                        F[_PX * LANES + l],
-                        F[_PZ * LANES + l],
-                        F[_VX * LANES + l] - V,
-                        F[_VZ * LANES + l],
-                        F[_AX * LANES + l],
-                        F[_AZ * LANES + l],
-                        F[_EX * LANES + l],
-                        F[_EZ * LANES + l],
-                        F[_IEE * LANES + l],
+                        (
+                            F[_OH * LANES + l],
+                            F[_OPX * LANES + l],
+                            F[_OPZ * LANES + l],
+                            F[_OQX * LANES + l],
+                            F[_OQZ * LANES + l],
+                            F[_PX * LANES + l],
+                            F[_PZ * LANES + l],
+                            F[_VX * LANES + l] - V,
+                            F[_VZ * LANES + l],
+                        ),
+                        _lane_tail(F, l),
                     )
                     if dm < F[_BEST * LANES + l]:
                         F[_BEST * LANES + l] = dm
@@ -435,27 +431,12 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     if nxt < hi:
                         _lane_load(F, L, l, nxt, P, I, G, FREE)
                         if FREE and DP:
-                            _lane_free_rates(
-                                F, l, g, hk, hcd0, tb, tcl, tcd, gbuf, nbuf, gust_table, rngs, gst
-                            )
+                            _lane_free_rates(F, l, (g, hk, hcd0), (tb, tcl, tcd), calm_gs)
                         if GENERAL:
                             _lane_gusts_load(
-                                F,
-                                L,
-                                l,
-                                nxt,
-                                lo,
-                                I,
-                                gust_table,
-                                U,
-                                Fv,
-                                cg,
-                                colof,
-                                rngs,
-                                gst,
-                                gbuf,
-                                nbuf,
-                            )
+                                F, L, l, nxt, lo, I, gust_table,
+                                (U, Fv, cg, colof), (rngs, gst, gbuf, nbuf),
+                            )  # fmt: skip
                         if TURB:
                             _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
                         nxt = _lane_next(I, nxt + 1, hi, FREE)

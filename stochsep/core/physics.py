@@ -92,13 +92,17 @@ def _crossflow(wx, wz, wn, st, ct, kk, hk, hcd0):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, tcd):
+def _rhs(vx, vz, ug, wg, coef, att, cmode, env, tab):
     """The translation's right-hand side: earth-frame acceleration (m/s^2) of the store.
 
-    theory §4.1: a = kk |w| (-C_D w + C_L w_perp) - g e_z with the relative wind w = v - u_g.
-    With ``held`` the coefficients follow the attitude (st, ct: sin, cos of theta; the angle of
-    attack is theta - gamma_w): ``cmode`` MODE_HOERNER, Hoerner's crossflow model, otherwise the
-    table; without it they are the row's constants ``cl``, ``cd`` (the angle of attack held).
+    theory §4.1: a = kk |w| (-C_D w + C_L w_perp) - g e_z with the relative wind w = v - u_g
+    (v = (vx, vz), u_g = (ug, wg), m/s). The records (tuples): ``coef`` = (kk, cl, cd), the
+    row's rho S / (2 m) (1/m) and constant coefficients; ``att`` = (held, st, ct); ``env`` =
+    (g, hk, hcd0), gravity (m/s^2), Hoerner's k and C_D0 + dC_D0; ``tab`` = (tb, tcl, tcd), the
+    aerodynamic table (breaks and PCHIP pieces of C_L, C_D). With ``held`` the coefficients
+    follow the attitude (st, ct: sin, cos of theta; the angle of attack is theta - gamma_w):
+    ``cmode`` MODE_HOERNER, Hoerner's crossflow model, otherwise the table; without it they are
+    the row's constants ``cl``, ``cd`` (the angle of attack held).
     Every kernel variant's translation calls this one function, or, for a free attitude,
     :func:`_free_rhs`; Hoerner's model with the attitude held takes its acceleration from
     :func:`_crossflow`, as the free attitude does, so that ``free`` without a moment reduces
@@ -119,6 +123,9 @@ def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, 
     flag : int
         FLAG_TABLE when the angle of attack left the table (clamped), else 0.
     """
+    kk, cl, cd = coef
+    held, st, ct = att
+    g, hk, hcd0 = env
     wx = vx - ug
     wz = vz - wg
     wn = math.sqrt(wx * wx + wz * wz)
@@ -134,13 +141,13 @@ def _rhs(vx, vz, ug, wg, kk, cl, cd, held, cmode, st, ct, g, hk, hcd0, tb, tcl, 
         sg = wz / wn
         sa = st * cg - ct * sg  # sin(theta - gamma)
         ca = ct * cg + st * sg  # cos(theta - gamma)
-        cl, cd, flag = _table_coefficients(sa, ca, tb, tcl, tcd)
+        cl, cd, flag = _table_coefficients(sa, ca, tab[0], tab[1], tab[2])
     f = kk * wn
     return f * (-cd * wx - cl * wz), f * (-cd * wz + cl * wx) - g, sa, ca, cl, cd, wn, flag
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc):
+def _pitch_rhs(sa, ca, cl, cd, wn, q, co, cmtab):
     """Pitch acceleration q' (rad/s^2) of a free attitude, from :func:`_rhs`'s outputs, and a flag.
 
     The form of the tabulated aerodynamics (:func:`_free_rhs`; Hoerner's model has its own).
@@ -150,8 +157,11 @@ def _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc)
     ``cmt`` the tabulated C_m(alpha) (breaks ``cmb``, pieces ``cmc``; the engine then sets
     dl = munk = 0), and ``C_mq = cmq0 - cs |sin alpha|``; 0 when |w| = 0. The coefficients are
     the row's P_KM, P_DL, P_MUNK, P_CMQ, P_CS and P_LH (:mod:`stochsep.core.layout`). The flag
-    is FLAG_CM_TABLE when alpha left the C_m table (clamped to its range), else 0.
+    is FLAG_CM_TABLE when alpha left the C_m table (clamped to its range), else 0. The records:
+    ``co`` = (km, dl, munk, cmq0, cs, lh), ``cmtab`` = (cmt, cmb, cmc).
     """
+    km, dl, munk, cmq0, cs, lh = co
+    cmt, cmb, cmc = cmtab
     flag = 0
     if wn > 0.0:
         cn = cl * ca + cd * sa  # normal-force coefficient
@@ -165,7 +175,7 @@ def _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _free_rhs(vx, vz, ug, wg, q, st, ct, kk, cmode, g, hk, hcd0, tb, tcl, tcd, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc):  # fmt: skip
+def _free_rhs(vx, vz, ug, wg, rot, kk, cmode, env, tab, co, cmtab):
     """The right-hand side of a free attitude: acceleration (m/s^2), q' (rad/s^2) and a flag.
 
     Hoerner's model (``cmode`` MODE_HOERNER) in normal-force form (:func:`_crossflow`): q' =
@@ -173,8 +183,14 @@ def _free_rhs(vx, vz, ug, wg, q, st, ct, kk, cmode, g, hk, hcd0, tb, tcl, tcd, k
     :func:`_pitch_rhs` with C_N |w|^2 = S (k|S| + cd0 |w|), |w|^2 sin 2 alpha = 2 S C and
     |w| |sin alpha| = |S|, plus km |w|^2 C_m(alpha) with a C_m table (``cmt``). The tabulated
     aerodynamics go through :func:`_rhs` and :func:`_pitch_rhs`. The flag is :func:`_rhs`'s
-    and :func:`_pitch_rhs`'s.
+    and :func:`_pitch_rhs`'s. The records: ``rot`` = (q, st, ct), the pitch rate (rad/s) and the
+    sine and cosine of theta; ``env``, ``tab`` as :func:`_rhs`; ``co``, ``cmtab`` as
+    :func:`_pitch_rhs`.
     """
+    q, st, ct = rot
+    g, hk, hcd0 = env
+    km, dl, munk, cmq0, cs, lh = co
+    cmt, cmb, cmc = cmtab
     if cmode == MODE_HOERNER:
         wx = vx - ug
         wz = vz - wg
@@ -188,7 +204,7 @@ def _free_rhs(vx, vz, ug, wg, q, st, ct, kk, cmode, g, hk, hcd0, tb, tcl, tcd, k
             qd = qd + km * (wn * wn) * _pchip_eval(a, cmb, cmc)
         return a_x, a_z - g, qd, flag
     a_x, a_z, sa, ca, cl, cd, wn, f = _rhs(
-        vx, vz, ug, wg, kk, 0.0, 0.0, True, cmode, st, ct, g, hk, hcd0, tb, tcl, tcd
+        vx, vz, ug, wg, (kk, 0.0, 0.0), (True, st, ct), cmode, env, tab
     )
-    qd, fm = _pitch_rhs(sa, ca, cl, cd, wn, q, km, dl, munk, cmq0, cs, lh, cmt, cmb, cmc)
+    qd, fm = _pitch_rhs(sa, ca, cl, cd, wn, q, co, cmtab)
     return a_x, a_z, qd, f | fm

@@ -220,7 +220,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     wg = 0.0
     if turbulent:
         ug, wg = _gust_at(px, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
-    d0, n0x, n0z = _seg_d2(px, pz, ax, az, ex, ez, iee)
+    tail = (ax, az, ex, ez, iee)  # (the chord: clearance.py's record)
+    d0, n0x, n0z = _seg_d2(px, pz, tail)
     best = d0  # squared distances until the end
     tbest = 0.0
     bpx = px
@@ -266,8 +267,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     if dp:
         _v, _w, _q, _c, _s, a1x, a1z, qd1, f = _dp_stage(
             (px, pz, vx, vz, q, c0, s0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-            (V, kk, g, hk, hcd0), cmode, tb, tcl, tcd, (km, dl, munk, cmq0, csd, lh),
-            cmt, cmb, cmc, turbulent, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+            (V, kk, g, hk, hcd0), cmode, (tb, tcl, tcd), (km, dl, munk, cmq0, csd, lh),
+            (cmt, cmb, cmc), turbulent, (dxg, row, bufs, nbuf, gust_table, rngs, gst, Z),
         )  # fmt: skip
         flags |= f
     while t < t_max - 1e-12:
@@ -296,8 +297,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                     inc[r] = acc
                 vsx, vsz, qs, cs, ss, a_x, a_z, qd, fs = _dp_stage(
                     y0, (_DP_C[i] * h, inc[0], inc[2], inc[3], inc[5], inc[4]),
-                    (V, kk, g, hk, hcd0), cmode, tb, tcl, tcd, (km, dl, munk, cmq0, csd, lh),
-                    cmt, cmb, cmc, turbulent, dxg, row, bufs, nbuf, gust_table, rngs, gst, Z,
+                    (V, kk, g, hk, hcd0), cmode, (tb, tcl, tcd), (km, dl, munk, cmq0, csd, lh),
+                    (cmt, cmb, cmc), turbulent,
+                    (dxg, row, bufs, nbuf, gust_table, rngs, gst, Z),
                 )  # fmt: skip
                 f |= fs
                 K[0, i] = vsx - V
@@ -375,13 +377,13 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                     ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
                 if free:
                     a_x, a_z, qd, f = _free_rhs(
-                        vsx, vsz, ug, wg, qs, ss, cs, kk, cmode, g, hk, hcd0, tb, tcl, tcd,
-                        km, dl, munk, cmq0, csd, lh, cmt, cmb, cmc,
+                        vsx, vsz, ug, wg, (qs, ss, cs), kk, cmode, (g, hk, hcd0),
+                        (tb, tcl, tcd), (km, dl, munk, cmq0, csd, lh), (cmt, cmb, cmc),
                     )  # fmt: skip
                 else:
                     a_x, a_z, _sa, _ca, _cl, _cd, _wn, f = _rhs(
-                        vsx, vsz, ug, wg, kk, cl, cd, mode != 0, mode,
-                        sth, cth, g, hk, hcd0, tb, tcl, tcd,
+                        vsx, vsz, ug, wg, (kk, cl, cd), (mode != 0, sth, cth), mode,
+                        (g, hk, hcd0), (tb, tcl, tcd),
                     )  # fmt: skip
                 flags |= f
                 kx = vsx - V
@@ -410,7 +412,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         q1x = v1x - V
         q1z = v1z
         # --- continuous clearance check over the step ---
-        d1, n1x, n1z = _seg_d2(p1x, p1z, ax, az, ex, ez, iee)
+        d1, n1x, n1z = _seg_d2(p1x, p1z, tail)
         if d1 < best:
             best = d1
             tbest = t + h
@@ -419,7 +421,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             bth = th1
         if n0x * q0x + n0z * q0z < 0.0 and n1x * q1x + n1z * q1z > 0.0:
             # the distance has an interior minimum: safeguarded Newton on its derivative
-            dm, sm, x, z = _refine(h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z, ax, az, ex, ez, iee)
+            dm, sm, x, z = _refine((h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z), tail)
             if dm < best:
                 best = dm
                 tbest = t + sm * h
