@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
+
+import stochsep
 
 
 def pytest_collection_modifyitems(config, items):
@@ -79,3 +82,36 @@ def warm_kernels() -> float:
     t0 = time.monotonic()
     warm()
     return time.monotonic() - t0
+
+
+#: gravity (m/s^2), the default wing area (m^2) and density (kg/m^3), the default config
+G0 = 9.80665
+S_W = 162.1
+RHO = 1.189
+CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+
+
+def store_row(airspeed, **keys) -> xr.Dataset:
+    """Store II at alpha 40 deg, one sample per airspeed (m/s), with per-row keys as given."""
+    n = np.size(airspeed)
+    ds = xr.Dataset(
+        {
+            "mass": ("sample", np.full(n, 41.5)),
+            "length": ("sample", np.full(n, 1.17)),
+            "diameter": ("sample", np.full(n, 0.30)),
+            "airspeed": ("sample", np.atleast_1d(np.asarray(airspeed, float))),
+            "alpha": ("sample", np.full(n, 40.0)),
+        },
+        coords={"sample": np.arange(n)},
+    )
+    for k, v in keys.items():
+        ds[k] = ("sample", np.broadcast_to(np.asarray(v, float), (n,)).copy())
+    return ds
+
+
+def aircraft_config(**aircraft):
+    """The default config at the default study's density, with the aircraft keys given."""
+    base = {"atmosphere": {"density": RHO}}
+    if aircraft:
+        base["aircraft"] = aircraft
+    return stochsep.load_config(base)

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import copy
 import math
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -24,35 +23,8 @@ from stochsep.fields import impact_field_from_statistics
 from stochsep.quadrature import envelope_estimates, flyable_mean, masked_trapezoid_weights
 from stochsep.reports import flyable_envelope_sentences, index_finding
 from stochsep.sensitivity_model import analysed_outputs, envelope_metrics, flyable_fraction
-
-G0 = 9.80665
-S_W = 162.1
-RHO = 1.189  # the default study's density (kg/m^3)
-CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
-
-
-def _row(airspeed, **keys) -> xr.Dataset:
-    n = np.size(airspeed)
-    ds = xr.Dataset(
-        {
-            "mass": ("sample", np.full(n, 41.5)),
-            "length": ("sample", np.full(n, 1.17)),
-            "diameter": ("sample", np.full(n, 0.30)),
-            "airspeed": ("sample", np.atleast_1d(np.asarray(airspeed, float))),
-            "alpha": ("sample", np.full(n, 40.0)),
-        },
-        coords={"sample": np.arange(n)},
-    )
-    for k, v in keys.items():
-        ds[k] = ("sample", np.broadcast_to(np.asarray(v, float), (n,)).copy())
-    return ds
-
-
-def _cfg(**aircraft):
-    base = {"atmosphere": {"density": RHO}}
-    if aircraft:
-        base["aircraft"] = aircraft
-    return stochsep.load_config(base)
+from tests.conftest import CONFIG, G0, RHO, S_W
+from tests.conftest import store_row as _row
 
 
 def test_a_design_whose_every_row_is_unflyable_is_a_config_error():

@@ -7,46 +7,18 @@ V_stall = sqrt(2 m g / (ρ S C_L,max))) and the linear lift curve.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
-import xarray as xr
 
 import stochsep
 from stochsep.calibration import envelope_grid_samples
 from stochsep.engine import evaluate
 from stochsep.errors import ConfigError, InputError
 from stochsep.release import release_settings, trim
-
-G0 = 9.80665
-S_W = 162.1
-RHO = 1.189  # the default study's density (kg/m^3)
-CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
-
-
-def _row(airspeed, **keys) -> xr.Dataset:
-    n = np.size(airspeed)
-    ds = xr.Dataset(
-        {
-            "mass": ("sample", np.full(n, 41.5)),
-            "length": ("sample", np.full(n, 1.17)),
-            "diameter": ("sample", np.full(n, 0.30)),
-            "airspeed": ("sample", np.atleast_1d(np.asarray(airspeed, float))),
-            "alpha": ("sample", np.full(n, 40.0)),
-        },
-        coords={"sample": np.arange(n)},
-    )
-    for k, v in keys.items():
-        ds[k] = ("sample", np.broadcast_to(np.asarray(v, float), (n,)).copy())
-    return ds
-
-
-def _cfg(**aircraft):
-    base = {"atmosphere": {"density": RHO}}
-    if aircraft:
-        base["aircraft"] = aircraft
-    return stochsep.load_config(base)
+from tests.conftest import CONFIG, G0, RHO, S_W
+from tests.conftest import aircraft_config as _cfg
+from tests.conftest import store_row as _row
 
 
 # ------------------------------------------------------------------ the trim of a row
