@@ -374,7 +374,7 @@ def _ab_run(tree: Path, path: str, n: int, reps: int, warm: bool = False) -> dic
     With ``warm`` the tree's kept cache instead (:func:`identity.tree_cache`): the rates
     without the compile.
     """
-    from identity import tree_cache, tree_env
+    from identity import run_in_tree, tree_cache, tree_env
 
     with tempfile.TemporaryDirectory(prefix="stochsep-ab-cache-") as cache:
         env = tree_env(tree, cache)
@@ -384,20 +384,8 @@ def _ab_run(tree: Path, path: str, n: int, reps: int, warm: bool = False) -> dic
                 env.pop("NUMBA_CACHE_DIR")
             else:
                 env["NUMBA_CACHE_DIR"] = kept
-        done = subprocess.run(
-            [sys.executable, str(ROOT / "benchmarks" / "ab_child.py"), path, str(n), str(reps)],
-            cwd=tree,
-            env=env,
-            capture_output=True,
-            text=True,
-        )
-    if done.returncode:
-        sys.stderr.write(done.stderr)
-        raise SystemExit(f"ab: {path} failed on {tree}")
-    got = json.loads(done.stdout.strip().splitlines()[-1])
-    if Path(got["stochsep"]).resolve() != (tree / "stochsep" / "__init__.py").resolve():
-        raise SystemExit(f"ab: the child imported {got['stochsep']}, not the tree {tree}")
-    return got
+        argv = [str(ROOT / "benchmarks" / "ab_child.py"), path, str(n), str(reps)]
+        return run_in_tree(tree, argv, env, f"ab {path}")
 
 
 def ab(

@@ -274,26 +274,32 @@ def tree_cache(tree: Path) -> str | None:
     return str(cache)
 
 
+def run_in_tree(tree: Path, argv: list[str], env: dict, what: str) -> dict:
+    """Run ``argv`` in a fresh process on ``tree`` and return its last stdout line as JSON.
+
+    The child must print a JSON object with the file ``stochsep`` was imported from; it is
+    checked to be the tree's own (``what`` names the caller in the errors).
+    """
+    done = subprocess.run(
+        [sys.executable, *argv], cwd=tree, env=env, capture_output=True, text=True
+    )
+    if done.returncode:
+        sys.stderr.write(done.stderr)
+        raise SystemExit(f"{what}: the child on {tree} failed")
+    got = json.loads(done.stdout.strip().splitlines()[-1])
+    want = tree / "stochsep" / "__init__.py"
+    if Path(got["stochsep"]).resolve() != want.resolve():
+        raise SystemExit(f"{what}: the child imported {got['stochsep']}, not {want}")
+    return got
+
+
 def _run_tree(tree: Path, n: int) -> dict:
     kept = tree_cache(tree)
     env = tree_env(tree, kept or "")
     if kept is None:
         env.pop("NUMBA_CACHE_DIR")
-    done = subprocess.run(
-        [sys.executable, str(HERE / "identity.py"), "--child", "--n", str(n)],
-        cwd=tree,
-        env=env,
-        capture_output=True,
-        text=True,
-    )
-    if done.returncode:
-        sys.stderr.write(done.stderr)
-        raise SystemExit(f"identity: the child of {tree} failed")
-    got = json.loads(done.stdout.strip().splitlines()[-1])
-    want = tree / "stochsep" / "__init__.py"
-    if Path(got["stochsep"]).resolve() != want.resolve():
-        raise SystemExit(f"identity: the child imported {got['stochsep']}, not {want}")
-    return got["paths"]
+    argv = [str(HERE / "identity.py"), "--child", "--n", str(n)]
+    return run_in_tree(tree, argv, env, "identity")["paths"]
 
 
 def main() -> None:
@@ -338,9 +344,13 @@ def main() -> None:
             print(f"  missing  {path} ({'old' if o is None else 'new'} tree lacks it)")
             bad += 1
             continue
-        diff = [k for k in sorted(set(o) | set(w)) if o.get(k) != w.get(k)]
+        # (an array of the old tree that is missing or changed differs; one only the new tree
+        # writes is a new output, listed but not a difference)
+        diff = [k for k in sorted(o) if o[k] != w.get(k)]
+        added = sorted(set(w) - set(o))
         print(f"  {'equal' if not diff else 'DIFFER':>7s}  {path}  ({len(o)} arrays)", end="")
-        print(f": {', '.join(diff)}" if diff else "")
+        print(f": {', '.join(diff)}" if diff else "", end="")
+        print(f"; new here: {', '.join(added)}" if added else "")
         bad += bool(diff)
     print(f"{len(old)} paths, {bad} differ" if bad else f"all {len(old)} paths bit-identical")
     if a.json:
