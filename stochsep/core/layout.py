@@ -27,18 +27,19 @@ P_X0 = 14  #: initial door-relative x (m)
 P_Z0 = 15  #: initial door-relative z (m)
 P_VX0 = 16  #: initial earth-frame velocity x (m/s)
 P_VZ0 = 17  #: initial earth-frame velocity z (m/s)
+P_CLA = 18  #: the aircraft's lift coefficient C_L,A (trim; 1): scales its flow field (G_FLOW)
 #: rows of every trajectory
-NP = 18
+NP = 19
 # rows read only when the attitude is free (aero.hold: free; theory §4.2)
-P_KM = 18  #: rho S L / (2 I_yy) (1/m^2): ``q' = P_KM |w|^2 (C_m + C_mq q L / (2 |w|))``
-P_DL = 19  #: cg_offset / L (1): static moment -C_N(alpha) cg_offset / L
-P_MUNK = 20  #: munk_factor (k2 - k1) Vol / (S L) (1): Munk couple P_MUNK sin 2 alpha
-P_CMQ = 21  #: constant pitch damping C_mq (1)
-P_CS = 22  #: strip-theory damping: ``C_mq -= P_CS |sin alpha|`` (1)
-P_LH = 23  #: L / 2 (m)
-P_Q0 = 24  #: initial pitch rate (rad/s)
+P_KM = 19  #: rho S L / (2 I_yy) (1/m^2): ``q' = P_KM |w|^2 (C_m + C_mq q L / (2 |w|))``
+P_DL = 20  #: cg_offset / L (1): static moment -C_N(alpha) cg_offset / L
+P_MUNK = 21  #: munk_factor (k2 - k1) Vol / (S L) (1): Munk couple P_MUNK sin 2 alpha
+P_CMQ = 22  #: constant pitch damping C_mq (1)
+P_CS = 23  #: strip-theory damping: ``C_mq -= P_CS |sin alpha|`` (1)
+P_LH = 24  #: L / 2 (m)
+P_Q0 = 25  #: initial pitch rate (rad/s)
 #: rows of a free-attitude batch
-NP_FREE = 25
+NP_FREE = 26
 
 # --- I: int64 (NI, n) ------------------------------------------------------------------------
 I_MODE = 0  #: aerodynamic mode (:data:`MODE_CONSTANT` ...)
@@ -101,9 +102,34 @@ G_CM_N = 6  #: breakpoints of the tabulated C_m(alpha) (aero.moment.table); 0 wi
 #: free attitude: 0 = classical RK4 at G_PITCH_DT; > 0 = adaptive Dormand-Prince 5(4) at this
 #: tolerance (rtol = atol, SI units of the state), its steps at most G_DT
 G_PITCH_TOL = 7
-NG = 8
+#: the aircraft's flow field at the store (aircraft.flow_field.model): :data:`FLOW_NONE`,
+#: :data:`FLOW_HORSESHOE` or :data:`FLOW_TABLE`
+G_FLOW = 8
+#: index in G of the flow field's block (``FB_*`` below; 0 without a flow field)
+G_FLOW_AT = 9
+NG = 10
 #: with a C_m table, ``G[NG:]`` holds its breakpoints (rad, ``G[G_CM_N]`` of them), then its
-#: piecewise-cubic coefficients (shape (4, n - 1), scipy PPoly layout) row by row
+#: piecewise-cubic coefficients (shape (4, n - 1), scipy PPoly layout) row by row; the flow
+#: field's block follows at ``G[G_FLOW_AT]``
+
+#: flow-field models (theory §4.4): none (the paper's free stream), one horseshoe vortex, a table
+FLOW_NONE = 0
+FLOW_HORSESHOE = 1
+FLOW_TABLE = 2
+# the horseshoe's block, G[G_FLOW_AT + FB_*]: aircraft axes from the door (m)
+FB_XW = 0  #: x_A of the wing's quarter chord (m)
+FB_ZW = 1  #: z_A of the wing's quarter chord (m)
+FB_YD = 2  #: the door's station y_A, from the plane of symmetry (m)
+FB_HALF = 3  #: half the vortex span, b' / 2 = pi b / 8 (m)
+FB_RC2 = 4  #: the vortex core radius squared (m^2)
+FB_GAMMA = 5  #: S_W / (2 b') (m): the circulation is Gamma = V C_L,A FB_GAMMA (m^2/s)
+NFB_HORSESHOE = 6
+# the table's block: FB_NX, FB_NZ, FB_NCL counts, then x_A (FB_NX, m), z_A (FB_NZ, m), C_L,A
+# (FB_NCL), then u/V and w/V, each float64 (FB_NCL, FB_NX, FB_NZ) in C order
+FB_NX = 0
+FB_NZ = 1
+FB_NCL = 2
+NFB_TABLE_HEAD = 3
 
 # --- out: float64 (NOUT, n) ------------------------------------------------------------------
 O_CLEARANCE = 0  #: min distance to the chord minus reach = min clearance (m)
