@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/engine.py [--quick] [--threads N] [--compile-profile]
     .venv/bin/python benchmarks/engine.py --ab [REV] [--b REV_B] [--rounds N] [--reps N] [--paths P,Q]
+    .venv/bin/python benchmarks/engine.py --flow [--rounds N] [--threads N]
 
 Reports: the machine and its load; numba compilation time (first call in a fresh process with
 an empty, private numba cache, so the shared cache of the tree is neither used nor touched; and
@@ -26,6 +27,12 @@ of this checkout, so that edits of the checkout during the run do not reach it (
 be a directory holding a tree). With ``--warm`` each run uses its tree's kept numba cache
 (``benchmarks/identity.py`` fills it), so that only the rates are compared: the compile column
 then shows the import and cache load.
+
+With ``--flow`` it prints only the cost of the aircraft's flow field (theory §4.4): the rate of
+``stochsep.evaluate`` on the same calm samples without it, with the horseshoe vortex and with a
+surveyed table (``config/flow_table_example.csv``), and on strong-turbulence samples without it
+and with the horseshoe (whose turbulent rows run on the reference kernel), alternating in one
+process, each the best of ``--rounds`` rounds of 3 calls, and the ratios to the rate without it.
 
 With ``--compile-profile`` it prints only where the compile time of every kernel path goes
 (one fresh process, empty private cache): seconds per path, the share in LLVM, and the
@@ -104,6 +111,43 @@ def cpu_model() -> str:
     except OSError:
         pass
     return platform.processor() or "unknown"
+
+
+def flow_field(rounds: int, threads: int, quick: bool) -> None:
+    """The rates with the aircraft's flow field against those without, side by side (``--flow``)."""
+    import stochsep
+
+    base = stochsep.load_config()
+
+    def with_flow(model: str) -> dict:
+        ff = {"model": model, "table": str(ROOT / "config" / "flow_table_example.csv")}
+        if model != "table":
+            ff["table"] = None
+        return stochsep.load_config({**base, "aircraft": {**base["aircraft"], "flow_field": ff}})
+
+    n_calm = 20_000 if quick else 200_000
+    n_turb = 5_000 if quick else 40_000
+    cases = {
+        "calm": (samples(n_calm), base),
+        "calm, horseshoe": (samples(n_calm), with_flow("horseshoe")),
+        "calm, table": (samples(n_calm), with_flow("table")),
+        "strong": (samples(n_turb, turbulence="strong"), base),
+        "strong, horseshoe": (samples(n_turb, turbulence="strong"), with_flow("horseshoe")),
+    }
+    for ds, cfg in cases.values():  # (compile each path first)
+        stochsep.evaluate(ds.isel(sample=slice(0, 64)), cfg, threads=threads)
+    best = dict.fromkeys(cases, math.inf)
+    for _ in range(rounds):
+        for name, (ds, cfg) in cases.items():
+            run = lambda ds=ds, cfg=cfg: stochsep.evaluate(ds, cfg, threads=threads)  # noqa: E731
+            best[name] = min(best[name], _best(3, run))
+    print(f"== the aircraft's flow field: trajectories/s, best of {rounds} x 3 calls, one process")
+    for name, (ds, _cfg) in cases.items():
+        ref = "strong" if name.startswith("strong") else "calm"
+        rate = ds.sizes["sample"] / best[name]
+        ratio = best[ref] / best[name]
+        print(f"  {name:<20s} {rate:12,.0f}   {ratio:5.2f} x the {ref} rate without it")
+    print(f"end: {load()}")
 
 
 def free_release_samples(m: int):
@@ -546,6 +590,9 @@ def main() -> None:
     ap.add_argument(
         "--scale", type=float, default=1.0, help="A/B: scale the timed calls' sizes (default 1)"
     )
+    ap.add_argument(
+        "--flow", action="store_true", help="only the rates with the aircraft's flow field"
+    )
     ap.add_argument("--child", nargs="*", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child is not None:
@@ -582,6 +629,9 @@ def main() -> None:
         return
     if a.compile_profile:
         compile_profile()
+        return
+    if a.flow:
+        flow_field(a.rounds, threads, a.quick)
         return
 
     print("== numba compilation (fresh process, private empty cache, then cached)")

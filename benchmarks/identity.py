@@ -10,7 +10,8 @@ the constant angle calm, in weak and in strong turbulence and on mixed levels, w
 config keys; the attitude held (``pitch_attitude``) calm and strong; the attitude free with
 rk45 and rk4, calm and (on the reference kernel) strong, and with a tabulated C_m; the table
 aerodynamic modes (``aero.model: tabulated``, attitude held, angle of attack and free);
-``trajectory`` (calm, strong, free); steered innovations; and ``run_serial``.
+``trajectory`` (calm, strong, free); steered innovations; the aircraft's flow field (the
+horseshoe: its calm lanes, the reference kernel's modes, ``trajectory``); and ``run_serial``.
 
 With ``--against REV`` the same script runs, in a subprocess, on the tree of git revision REV
 (extracted once by :func:`ab_tree` under ``$STOCHSEP_AB_DIR``, default
@@ -232,6 +233,20 @@ def run_paths(n: int) -> dict[str, dict[str, str]]:
         ("trajectory, table", tab, "moderate"),
     ):
         res[name] = _dataset_hashes(stochsep.trajectory(cfg, **one, turbulence=turb, seed=3))
+    if "flow_field" in base["aircraft"]:  # (the aircraft's flow field; trees before it lack it)
+
+        def flow(cfg, model="horseshoe"):
+            return stochsep.load_config(
+                {**cfg, "aircraft": {**cfg["aircraft"], "flow_field": {"model": model}}}
+            )
+
+        ev("horseshoe, calm (its lanes)", calm, flow(const))
+        ev("horseshoe, mixed levels", mixed.isel(sample=slice(0, small)), flow(const))
+        ev("horseshoe, held, calm", calm.isel(sample=slice(0, small)), flow(held))
+        ev("horseshoe, free rk45, calm", free_calm.isel(sample=slice(0, small)), flow(rk45))
+        res["trajectory, horseshoe"] = _dataset_hashes(
+            stochsep.trajectory(flow(const), **one, turbulence="none", seed=3)
+        )
     for name, ds, cfg in (
         ("run_serial (reference kernel), held, mixed levels", mixed, held),
         ("run_serial (reference kernel), free rk45, calm", free_calm, rk45),
@@ -340,8 +355,11 @@ def main() -> None:
     bad = 0
     for path in sorted(set(old) | set(new), key=lambda p: list(old).index(p) if p in old else 999):
         o, w = old.get(path), new.get(path)
-        if o is None or w is None:
-            print(f"  missing  {path} ({'old' if o is None else 'new'} tree lacks it)")
+        if o is None:  # (a path of an input the other tree does not have: new, not a difference)
+            print(f"      new  {path} ({len(w or {})} arrays)")
+            continue
+        if w is None:
+            print(f"  missing  {path} (this tree lacks it)")
             bad += 1
             continue
         # (an array of the old tree that is missing or changed differs; one only the new tree

@@ -20,6 +20,14 @@ aircraft:                 # C-130H-like transport (theory §2.2) [assumption]
     trailing_edge: [-13.5, -0.808]  # m
     thickness: 0.4                  # m
     height: null                    # m; when set, moves both chord ends (the calibrated key)
+  flow_field:             # the aircraft's own flow at the store (theory §4.4)
+    model: none           # none (the paper's free stream) | horseshoe | table
+    table: null           # CSV/NetCDF survey for model table (format: config/README.md)
+  wing:                   # the wing's horseshoe vortex, for model horseshoe [assumption]
+    span: 40.41           # m
+    quarter_chord: [9.0, 3.0]   # m (x_A, z_A) from the door
+    core_radius: 0.5      # m
+  door_station: 2.1       # m from the plane of symmetry, where the flow is evaluated [assumption]
 
 atmosphere:
   density: 1.189          # kg/m^3 (the paper's value); null = ISA at altitude/isa_offset

@@ -1,7 +1,7 @@
 """stochsep: stochastic store-separation analysis.
 
-Public API: :func:`load_config`, :func:`evaluate`, :func:`trajectory`, :class:`ConfigError`,
-:class:`InputError`.
+Public API: :func:`load_config`, :func:`evaluate`, :func:`trajectory`, :func:`aircraft_flow`,
+:class:`ConfigError`, :class:`InputError`.
 """
 
 from importlib.metadata import PackageNotFoundError
@@ -13,14 +13,18 @@ from stochsep.errors import ConfigError, InputError, StochsepError
 
 
 def __getattr__(name: str) -> Any:
-    """``evaluate`` and ``trajectory`` on first use: importing the package stays light.
+    """``evaluate``, ``trajectory`` and ``aircraft_flow`` on first use: the import stays light.
 
-    The numba engine is loaded only by the code that runs trajectories.
+    The numba engine is loaded only by the code that runs trajectories or evaluates the flow.
     """
     if name in ("evaluate", "trajectory"):
         from stochsep import engine
 
         return getattr(engine, name)
+    if name == "aircraft_flow":
+        from stochsep import flowfield
+
+        return flowfield.aircraft_flow
     raise AttributeError(f"module 'stochsep' has no attribute {name!r}")
 
 
@@ -34,6 +38,7 @@ __all__ = [
     "InputError",
     "StochsepError",
     "__version__",
+    "aircraft_flow",
     "evaluate",
     "load_config",
     "trajectory",

@@ -180,6 +180,7 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
                 f"config key 'figures.examples[{i}].store': {ex['store']!r} is not one of the "
                 f"stores {list(cfg['stores'])}"
             )
+    _check_flow_field(cfg["aircraft"], base)
     aero = cfg["aero"]
     if aero["model"] == "tabulated":
         if not aero.get("table"):
@@ -195,6 +196,33 @@ def _semantic_checks(cfg: dict[str, Any], base: Path | None) -> None:
                 "config key 'free_pitch.enabled': true, but the free_pitch stage sweeps "
                 "aero.moment.munk_factor, which aero.moment.table replaces; allowed: false when "
                 "aero.moment.table is set (the study itself runs the table with aero.hold: free)"
+            )
+
+
+def _check_flow_field(aircraft: dict[str, Any], base: Path | None) -> None:
+    """The flow field's table exists (model table); the door lies inboard of the vortex tip.
+
+    With the horseshoe (theory §4.4) the trailing vortices stand at y_A = +-b'/2 = +-pi b / 8:
+    a door station at or beyond the tip would put the store outboard of the tip vortex, in its
+    upwash, which the single horseshoe does not model. Within the core of the tip the
+    regularised law stays finite, so only ``door_station >= pi b / 8`` is refused.
+    """
+    ff = aircraft["flow_field"]
+    if ff["model"] == "table":
+        if not ff.get("table"):
+            raise ConfigError(
+                "config key 'aircraft.flow_field.table': null is not allowed with "
+                "aircraft.flow_field.model 'table'; expected the path of a CSV or NetCDF table "
+                "of u_over_v, w_over_v over x, z (m)"
+            )
+        ff["table"] = _resolved_path("aircraft.flow_field.table", ff["table"], base)
+    if ff["model"] == "horseshoe":
+        tip = math.pi * aircraft["wing"]["span"] / 8.0
+        if aircraft["door_station"] >= tip:
+            raise ConfigError(
+                f"config key 'aircraft.door_station': {aircraft['door_station']!r} m is not "
+                f"allowed with the horseshoe of aircraft.wing.span {aircraft['wing']['span']!r} "
+                f"m; allowed: [0, {tip:.6g}) m, inboard of the vortex tip pi b / 8"
             )
 
 

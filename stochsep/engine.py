@@ -18,12 +18,14 @@ import numpy as np
 import xarray as xr
 
 from stochsep import aero as aero_mod
+from stochsep import flowfield
 from stochsep.atmosphere import G0, air_density, isa_density
 from stochsep.config import load_config
 from stochsep.core import drivers, layout, reference
+from stochsep.core.flow import flow_uw
 from stochsep.core.rng import seed_words
 from stochsep.errors import ConfigError, InputError
-from stochsep.trim import level_flight
+from stochsep.trim import aircraft_cl, level_flight
 from stochsep.turbulence import LEVELS, dryden_parameters, gust_parameters
 
 __all__ = [
@@ -520,12 +522,14 @@ def _param_columns(
     rho: Any,
     alpha: np.ndarray,
     pitch: np.ndarray,
+    cla: np.ndarray,
     table: Any,
 ) -> np.ndarray:
     """The kernel's float columns P (NP, n), one per trajectory.
 
     ``rho`` (kg/m^3) is a number or one per trajectory; ``v["rows"]`` the per-trajectory
-    config keys (:func:`_row_values`).
+    config keys (:func:`_row_values`); ``pitch`` the aircraft's attitude (rad) and ``cla`` its
+    lift coefficient (1, :func:`aircraft_cl`).
     """
     aero = cfg["aero"]
     tail = cfg["aircraft"]["tail"]
@@ -571,6 +575,7 @@ def _param_columns(
         v["diameter"],
         alpha,
         pitch,
+        np.asarray(cla, dtype=float),
         cl,
         cd,
         consts,
@@ -751,13 +756,17 @@ def pitch_tolerance(cfg: Mapping[str, Any]) -> float:
     return float(integ["pitch_tol"]) if integ["pitch_method"] == "rk45" else 0.0
 
 
-def _globals(cfg: Mapping[str, Any], moment_table: Any = None) -> np.ndarray:
+def _globals(
+    cfg: Mapping[str, Any], moment_table: Any = None, flow_table: Any = None
+) -> np.ndarray:
     """The kernel's globals G (:mod:`stochsep.core.layout`).
 
     dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0, the free attitude's step (s), the
     number n of breakpoints of the C_m table (0 without one), the free attitude's tolerance
     (0 for RK4 at fixed steps: :func:`pitch_tolerance`), and with a table
-    (:class:`stochsep.aero.MomentTable`) its breakpoints (rad) and PCHIP pieces (4, n - 1).
+    (:class:`stochsep.aero.MomentTable`) its breakpoints (rad) and PCHIP pieces (4, n - 1);
+    then the flow field's model and block (:func:`stochsep.flowfield.with_flow`, theory §4.4;
+    ``flow_table`` a loaded :class:`stochsep.flowfield.FlowTable` for ``model: table``).
     """
     aero = cfg["aero"]
     head = [
@@ -769,12 +778,25 @@ def _globals(cfg: Mapping[str, Any], moment_table: Any = None) -> np.ndarray:
         cfg["integration"]["pitch_dt"],
         0.0,
         pitch_tolerance(cfg),
+        float(layout.FLOW_NONE),
+        0.0,
     ]
+    assert len(head) == layout.NG
     if moment_table is None:
-        return np.array(head)
-    breaks, coef = moment_table.pieces()
-    head[layout.G_CM_N] = float(breaks.size)
-    return np.concatenate([head, breaks, coef.ravel()])
+        G = np.array(head)
+    else:
+        breaks, coef = moment_table.pieces()
+        head[layout.G_CM_N] = float(breaks.size)
+        G = np.concatenate([head, breaks, coef.ravel()])
+    return flowfield.with_flow(G, cfg, flow_table)
+
+
+def _flow_table(cfg: Mapping[str, Any]) -> Any:
+    """The loaded flow-field survey of ``aircraft.flow_field.model: table``, else None."""
+    ff = cfg["aircraft"].get("flow_field") or {}
+    if ff.get("model") != "table":
+        return None
+    return flowfield.load_flow_table(ff["table"])
 
 
 def _check_release_range(table: Any, key: str, alpha_deg: np.ndarray) -> None:
@@ -798,7 +820,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     trim = level_flight(v["airspeed"], cfg, rho, v["rows"])
     pitch = trim.pitch
     # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
-    P = _param_columns(v, cfg, rho, alpha, pitch, table)
+    P = _param_columns(v, cfg, rho, alpha, pitch, aircraft_cl(trim, cfg, v["rows"]), table)
     gust_table, row_of_code = _gust_rows(v["codes"], cfg)
     ints = _int_columns(v, cfg, row_of_code)
     _check_gust_buffer(P, cfg, turbulent=bool(np.any(row_of_code >= 0)))
@@ -816,7 +838,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     return {
         "P": P,
         "I": ints,
-        "G": _globals(cfg, moment_table),
+        "G": _globals(cfg, moment_table, _flow_table(cfg)),
         "tb": tb,
         "tcl": tcl,
         "tcd": tcd,
@@ -1178,8 +1200,10 @@ def trajectory(
     xarray.Dataset
         Over dim ``time`` (s): ``x``, ``z`` (door-relative, earth axes, m), ``x_aircraft``,
         ``z_aircraft`` (aircraft axes from the door, m), ``vx``, ``vz`` (earth frame, m/s),
-        ``u_g``, ``w_g`` (gust at the store, m/s), ``clearance`` (m), and with
-        ``aero.hold: free`` the attitude ``theta`` (degree) and pitch rate ``q`` (degree/s);
+        ``u_g``, ``w_g`` (gust at the store, m/s), ``clearance`` (m), with a flow field of the
+        aircraft (``aircraft.flow_field``) its velocity at the store ``u_f``, ``w_f`` (earth
+        axes, m/s), and with ``aero.hold: free`` the attitude ``theta`` (degree) and pitch rate
+        ``q`` (degree/s);
         attributes hold the summary outputs of :func:`evaluate` and the tail geometry
         (aircraft axes).
     """
@@ -1238,6 +1262,14 @@ def trajectory(
         "w_g": (rec[:, 6], "m s-1", "vertical gust at the store"),
         "clearance": (rec[:, 7], "m", "clearance between store bounding circle and tail"),
     }
+    if flowfield.flow_model(cfg) != layout.FLOW_NONE:
+        # the aircraft's flow at the recorded points (the kernel's own, theory §4.4), earth axes
+        xa, za = spec["x_aircraft"][0], spec["z_aircraft"][0]
+        one = np.ones_like(t)
+        cla = float(arrays["P"][layout.P_CLA, 0])
+        uf, wf = flow_uw(xa, za, airspeed * one, cla * one, c * one, s * one, arrays["G"])
+        spec["u_f"] = (c * uf - s * wf, "m s-1", "the aircraft's flow field at the store, x")
+        spec["w_f"] = (s * uf + c * wf, "m s-1", "the aircraft's flow field at the store, z")
     if free:
         spec["theta"] = (np.degrees(rec[:, layout.R_THETA]), "degree", "store attitude")
         spec["q"] = (np.degrees(rec[:, layout.R_Q]), "degree s-1", "store pitch rate")
@@ -1252,6 +1284,7 @@ def trajectory(
             "trim_cl": float(arrays["trim"].cl[0]),
             "flyable": int(bool(arrays["trim"].flyable[0])),
             "hold": cfg["aero"]["hold"],
+            "flow_field": cfg["aircraft"]["flow_field"]["model"],
             **({"theta_closest_deg": math.degrees(out[layout.O_THETA])} if free else {}),
             "tail_leading_edge": list(tail["leading_edge"]),
             "tail_trailing_edge": list(tail["trailing_edge"]),

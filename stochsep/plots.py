@@ -107,6 +107,8 @@ def plot_trajectories(
             )
         )
         ax.plot([a["x_closest"]], [a["z_closest"]], "x", color=line.get_color())
+        if "u_f" in tr:
+            _flow_arrows(ax, tr)
     ax.set_xlabel("x, aircraft axes from the door (m, forward +)")
     ax.set_ylabel("z, aircraft axes from the door (m, up +)")
     ax.set_aspect("equal", adjustable="datalim")
@@ -115,6 +117,31 @@ def plot_trajectories(
     if title:
         ax.set_title(title)
     return fig
+
+
+def _flow_arrows(ax: Axes, tr: xr.Dataset, n: int = 12) -> None:
+    """Arrows of the aircraft's flow field (``u_f``, ``w_f``) at n points along a path.
+
+    In aircraft axes, as the path; their scale is printed in the legend (m/s per m).
+    """
+    k = np.unique(np.linspace(0, tr.sizes["time"] - 1, n).astype(int))
+    a = float(tr.attrs["pitch_attitude_deg"]) * np.pi / 180.0
+    c, s = np.cos(a), np.sin(a)
+    uf, wf = tr["u_f"].values[k], tr["w_f"].values[k]
+    ua, wa = c * uf + s * wf, -s * uf + c * wf  # (earth axes into aircraft axes)
+    scale = 4.0  # m/s per m of the drawing
+    ax.quiver(
+        tr["x_aircraft"].values[k],
+        tr["z_aircraft"].values[k],
+        ua / scale,
+        wa / scale,
+        angles="xy",
+        scale_units="xy",
+        scale=1.0,
+        color="tab:blue",
+        width=0.003,
+        label=f"aircraft's flow at the store ({tr.attrs.get('flow_field', '')}; 1 m = {scale:g} m/s)",
+    )
 
 
 def plot_attitude(

@@ -2,7 +2,8 @@
 
 It shares no code with the compiled kernel: the equations of theory §4.1 and the clearance of
 theory §6.2 are written out again here, integrated by an adaptive scipy method, and the closest
-approach is found on the solver's dense output. Turbulence is not modelled here (no gusts).
+approach is found on the solver's dense output. Turbulence is not modelled here (no gusts); the
+aircraft's flow field (theory §4.4) enters as a given function of the position.
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ def reference_trajectory(
     rtol: float = 1e-10,
     atol: float = 1e-10,
     g: float = 9.80665,
+    flow: Callable[[float, float], tuple[float, float]] | None = None,
 ) -> ReferenceResult:
     """Integrate one store release with scipy and return its closest approach to the tail.
 
@@ -78,6 +80,10 @@ def reference_trajectory(
         Latest end time (s).
     method, rtol, atol : str, float, float
         ``solve_ivp`` settings.
+    flow : callable, optional
+        The aircraft's flow field (theory §4.4): ``flow(x_A, z_A)`` gives its velocity (u, w)
+        (m/s, aircraft axes) at a point (m from the door, aircraft axes); the store's relative
+        wind is then taken against it. None: the free stream.
 
     Returns
     -------
@@ -86,9 +92,16 @@ def reference_trajectory(
     V = airspeed
     k = rho * length * diameter / (2.0 * mass)
     R = 0.5 * math.hypot(length, diameter)
+    c, s = math.cos(pitch), math.sin(pitch)
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
-        return _translation(y[2], y[3], V, k, cl, cd, g)
+        if flow is None:
+            return _translation(y[2], y[3], V, k, cl, cd, g)
+        # the point into aircraft axes, the flow back into earth axes
+        u, w = flow(c * y[0] + s * y[1], c * y[1] - s * y[0])
+        ux, uz = c * u - s * w, s * u + c * w
+        d = _translation(y[2] - ux, y[3] - uz, V, k, cl, cd, g)
+        return [y[2] - V, y[3], d[2], d[3]]
 
     return _closest(
         rhs,
@@ -205,6 +218,7 @@ def free_equations(
     pitch_rate_deg: float = 0.0,
     cm_table: Callable[[float], float] | None = None,
     g: float = 9.80665,
+    air: Callable[[float, float], tuple[float, float]] | None = None,
 ) -> FreeEquations:
     """The equations of one release with the store's attitude free (theory §4.2), calm air.
 
@@ -235,6 +249,10 @@ def free_equations(
         the Munk couple and the normal-force arm, as ``aero.moment.table``.
     g : float
         Gravity (m/s^2).
+    air : callable or None
+        The air's velocity (m/s, earth axes) at a door-relative earth position (m),
+        ``air(x, z)``: the aircraft's flow field (theory §4.4); the relative wind, the angle
+        of attack and the moment are then taken against it. None: calm air.
 
     Returns
     -------
@@ -255,8 +273,11 @@ def free_equations(
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
         vx, vz, q = y[2], y[3], y[5]
+        if air is not None:
+            ux, uz = air(y[0], y[1])
+            vx, vz = vx - ux, vz - uz  # (the relative wind)
         wn = math.hypot(vx, vz)
-        al = alpha(y)
+        al = float(y[4] - math.atan2(vz, vx))
         sa, ca = math.sin(al), math.cos(al)
         cl = k * sa * abs(sa) * ca
         cd = k * abs(sa) ** 3 + cd0
@@ -267,7 +288,8 @@ def free_equations(
             cm = float(cm_table(math.atan2(sa, ca)))
         cmq = -k * abs(sa) * (1.0 + 12.0 * d * d) / 3.0 if pitch_damping is None else pitch_damping
         qd = km * wn * wn * (cm + cmq * q * L / (2.0 * wn))
-        return [*_translation(vx, vz, V, kk, cl, cd, g), q, qd]
+        acc = _translation(vx, vz, V, kk, cl, cd, g)
+        return [y[2] - V, y[3], acc[2], acc[3], q, qd]
 
     y0 = [0.0, 0.0, V, 0.0, math.radians(theta_deg), math.radians(pitch_rate_deg)]
     return FreeEquations(rhs, y0, alpha)
@@ -283,14 +305,15 @@ def reference_free_trajectory(
     method: str = "DOP853",
     rtol: float = 1e-10,
     atol: float = 1e-10,
+    flow: Callable[[float, float], tuple[float, float]] | None = None,
     **release: Any,
 ) -> ReferenceResult:
     """One release with the store's attitude free (theory §4.2), integrated by scipy.
 
     Parameters
     ----------
-    pitch, leading_edge, trailing_edge, thickness, t_max, method, rtol, atol
-        As :func:`reference_trajectory`.
+    pitch, leading_edge, trailing_edge, thickness, t_max, method, rtol, atol, flow
+        As :func:`reference_trajectory` (``flow`` in aircraft axes, turned by ``pitch``).
     **release
         The keyword arguments of :func:`free_equations` (the store, the release and the
         moment).
@@ -299,6 +322,14 @@ def reference_free_trajectory(
     -------
     ReferenceResult
     """
+    if flow is not None:
+        c, s = math.cos(pitch), math.sin(pitch)
+
+        def air(x: float, z: float) -> tuple[float, float]:
+            u, w = flow(c * x + s * z, c * z - s * x)
+            return c * u - s * w, s * u + c * w
+
+        release = {**release, "air": air}
     eq = free_equations(**release)
     R = 0.5 * math.hypot(release["length"], release["diameter"])
     return _closest(

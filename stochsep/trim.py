@@ -106,3 +106,29 @@ def level_flight(
         pitch = np.asarray((cl - key("cl0")) / key("cl_alpha"), dtype=float)
     limit = cl_limit(key("cl_max"), key("stall_margin"))
     return Trim(cl=cl, pitch=pitch, limit=limit, flyable=np.asarray(cl <= limit))
+
+
+def aircraft_cl(
+    trim: Trim, cfg: Mapping[str, Any], rows: Mapping[str, np.ndarray] | None = None
+) -> np.ndarray:
+    """The aircraft's lift coefficient C_L,A (1) at its attitude, which scales its flow field.
+
+    In level flight the trim's ``cl`` (m g / (q S_W)); with ``aircraft.pitch_attitude`` set,
+    the lift at that attitude, C_L0 + C_L,alpha alpha_A (theory §4.4), whatever the weight.
+
+    Parameters
+    ----------
+    trim : Trim
+        :func:`level_flight`'s result, shape (n,).
+    cfg : Mapping
+        A loaded configuration.
+    rows : Mapping, optional
+        Per-row values of ``aircraft.*`` keys, as :func:`level_flight`'s.
+    """
+    ac = cfg["aircraft"]
+    if ac.get("pitch_attitude") is None:
+        return np.asarray(trim.cl, dtype=float)
+    rows = rows or {}
+    cl0 = rows.get("aircraft.cl0", ac["cl0"])
+    cla = rows.get("aircraft.cl_alpha", ac["cl_alpha"])
+    return np.asarray(cl0 + cla * trim.pitch, dtype=float) * np.ones_like(trim.cl)

@@ -44,7 +44,8 @@ def test_rows_no_lane_takes_reach_no_lane_variant():
     n = kernel.COLS + 5  # two column blocks
     ints = np.zeros((layout.NI, n), np.int64)
     ints[layout.I_LEVEL] = -1
-    G = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02, 0.0])
+    G = np.zeros(layout.NG)  # (no C_m table, RK4, no flow field)
+    G[:6] = 0.2, 5.0, 9.80665, 1.1, 0.26, 0.02
     ints[layout.I_MODE] = layout.MODE_FREE_TABLE  # every row free, tabulated: reference driver
     off, plain, turb, general, free = kernel._blocks(ints, G, 0, n)
     assert off.tolist() == list(range(n))

@@ -9,7 +9,7 @@ import pytest
 
 import stochsep
 from stochsep.aero import hoerner_coefficients
-from stochsep.core import kernel
+from stochsep.core import kernel, layout
 from stochsep.engine import aircraft_pitch
 from stochsep.reference import reference_trajectory
 from tests.conftest import PAPER_STORES, envelope_grid, make_samples
@@ -42,7 +42,8 @@ def run_kernel(
     p[14:16], p[16:18] = p0, v0
     ip = np.zeros(kernel.NI, dtype=np.int64)
     ip[1] = -1
-    Gv = np.array([dt, t_max, g, 1.1, 0.26])
+    Gv = np.zeros(layout.NG)
+    Gv[:5] = dt, t_max, g, 1.1, 0.26
     n = math.ceil(t_max / dt) + 2
     rec = np.full((n, 8), np.nan)
     out = np.zeros(kernel.NOUT)

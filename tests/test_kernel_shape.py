@@ -29,9 +29,9 @@ WIDE = {
 }
 #: (file, function): lines, for the functions still over the limit
 LONG = {
-    ("reference.py", "run_one"): 343,
-    ("lanes.py", "_lanes_variant"): 343,
-    ("lanes.py", "_lanes"): 306,
+    ("reference.py", "run_one"): 211,
+    ("lanes.py", "_lanes_variant"): 319,
+    ("lanes.py", "_lanes"): 277,
 }
 
 

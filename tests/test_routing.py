@@ -4,7 +4,7 @@ The truth here is written by hand from what each compiled variant implements (th
 docstrings of :mod:`stochsep.core.lanes` and :mod:`stochsep.core.lane_steps`), not from the
 routing's own capability table: plain, mode 0 calm; turbulent, mode 0 calm or turbulent;
 general, modes 0 and 1, calm or turbulent; free, mode 3 calm without a C_m table; every lane a
-step to take. Every other row runs on the reference kernel.
+step to take and no flow field of the aircraft. Every other row runs on the reference kernel.
 """
 
 from __future__ import annotations
@@ -18,19 +18,23 @@ from stochsep.engine import _build, _kernel_inputs
 from tests.conftest import random_paper_samples
 
 COLS = kernel.COLS
-G0 = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02, 0.0, 0.0])
+G0 = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02, 0.0, 0.0, 0.0, 0.0])
+assert G0.size == layout.NG
 
 
-def can_run(variant: str, mode: int, level: int, cm_table: bool, t_max: float) -> bool:
+def can_run(
+    variant: str, mode: int, level: int, cm_table: bool, t_max: float, flow: bool = False
+) -> bool:
     """What each variant implements (written from the kernel, independently of routing.py)."""
     if t_max <= 0.0:
         return False
     calm = level < 0
     return {
-        "plain": mode == 0 and calm,
-        "turb": mode == 0,
-        "general": mode in (0, 1),
-        "free": mode == 3 and calm and not cm_table,
+        "plain": mode == 0 and calm and not flow,
+        "turb": mode == 0 and not flow,
+        "general": mode in (0, 1) and not flow,
+        "free": mode == 3 and calm and not cm_table and not flow,
+        "plain_flow": mode == 0 and calm,
     }[variant]
 
 
@@ -40,6 +44,7 @@ FAMILY = {
     "turb": layout.ROUTE_LANES,
     "general": layout.ROUTE_LANES,
     "free": layout.ROUTE_FREE,
+    "plain_flow": layout.ROUTE_FLOW,
 }
 
 
@@ -55,12 +60,12 @@ def _ints(modes, levels):
 def _where(ints, G, lo=0, hi=None):
     """Each row's runner: 'columns' or the variant whose block loads it (one runner a row)."""
     hi = ints.shape[1] if hi is None else hi
-    off, plain, turb, general, free = drivers._blocks(ints, G, lo, hi)
+    r = routing.route(ints, G, lo, hi)
     runners: list[list[str]] = [[] for _ in range(hi - lo)]
-    for i in off:
+    for i in r["columns"]:
         runners[i - lo].append("columns")
-    for name, starts in (("plain", plain), ("turb", turb), ("general", general), ("free", free)):
-        for b in starts:
+    for name in FAMILY:
+        for b in r[name]:
             for i in range(b, min(hi, b + COLS)):
                 if ints[layout.I_ROUTE, i] == FAMILY[name]:
                     runners[i - lo].append(name)
@@ -121,6 +126,24 @@ def test_calm_batch_is_false_for_any_feature():
     G = G0.copy()
     G[layout.G_TMAX] = 0.0
     assert not drivers.calm_batch(ints, G)
+
+
+@pytest.mark.parametrize("model", [layout.FLOW_HORSESHOE, layout.FLOW_TABLE])
+def test_a_flow_field_takes_calm_constant_rows_to_its_lanes_and_the_rest_to_the_reference(model):
+    """The horseshoe's calm rows of mode 0 to its lanes; a table's rows all to the reference."""
+    n = 4 * COLS + 3
+    modes = np.resize([0, 1, 3, 0, 2], n)
+    levels = np.resize([-1, -1, 0], n)
+    ints = _ints(modes, levels)
+    G = G0.copy()
+    G[layout.G_FLOW] = model
+    assert not drivers.calm_batch(ints, G)
+    for i, w in enumerate(_where(ints, G)):
+        lanes = model == layout.FLOW_HORSESHOE and modes[i] == 0 and levels[i] < 0
+        want = "plain_flow" if lanes else "columns"
+        assert w == want, (i, modes[i], levels[i], w)
+        assert w == "columns" or can_run(w, modes[i], levels[i], False, 5.0, flow=True)
+    assert "plain_flow" not in _where(ints, G0)  # (the same rows without it: no flow lanes)
 
 
 def _new_input(monkeypatch, rows):

@@ -7,7 +7,7 @@ import numpy as np
 import xarray as xr
 
 import stochsep
-from stochsep.core import kernel
+from stochsep.core import kernel, layout
 from stochsep.turbulence import frozen_gusts
 from tests.conftest import random_paper_samples
 
@@ -149,7 +149,8 @@ def _kernel_run(V, gust=None, *, cl=0.4, cd=0.8, kk=0.005, dt=0.02, t_max=2.0, s
     n = int(t_max / dt) + 2
     rec = np.full((n, 8), np.nan)
     out = np.zeros(kernel.NOUT)
-    G = np.array([dt, t_max, 9.80665, 1.1, 0.26])
+    G = np.zeros(layout.NG)
+    G[:5] = dt, t_max, 9.80665, 1.1, 0.26
     kernel.run_one(
         p,
         ip,

@@ -11,7 +11,13 @@ The files, by concern (each a short module of numba functions on raw float array
   right-hand sides (theory §3.1, §3.2, §4.1, §4.2).
 - :mod:`~stochsep.core.integrators`: RK4's stage arithmetic and Dormand-Prince 5(4)
   (theory §4.3).
-- :mod:`~stochsep.core.air`: the reference kernel's gust grid, the air at a point.
+- :mod:`~stochsep.core.air`: the air at a point (:func:`~stochsep.core.air._with_flow`, the
+  one place where a stage's air velocity is made: the gust plus the aircraft's flow field) and
+  the reference kernel's gust grid.
+- :mod:`~stochsep.core.flow`: the aircraft's flow field at the store, the horseshoe vortex and
+  the surveyed table (theory §4.4).
+- :mod:`~stochsep.core.aircraft`: the aircraft's motion, the door's position and velocity at
+  t (:func:`~stochsep.core.aircraft._door`).
 - :mod:`~stochsep.core.clearance`: the distance to the tail chord and its minimum inside a
   step (theory §6.2).
 - :mod:`~stochsep.core.reference`: the reference kernel :func:`run_one` (every mode, one

@@ -1,4 +1,8 @@
-"""The air at a point for the reference kernel: the gust grid's ring buffer, started and extended.
+"""The air at a point: the gust grid's ring buffer, started and extended, and the aircraft's flow.
+
+:func:`_with_flow` is the one place where the air velocity at a stage is made: the frozen gust
+at the stage's earth x (from whichever buffer the path keeps) plus the aircraft's flow field
+at its door-relative position (theory §4.4); :func:`_air_at` is it on the ring buffer.
 
 A trajectory's frozen gust field (theory §5.3; its seed theory §5.4) is generated lazily, grid
 point by grid point, as the store advances along earth x, into a ring buffer of
@@ -13,13 +17,14 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from stochsep.core.flow import _flow_earth
 from stochsep.core.gusts import (
     gust_fill_uw,
     gust_fill_uw_given,
     gust_start_uw,
     gust_start_uw_given,
 )
-from stochsep.core.layout import GUST_AHEAD, GUST_BUF, I_SPAWN, N_SPAWN
+from stochsep.core.layout import FLOW_NONE, GUST_AHEAD, GUST_BUF, I_SPAWN, N_SPAWN
 from stochsep.core.rng import init_stream_into
 
 #: the ring buffer's index mask (GUST_BUF is a power of two)
@@ -103,3 +108,32 @@ def _gust_at(xe, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z):
 
 #: the empty innovations and counts of :func:`_drive_columns` on the seeded streams
 _NO_Z = np.zeros((0, 0, 3))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _with_flow(px, pz, ug, wg, model, fl):
+    """The air velocity (m/s, earth axes) at the door-relative (px, pz) (m), with gust (ug, wg).
+
+    Adds the aircraft's flow field of ``model`` (FLOW_*; :func:`stochsep.core.flow._flow_earth`,
+    ``fl`` its record): a lane variant passes its model as a constant, so that it compiles that
+    one (FLOW_NONE: the gust alone, and ``fl`` may be None), the reference kernel the globals'.
+    """
+    if model == FLOW_NONE:
+        return ug, wg
+    fx, fz = _flow_earth(px, pz, model, fl)
+    return ug + fx, wg + fz
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _air_at(px, pz, xe, gusty, gs, model, fl):
+    """The air velocity (m/s) at a stage: door-relative (px, pz) (m), earth x ``xe`` (m).
+
+    The gust of the ring buffer (:func:`_gust_at`; ``gs`` = (dxg, row, bufs, nbuf, gust_table,
+    rngs, gst, Z), read only with ``gusty``) plus the flow field (:func:`_with_flow`).
+    """
+    ug = 0.0
+    wg = 0.0
+    if gusty:
+        dxg, row, bufs, nbuf, gust_table, rngs, gst, Z = gs
+        ug, wg = _gust_at(xe, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+    return _with_flow(px, pz, ug, wg, model, fl)

@@ -31,6 +31,7 @@ from stochsep.core.lanes import (
     _lanes_free_rk4,
     _lanes_general,
     _lanes_plain,
+    _lanes_plain_flow,
     _lanes_turb,
 )
 from stochsep.core.layout import (
@@ -58,6 +59,7 @@ from stochsep.core.layout import (
     P_BZ,
     P_CD,
     P_CL,
+    P_CLA,
     P_COS_A,
     P_KK,
     P_R,
@@ -80,7 +82,7 @@ from stochsep.core.rng import COLS, init_stream_into
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
+def fill_params(P, V, m, L, D, alpha, pitch, cla, cl, cd, consts, hoerner):
     """Fill the parameter columns P (NP, n) from per-trajectory inputs, in one parallel pass.
 
     Parameters
@@ -91,6 +93,8 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         Airspeed (m/s), store mass (kg), length (m), diameter (m).
     alpha, pitch : float64 arrays, shape (n,)
         Store angle of attack or attitude (rad); aircraft pitch attitude (rad).
+    cla : float64 array, shape (n,)
+        The aircraft's lift coefficient C_L,A (1), which scales its flow field.
     cl, cd : float64 arrays, shape (n,) (or any length when ``hoerner``)
         Constant lift and drag coefficients (1; zero when the kernel computes them in flight).
     consts : float64 array, shape (NC, 1) or (NC, n)
@@ -137,6 +141,7 @@ def fill_params(P, V, m, L, D, alpha, pitch, cl, cd, consts, hoerner):
         P[P_Z0, i] = consts[C_Z0, j]
         P[P_VX0, i] = V[i] + consts[C_VX0, j]
         P[P_VZ0, i] = consts[C_VZ0, j]
+        P[P_CLA, i] = cla[i]
 
 
 #: trajectories per parallel work item (many small items: costs vary with airspeed and alpha;
@@ -169,6 +174,14 @@ def _drive_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, star
     for c in prange(starts.size):
         b, e, nl = _block(starts, c, hi)
         _lanes_plain(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _drive_plain_flow(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi):
+    """The plain lane variant with the aircraft's flow field (see :func:`_drive_plain`)."""
+    for c in prange(starts.size):
+        b, e, nl = _block(starts, c, hi)
+        _lanes_plain_flow(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, 0.0)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -253,7 +266,8 @@ def _blocks(I, G, lo, hi):
     Writes each row's route into ``I[I_ROUTE, lo:hi]`` and returns the rows for the reference
     kernel (tabulated modes, free-attitude rows with turbulence or a C_m table, no step to take)
     and the starts (int64) of the column blocks of COLS rows from lo for the plain, turbulent,
-    general and free variants.
+    general and free variants (those of the plain variant with the aircraft's flow field are
+    :func:`stochsep.core.routing.route`'s ``"plain_flow"``).
     """
     r = routing.route(I, G, lo, hi)
     return r["columns"], r["plain"], r["turb"], r["general"], r["free"]
@@ -276,8 +290,11 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
     if hi <= lo:
         return
     args = (P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags)
-    off, plain, turb, general, free = _blocks(I, G, lo, hi)
+    r = routing.route(I, G, lo, hi)
+    off, plain, turb, general, free = r["columns"], r["plain"], r["turb"], r["general"], r["free"]
     with numba.parallel_chunksize(1):
+        if r["plain_flow"].size:
+            _drive_plain_flow(*args, r["plain_flow"], hi)
         if off.size:
             _drive_columns(*args, off, _NO_Z, _NO_NEED)
         if free.size and G[G_PITCH_TOL] > 0.0:

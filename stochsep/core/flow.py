@@ -3,8 +3,9 @@
 The wing's steady perturbation velocity (u, w) in aircraft axes (x_A forward, z_A up, m/s) at a
 point (x_A, z_A) of the door's lateral station, from the model and block that
 :func:`stochsep.flowfield.flow_block` packs into the globals ``G`` (:mod:`stochsep.core.layout`:
-``G_FLOW``, ``G_FLOW_AT`` and the ``FB_*`` rows). :func:`_flow_at` is the one function every
-path calls; :func:`flow_uw` its vectorised form for :func:`stochsep.aircraft_flow`.
+``G_FLOW``, ``G_FLOW_AT`` and the ``FB_*`` rows). :func:`_flow_earth` is the one function every
+path calls (through :func:`stochsep.core.air._with_flow`); :func:`flow_uw` is it over arrays,
+for :func:`stochsep.aircraft_flow`.
 """
 
 from __future__ import annotations
@@ -35,39 +36,52 @@ _INV_4PI = 1.0 / (4.0 * math.pi)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _horseshoe(xa, za, gam, ca, sa, G, at):
+def _horseshoe(xa, za, gam, ca, sa, hs):
     """A horseshoe vortex's velocity (u, w) (m/s, aircraft axes) at (xa, za) of the door's station.
 
     The filament of circulation ``gam`` (m^2/s) runs from far aft along the free stream, direction
     d = (-cos alpha_A, 0, sin alpha_A) in aircraft axes (``ca``, ``sa``), to the starboard tip
     (x_w, +b'/2, z_w), along the bound vortex to the port tip, and back aft: lift up, downwash
     between the tips behind the wing. Biot-Savart per straight segment with a core r_c
-    (theory §4.4): the bound segment in closed form over its common x and z, each trailing leg as
-    the limit of a long segment, ``+- gam / (4 pi) (r1 x d) (1 + d . r1 / |r1|) / (|r1 x d|^2 +
-    r_c^2)`` with r1 from its tip to the point (+ for the starboard leg, which ends at its tip).
-    The geometry is the block ``G[at + FB_*]``.
+    (theory §4.4): the bound segment in closed form over its common x and z,
+    ``(Z, -X) (y1 / |r1| - y2 / |r2|) / (X^2 + Z^2 + r_c^2)``, each trailing leg as the limit of a
+    long segment, ``+- (r1 x d) (1 + d . r1 / |r1|) / (|r1 x d|^2 + r_c^2)`` with r1 from its tip
+    to the point (+ for the starboard leg, which ends at its tip; r1 x d has the x, z components
+    y (sa, ca) and |r1 x d|^2 = y^2 + (Z ca + X sa)^2), all times gam / (4 pi). The five
+    quotients are taken over one common denominator: one division, two square roots.
+    ``hs`` = (x_w, z_w, y_door, b'/2, r_c^2) (:func:`_horseshoe_of`).
     """
-    X = xa - G[at + FB_XW]
-    Z = za - G[at + FB_ZW]
-    h = G[at + FB_HALF]
-    rc2 = G[at + FB_RC2]
-    y1 = G[at + FB_YD] - h  # (from the starboard tip)
-    y2 = G[at + FB_YD] + h  # (from the port tip)
+    xw, zw, yd, h, rc2 = hs
+    X = xa - xw
+    Z = za - zw
+    y1 = yd - h  # (from the starboard tip)
+    y2 = yd + h  # (from the port tip)
     xz2 = X * X + Z * Z
-    n1 = math.sqrt(xz2 + y1 * y1)
-    n2 = math.sqrt(xz2 + y2 * y2)
-    # the bound vortex, starboard tip to port tip: (Z, -X) (y1 / |r1| - y2 / |r2|) / (X^2 + Z^2 + rc^2)
-    b = (y1 / n1 - y2 / n2) / (xz2 + rc2)
-    u = Z * b
-    w = -X * b
-    # the trailing legs: (r1 x d) has x, z components y (sa, ca); |r1 x d|^2 = y^2 + (Z ca + X sa)^2
+    # (|r1|, |r2|; kept off 0, so that the tips themselves give the core's finite value)
+    n1 = max(math.sqrt(xz2 + y1 * y1), 1e-100)
+    n2 = max(math.sqrt(xz2 + y2 * y2), 1e-100)
     e = Z * ca + X * sa
+    e2 = e * e + rc2
     dr = Z * sa - X * ca  # (d . r1)
-    t1 = y1 * (1.0 + dr / n1) / (y1 * y1 + e * e + rc2)
-    t2 = y2 * (1.0 + dr / n2) / (y2 * y2 + e * e + rc2)
-    tl = t1 - t2
-    k = gam * _INV_4PI
-    return k * (u + tl * sa), k * (w + tl * ca)
+    db = xz2 + rc2  # (the bound vortex's denominator)
+    d1 = y1 * y1 + e2  # (the legs')
+    d2 = y2 * y2 + e2
+    k = gam * _INV_4PI / (n1 * n2 * (db * (d1 * d2)))
+    b = (y1 * n2 - y2 * n1) * (d1 * d2)
+    tl = (y1 * (n1 + dr) * n2 * d2 - y2 * (n2 + dr) * n1 * d1) * db
+    return k * (Z * b + tl * sa), k * (tl * ca - X * b)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _horseshoe_of(G):
+    """The horseshoe's geometry ``hs`` (:func:`_horseshoe`) and S_W / (2 b') (m) from the globals.
+
+    Read once per trajectory or lane block, so that no stage loads it (any, not read, for a
+    flow field of another model).
+    """
+    at = int(G[G_FLOW_AT])
+    hs = (G[at + FB_XW], G[at + FB_ZW], G[at + FB_YD], G[at + FB_HALF], G[at + FB_RC2])
+    return hs, G[at + FB_GAMMA]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -130,44 +144,63 @@ def _table(xa, za, cla, G, at):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _flow_at(xa, za, V, cla, ca, sa, G):
+def _flow_record(G, row):
+    """The globals' flow model (FLOW_*) and a row's record of it (:func:`_flow_model`'s ``fl``).
+
+    ``row`` = (V, cla, ca, sa): the row's airspeed (m/s), the aircraft's lift coefficient and
+    the cos and sin of its attitude.
+    """
+    hs, gf = _horseshoe_of(G)
+    return int(G[G_FLOW]), (row[0], row[1], row[2], row[3], hs, gf, G)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _flow_model(xa, za, model, fl):
     """The aircraft's flow (u, w) (m/s, aircraft axes) at the door-relative (xa, za) (m).
 
-    ``V`` the airspeed (m/s), ``cla`` the aircraft's lift coefficient, ``ca``, ``sa`` the cos
-    and sin of its attitude alpha_A; the model and block from ``G`` (zero for FLOW_NONE).
+    ``model``: FLOW_NONE, FLOW_HORSESHOE or FLOW_TABLE (a constant of a lane variant, so that
+    it compiles one model; the reference kernel's a run-time value); ``fl`` = (V, cla, ca, sa,
+    hs, gf, G): the airspeed (m/s), the aircraft's lift coefficient, the cos and sin of its
+    attitude alpha_A, the horseshoe's geometry and S_W / (2 b') (:func:`_horseshoe_of`) and the
+    globals (the table's block).
     """
-    model = int(G[G_FLOW])
-    at = int(G[G_FLOW_AT])
+    V, cla, ca, sa, hs, gf, G = fl
     if model == FLOW_HORSESHOE:
-        return _horseshoe(xa, za, V * cla * G[at + FB_GAMMA], ca, sa, G, at)
+        return _horseshoe(xa, za, V * cla * gf, ca, sa, hs)
     if model == FLOW_TABLE:
-        u, w = _table(xa, za, cla, G, at)
+        u, w = _table(xa, za, cla, G, int(G[G_FLOW_AT]))
         return V * u, V * w
     return 0.0, 0.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _flow_earth(px, pz, fl):
+def _flow_earth(px, pz, model, fl):
     """The flow (m/s, earth axes) at the door-relative earth position (px, pz) (m).
 
-    ``fl`` = (V, cla, ca, sa, G) (:func:`_flow_at`): the point turned into aircraft axes,
-    x_A = ca px + sa pz, z_A = -sa px + ca pz, and the velocity back into earth axes.
+    :func:`_flow_model` at the point turned into aircraft axes, x_A = ca px + sa pz, z_A = -sa
+    px + ca pz, its velocity turned back into earth axes.
     """
-    V, cla, ca, sa, G = fl
-    u, w = _flow_at(ca * px + sa * pz, ca * pz - sa * px, V, cla, ca, sa, G)
+    ca = fl[2]
+    sa = fl[3]
+    u, w = _flow_model(ca * px + sa * pz, ca * pz - sa * px, model, fl)
     return ca * u - sa * w, sa * u + ca * w
 
 
 @njit(cache=True, error_model="numpy")
 def flow_uw(xa, za, V, cla, ca, sa, G):
-    """:func:`_flow_at` over arrays: (u, w) (m/s, aircraft axes), float64 (n,) each.
+    """:func:`_flow_model` over arrays: (u, w) (m/s, aircraft axes), float64 (n,) each.
 
     ``xa``, ``za``, ``V``, ``cla``, ``ca``, ``sa``: float64 (n,) (point, airspeed, lift
     coefficient, attitude's cos and sin); ``G`` the globals with the flow block.
     """
     n = xa.shape[0]
+    for a in (za, V, cla, ca, sa):
+        if a.shape[0] != n:
+            raise ValueError("flow_uw: the arrays differ in length")
     u = np.empty(n)
     w = np.empty(n)
+    model = int(G[G_FLOW])
+    hs, gf = _horseshoe_of(G)
     for i in range(n):
-        u[i], w[i] = _flow_at(xa[i], za[i], V[i], cla[i], ca[i], sa[i], G)
+        u[i], w[i] = _flow_model(xa[i], za[i], model, (V[i], cla[i], ca[i], sa[i], hs, gf, G))
     return u, w

@@ -16,8 +16,9 @@ import numpy as np
 from numba import njit
 
 from stochsep.core.air import (
-    _gust_at,
+    _air_at,
 )
+from stochsep.core.aircraft import _door
 from stochsep.core.physics import (
     _free_rhs,
 )
@@ -56,8 +57,8 @@ def _turn(c0, s0, d):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _stage_x(px, t, V, ch, kx):
-    """Earth x (m) of the store at an RK4 stage (door-relative px, the door at V t): its gusts."""
-    return px + ch * kx + V * (t + ch)
+    """Earth x (m) of the store at an RK4 stage (door-relative px; the door from :func:`_door`)."""
+    return _stage(px, ch, kx) + _door(t + ch, V)[0]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -114,34 +115,33 @@ _H_MIN = 1e-6
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _dp_stage(y, inc, ae, cmode, tab, co, cmtab, gusty, gs):
+def _dp_stage(y, inc, ae, cmode, tab, co, cmtab, gusty, gs, flow, fl):
     """A Dormand-Prince stage of a free attitude at t + ch, from the step's start.
 
-    The start advanced by the stage's increments (dx of the door-relative x for its gust; dvx,
-    dvz, dq; dth of theta, the cos and sin turned by :func:`_turn`).
+    The start advanced by the stage's increments (dx, dz of the door-relative position, for the
+    air at the stage; dvx, dvz, dq; dth of theta, the cos and sin turned by :func:`_turn`).
 
     The arguments travel in records (tuples; a call of more than 30 arguments is compiled as a
     call with ``*args``, which numba's inliner refuses): y = (px, pz, vx, vz, q, c0, s0, t) of
-    the step's start, inc = (ch, dx, dvx, dvz, dq, dth), ae = (V, kk, g, hk, hcd0), tab and
+    the step's start, inc = (ch, dx, dz, dvx, dvz, dq, dth), ae = (V, kk, g, hk, hcd0), tab and
     cmtab the aerodynamic and C_m tables (:func:`_rhs`, :func:`_pitch_rhs`), co = (km, dl,
     munk, cmq0, csd, lh), and the gust source gs = (dxg, row, bufs, nbuf, gust_table, rngs,
     gst, Z) of :func:`_gust_at`, read only with ``gusty`` (the gust at the stage's earth x; an
     argument of its own, so that a literal False prunes the branch and ``gs`` need not type
-    there). Returns the stage's velocity (m/s), q (rad/s), cos and sin of theta,
+    there), and the flow field's model ``flow`` and record ``fl``
+    (:func:`stochsep.core.air._with_flow`).
+    Returns the stage's velocity (m/s), q (rad/s), cos and sin of theta,
     acceleration (m/s^2), q' (rad/s^2) and flag (:func:`_free_rhs`).
     """
-    px, _pz, vx, vz, q, c0, s0, t = y
-    ch, dx, dvx, dvz, dq, dth = inc
+    px, pz, vx, vz, q, c0, s0, t = y
+    ch, dx, dz, dvx, dvz, dq, dth = inc
     V, kk, g, hk, hcd0 = ae
-    dxg, row, bufs, nbuf, gust_table, rngs, gst, Z = gs
     vsx = vx + dvx
     vsz = vz + dvz
     qs = q + dq
     cs, ss = _turn(c0, s0, dth)
-    ug = 0.0
-    wg = 0.0
-    if gusty:
-        ug, wg = _gust_at(px + dx + V * (t + ch), dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+    pxs = px + dx
+    ug, wg = _air_at(pxs, pz + dz, pxs + _door(t + ch, V)[0], gusty, gs, flow, fl)
     a_x, a_z, qd, f = _free_rhs(
         vsx, vsz, ug, wg, (qs, ss, cs), kk, cmode, (g, hk, hcd0), tab, co, cmtab
     )
@@ -187,7 +187,7 @@ def _dp_err(e, y0, y1, tol):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _free_dp_step(y, k1, t, h, tol, ae, cmode, tab, co, cmtab, gusty, gs):
+def _free_dp_step(y, k1, step, ae, cmode, tab, co, cmtab, gusty, gs, flow, fl):
     """One Dormand-Prince 5(4) step of h seconds of a free attitude, from (p, v, theta, q).
 
     The rates at the step's start (a1x, a1z, qd1) are the previous step's last stage (FSAL).
@@ -200,11 +200,13 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tab, co, cmtab, gusty, gs):
     end (a7x, a7z, qd7), the squared RMS of the error estimate over the six states on the
     scales tol (1 + |y|) as num, den (:func:`_dp_err`; the step is accepted when num <= den),
     and the stages' flags.
-    y = (px, pz, vx, vz, theta, q, c0, s0), k1 = (a1x, a1z, qd1); ae, tab, co, cmtab, gusty
-    and gs as :func:`_dp_stage`'s.
+    y = (px, pz, vx, vz, theta, q, c0, s0), k1 = (a1x, a1z, qd1), step = (t, h, tol): the
+    step's start (s), length (s) and tolerance; ae, tab, co, cmtab, gusty, gs, flow and fl as
+    :func:`_dp_stage`'s.
     """
     px, pz, vx, vz, th, q, c0, s0 = y
     a1x, a1z, qd1 = k1
+    t, h, tol = step
     V = ae[0]
     y0 = (px, pz, vx, vz, q, c0, s0, t)
     # the tableau times h, once a step: off the chain from one stage to the next
@@ -216,75 +218,82 @@ def _free_dp_step(y, k1, t, h, tol, ae, cmode, tab, co, cmtab, gusty, gs):
     w1, w3, w4, w5, w6 = h * _B1, h * _B3, h * _B4, h * _B5, h * _B6
     e1, e3, e4, e5, e6, e7 = h * _E1, h * _E3, h * _E4, h * _E5, h * _E6, h * _E7
     k1x = vx - V
-    v2x, _v2z, q2, _c, _s, a2x, a2z, qd2, f2 = _dp_stage(
+    v2x, v2z, q2, _c, _s, a2x, a2z, qd2, f2 = _dp_stage(
         y0, (
             _C2 * h,
             b21 * k1x,
+            b21 * vz,
             b21 * a1x,
             b21 * a1z,
             b21 * qd1,
             b21 * q,
-        ), ae, cmode, tab, co, cmtab, gusty, gs,
+        ), ae, cmode, tab, co, cmtab, gusty, gs, flow, fl,
     )  # fmt: skip
     k2x = v2x - V
     v3x, v3z, q3, _c, _s, a3x, a3z, qd3, f3 = _dp_stage(
         y0, (
             _C3 * h,
             b31 * k1x + b32 * k2x,
+            b31 * vz + b32 * v2z,
             b31 * a1x + b32 * a2x,
             b31 * a1z + b32 * a2z,
             b31 * qd1 + b32 * qd2,
             b31 * q + b32 * q2,
-        ), ae, cmode, tab, co, cmtab, gusty, gs,
+        ), ae, cmode, tab, co, cmtab, gusty, gs, flow, fl,
     )  # fmt: skip
     k3x = v3x - V
     v4x, v4z, q4, _c, _s, a4x, a4z, qd4, f4 = _dp_stage(
         y0, (
             _C4 * h,
             b41 * k1x + b42 * k2x + b43 * k3x,
+            b41 * vz + b42 * v2z + b43 * v3z,
             b41 * a1x + b42 * a2x + b43 * a3x,
             b41 * a1z + b42 * a2z + b43 * a3z,
             b41 * qd1 + b42 * qd2 + b43 * qd3,
             b41 * q + b42 * q2 + b43 * q3,
-        ), ae, cmode, tab, co, cmtab, gusty, gs,
+        ), ae, cmode, tab, co, cmtab, gusty, gs, flow, fl,
     )  # fmt: skip
     k4x = v4x - V
     v5x, v5z, q5, _c, _s, a5x, a5z, qd5, f5 = _dp_stage(
         y0, (
             _C5 * h,
             b51 * k1x + b52 * k2x + b53 * k3x + b54 * k4x,
+            b51 * vz + b52 * v2z + b53 * v3z + b54 * v4z,
             b51 * a1x + b52 * a2x + b53 * a3x + b54 * a4x,
             b51 * a1z + b52 * a2z + b53 * a3z + b54 * a4z,
             b51 * qd1 + b52 * qd2 + b53 * qd3 + b54 * qd4,
             b51 * q + b52 * q2 + b53 * q3 + b54 * q4,
-        ), ae, cmode, tab, co, cmtab, gusty, gs,
+        ), ae, cmode, tab, co, cmtab, gusty, gs, flow, fl,
     )  # fmt: skip
     k5x = v5x - V
     v6x, v6z, q6, _c, _s, a6x, a6z, qd6, f6 = _dp_stage(
         y0, (
             h,
             b61 * k1x + b62 * k2x + b63 * k3x + b64 * k4x + b65 * k5x,
+            b61 * vz + b62 * v2z + b63 * v3z + b64 * v4z + b65 * v5z,
             b61 * a1x + b62 * a2x + b63 * a3x + b64 * a4x + b65 * a5x,
             b61 * a1z + b62 * a2z + b63 * a3z + b64 * a4z + b65 * a5z,
             b61 * qd1 + b62 * qd2 + b63 * qd3 + b64 * qd4 + b65 * qd5,
             b61 * q + b62 * q2 + b63 * q3 + b64 * q4 + b65 * q5,
-        ), ae, cmode, tab, co, cmtab, gusty, gs,
+        ), ae, cmode, tab, co, cmtab, gusty, gs, flow, fl,
     )  # fmt: skip
     k6x = v6x - V
     dx = w1 * k1x + w3 * k3x + w4 * k4x + w5 * k5x + w6 * k6x
+    dz = w1 * vz + w3 * v3z + w4 * v4z + w5 * v5z + w6 * v6z
     dth = w1 * q + w3 * q3 + w4 * q4 + w5 * q5 + w6 * q6
     v7x, v7z, q7, c7, s7, a7x, a7z, qd7, f7 = _dp_stage(
         y0, (
             h,
             dx,
+            dz,
             w1 * a1x + w3 * a3x + w4 * a4x + w5 * a5x + w6 * a6x,
             w1 * a1z + w3 * a3z + w4 * a4z + w5 * a5z + w6 * a6z,
             w1 * qd1 + w3 * qd3 + w4 * qd4 + w5 * qd5 + w6 * qd6,
             dth,
-        ), ae, cmode, tab, co, cmtab, gusty, gs,
+        ), ae, cmode, tab, co, cmtab, gusty, gs, flow, fl,
     )  # fmt: skip
     p1x = px + dx
-    p1z = pz + (w1 * vz + w3 * v3z + w4 * v4z + w5 * v5z + w6 * v6z)
+    p1z = pz + dz
     th1 = th + dth
     num, den = _dp_err(
         (

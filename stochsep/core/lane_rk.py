@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from numba import njit
 
+from stochsep.core.air import _with_flow
+from stochsep.core.aircraft import _door
 from stochsep.core.integrators import (
     _dp_stage,
     _rk4_acc,
@@ -56,6 +58,7 @@ from stochsep.core.lane_steps import (
     _win_gust,
 )
 from stochsep.core.layout import (
+    FLOW_NONE,
     MODE_HOERNER,
 )
 from stochsep.core.physics import (
@@ -65,69 +68,81 @@ from stochsep.core.physics import (
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_stage(x0, v0, ch, kx, a, gust, coef, env, tab, gusty, win):
-    """RK4 stage 2-4 of :func:`_lane_step`: velocity v + ch a_prev, gust at its earth x, accel.
+def _lane_stage(x0, v0, ch, k, a, gust, ar, gusty, win, flow, fl):
+    """RK4 stage 2-4 of :func:`_lane_step`: velocity v + ch a_prev, the air at its point, accel.
 
-    ``x0`` = (px, t, V): the step's start (door-relative x, m; time, s) and the airspeed (m/s);
-    ``v0`` = (vx, vz) the step's start velocity; ``a`` = (ax, az) the previous stage's
-    acceleration and ``kx`` its x rate; ``gust`` = (ug, wg) the previous stage's gust (m/s);
-    ``coef``, ``env``, ``tab`` as :func:`_rhs`. Returns the stage's velocity (m/s),
-    acceleration (m/s^2), the gust (m/s; ``gust`` unchanged when not ``gusty``) and its window
-    cell j (0 when not ``gusty``).
+    ``x0`` = (px, pz, t, V): the step's start (door-relative position, m; time, s) and the
+    airspeed (m/s); ``v0`` = (vx, vz) the step's start velocity; ``a`` = (ax, az) the previous
+    stage's acceleration and ``k`` = (kx, kz) its position rates; ``gust`` = (ug, wg) the
+    previous stage's gust (m/s); ``ar`` = (coef, env, tab) as :func:`_rhs`'s; ``flow``, ``fl``
+    the flow field's model and record (:func:`stochsep.core.air._with_flow`). Returns the
+    stage's velocity
+    (m/s), acceleration (m/s^2), the gust (m/s; ``gust`` unchanged when not ``gusty``) and its
+    window cell j (0 when not ``gusty``).
     """
-    px, t, V = x0
+    px, pz, t, V = x0
     vsx = _stage(v0[0], ch, a[0])
     vsz = _stage(v0[1], ch, a[1])
     ug, wg = gust
     j = 0.0
     if gusty:
-        j, ug, wg = _win_gust(_stage_x(px, t, V, ch, kx), win)
+        j, ug, wg = _win_gust(_stage_x(px, t, V, ch, k[0]), win)
+    ux, uz = _with_flow(_stage(px, ch, k[0]), _stage(pz, ch, k[1]), ug, wg, flow, fl)
     a_x, a_z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-        vsx, vsz, ug, wg, coef, (False, 0.0, 0.0), MODE_HOERNER, env, tab
+        vsx, vsz, ux, uz, ar[0], (False, 0.0, 0.0), MODE_HOERNER, ar[1], ar[2]
     )
     return vsx, vsz, a_x, a_z, ug, wg, j
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_step(y, t, h, h6, V, coef, env, tab, gusty, win):
+def _lane_step(y, t, h, V, coef, env, tab, gusty, win, flow, fl):
     """One RK4 step of a constant-coefficient lane: :func:`run_one`'s stages, straight-line.
 
     ``y`` = (px, pz, vx, vz): the door-relative position (m) and earth velocity (m/s) at the
-    step's start t (s); h (s) the step and h6 = h / 6; ``coef``, ``env``, ``tab`` as
-    :func:`_rhs`. ``gusty`` (a constant of the caller): the gusts from the lane's window
-    ``win`` = (dxg, kb, f, u0..u7, w0..w7), stage 1 in window cell 0 at fraction f
-    (:func:`_win_gust`); otherwise calm. Returns the end state p1x, p1z, v1x, v1z and the
-    lowest and highest window cell the stages used (0, 0 when calm).
+    step's start t (s); h (s) the step; ``coef``, ``env``, ``tab`` as :func:`_rhs`. ``gusty``
+    (a constant of the caller): the gusts from the lane's window ``win`` = (dxg, kb, f, u0..u7,
+    w0..w7), stage 1 in window cell 0 at fraction f (:func:`_win_gust`); otherwise calm.
+    ``flow``, ``fl``: the aircraft's flow field's model (a constant) and record
+    (:func:`stochsep.core.air._with_flow`; FLOW_NONE: none, and ``fl`` may be None).
+    Returns the end state p1x, p1z, v1x, v1z and the lowest and highest window cell the stages
+    used (0, 0 when calm).
     """
     px, pz, vx, vz = y
+    h6 = h / 6.0
     ug = 0.0
     wg = 0.0
     if gusty:
         f = win[2]
         ug = win[3] + f * (win[4] - win[3])
         wg = win[11] + f * (win[12] - win[11])
+    ux, uz = _with_flow(px, pz, ug, wg, flow, fl)
     a1x, a1z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
-        vx, vz, ug, wg, coef, (False, 0.0, 0.0), MODE_HOERNER, env, tab
+        vx, vz, ux, uz, coef, (False, 0.0, 0.0), MODE_HOERNER, env, tab
     )
-    x0 = (px, t, V)
+    x0 = (px, pz, t, V)
     v0 = (vx, vz)
-    k1px = vx - V
+    _xd, _zd, vdx, vdz = _door(t, V)
+    k1px = vx - vdx
+    k1pz = vz - vdz
     ch = 0.5 * h
     v2x, v2z, a2x, a2z, ug, wg, j2 = _lane_stage(
-        x0, v0, ch, k1px, (a1x, a1z), (ug, wg), coef, env, tab, gusty, win
+        x0, v0, ch, (k1px, k1pz), (a1x, a1z), (ug, wg), (coef, env, tab), gusty, win, flow, fl
     )
-    k2px = v2x - V
+    k2px = v2x - vdx
+    k2pz = v2z - vdz
     v3x, v3z, a3x, a3z, ug, wg, j3 = _lane_stage(
-        x0, v0, ch, k2px, (a2x, a2z), (ug, wg), coef, env, tab, gusty, win
+        x0, v0, ch, (k2px, k2pz), (a2x, a2z), (ug, wg), (coef, env, tab), gusty, win, flow, fl
     )
-    k3px = v3x - V
+    k3px = v3x - vdx
+    k3pz = v3z - vdz
     v4x, v4z, a4x, a4z, ug, wg, j4 = _lane_stage(
-        x0, v0, h, k3px, (a3x, a3z), (ug, wg), coef, env, tab, gusty, win
+        x0, v0, h, (k3px, k3pz), (a3x, a3z), (ug, wg), (coef, env, tab), gusty, win, flow, fl
     )
-    k4px = v4x - V
+    k4px = v4x - vdx
+    k4pz = v4z - vdz
     return (
         _rk4_sum(px, h6, k1px, k2px, k3px, k4px),
-        _rk4_sum(pz, h6, vz, v2z, v3z, v4z),
+        _rk4_sum(pz, h6, k1pz, k2pz, k3pz, k4pz),
         _rk4_sum(vx, h6, a1x, a2x, a3x, a4x),
         _rk4_sum(vz, h6, a1z, a2z, a3z, a4z),
         min(min(min(0.0, j2), j3), j4),
@@ -243,11 +258,11 @@ def _lane_free_rates(F, l, env, tab, gs):
     _v, _w, _q, _c, _s, a1x, a1z, qd1, _f = _dp_stage(
         (F[_PX * LANES + l], F[_PZ * LANES + l], F[_VX * LANES + l], F[_VZ * LANES + l],
          F[_Q * LANES + l], F[_CTH * LANES + l], F[_STH * LANES + l], 0.0),
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (F[_V * LANES + l], F[_KK * LANES + l], g, hk, hcd0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (F[_V * LANES + l], F[_KK * LANES + l], g, hk, hcd0),
         MODE_HOERNER, tab,
         (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
          F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
-        (False, tab[0], tab[1]), False, gs,
+        (False, tab[0], tab[1]), False, gs, FLOW_NONE, None,
     )  # fmt: skip
     F[_A1X * LANES + l] = a1x
     F[_A1Z * LANES + l] = a1z

@@ -54,6 +54,7 @@ from stochsep.core.layout import (
     P_BZ,
     P_CD,
     P_CL,
+    P_CLA,
     P_CMQ,
     P_COS_A,
     P_CS,
@@ -72,8 +73,6 @@ from stochsep.core.layout import (
     P_X0,
     P_XLIM,
     P_Z0,
-    ROUTE_FREE,
-    ROUTE_LANES,
 )
 from stochsep.core.rng import COLS, streams_into_cols
 
@@ -132,8 +131,10 @@ _TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = _after(_IDX, 11)
 #: the free path's pitch rate at the step's start; with the adaptive step (G_PITCH_TOL > 0)
 #: the rates at the step's start (first same as last) and whether the last attempt failed
 _OQ, _A1X, _A1Z, _QD1, _REJ = _after(_OH, 5)
+#: the aircraft's lift coefficient (P_CLA), for its flow field at the store
+(_CLA,) = _after(_REJ, 1)
 #: float rows of a lane
-_NF = _REJ + 1
+_NF = _CLA + 1
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 #: int rows of a lane
@@ -178,24 +179,24 @@ def _lane_finish(F, L, l, out, flags, P):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_eligible(I, i, free):
-    """Whether trajectory i runs on a lane of this family (free lanes with ``free``).
+def _lane_eligible(I, i, route):
+    """Whether trajectory i runs on a lane of this family (``route``: ROUTE_LANES ...).
 
     It does when its route (``I[I_ROUTE]``, written by :func:`stochsep.core.routing.route`) is
-    the free lanes' with ``free``, else the held lanes'.
+    the family's.
 
     The others (tabulated modes, a turbulent free row, a C_m table, or t_max <= 0) are run by
     :func:`run_column` before the lanes start, so that the lane loader holds no call: a call site
     passing a dozen arrays costs hundreds of nanoseconds per load in reference counting even when
     its branch is not taken.
     """
-    return I[I_ROUTE, i] == (ROUTE_FREE if free else ROUTE_LANES)
+    return I[I_ROUTE, i] == route
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_next(I, nxt, hi, free):
+def _lane_next(I, nxt, hi, route):
     """The first trajectory index in [nxt, hi) of this lane family (:func:`_lane_eligible`), or hi."""
-    while nxt < hi and not _lane_eligible(I, nxt, free):
+    while nxt < hi and not _lane_eligible(I, nxt, route):
         nxt += 1
     return nxt
 
@@ -233,6 +234,7 @@ def _lane_load(F, L, l, i, P, I, G, free):
     F[_CA * LANES + l] = P[P_COS_A, i]
     F[_SA * LANES + l] = P[P_SIN_A, i]
     F[_XLIM * LANES + l] = P[P_XLIM, i]
+    F[_CLA * LANES + l] = P[P_CLA, i]
     px = P[P_X0, i]
     pz = P[P_Z0, i]
     F[_PX * LANES + l] = px
@@ -637,3 +639,39 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
         return _STEP_AHEAD + 3 * _WIN
     span = max(x0 + max(t_max, 0.0) * (1.25 * (1.5 * vmax + 30.0) + slack), 0.0)
     return int(span / dx) + _STEP_AHEAD + 3 * _WIN
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_window(F, l, dxg, kb):
+    """Lane l's gust window as :func:`stochsep.core.lane_rk._lane_step` takes it.
+
+    (dxg, kb, f, u0..u7, w0..w7): the grid spacing (m), the window's first cell, stage 1's
+    fraction in it and the window's grid points (m/s).
+    """
+    return (
+        dxg, kb, F[_GF * LANES + l],
+        F[_WU * LANES + l], F[(_WU + 1) * LANES + l], F[(_WU + 2) * LANES + l],
+        F[(_WU + 3) * LANES + l], F[(_WU + 4) * LANES + l], F[(_WU + 5) * LANES + l],
+        F[(_WU + 6) * LANES + l], F[(_WU + 7) * LANES + l],
+        F[_WW * LANES + l], F[(_WW + 1) * LANES + l], F[(_WW + 2) * LANES + l],
+        F[(_WW + 3) * LANES + l], F[(_WW + 4) * LANES + l], F[(_WW + 5) * LANES + l],
+        F[(_WW + 6) * LANES + l], F[(_WW + 7) * LANES + l],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lane_flow(F, l, hs, gf, G):
+    """Lane l's record of the aircraft's flow field (:func:`stochsep.core.flow._flow_model`).
+
+    (V, C_L,A, cos alpha_A, sin alpha_A, hs, gf, G), with the geometry ``hs``, ``gf`` read once
+    per block (:func:`stochsep.core.flow._horseshoe_of`).
+    """
+    return (
+        F[_V * LANES + l],
+        F[_CLA * LANES + l],
+        F[_CA * LANES + l],
+        F[_SA * LANES + l],
+        hs,
+        gf,
+        G,
+    )

@@ -20,6 +20,7 @@ from stochsep.core.clearance import (
     _hermite1,
     _refine,
 )
+from stochsep.core.flow import _horseshoe_of
 from stochsep.core.gusts import (
     GC_NF,
     GC_NU,
@@ -104,6 +105,7 @@ from stochsep.core.lane_steps import (
     _lane_close_step,
     _lane_cols_load,
     _lane_finish,
+    _lane_flow,
     _lane_gusts,
     _lane_gusts_load,
     _lane_idle,
@@ -111,9 +113,12 @@ from stochsep.core.lane_steps import (
     _lane_next,
     _lane_state,
     _lane_tail,
+    _lane_window,
     _lanes_extend,
 )
 from stochsep.core.layout import (
+    FLOW_HORSESHOE,
+    FLOW_NONE,
     G_DT,
     G_G,
     G_HCD0,
@@ -123,11 +128,14 @@ from stochsep.core.layout import (
     G_TMAX,
     MODE_HOERNER,
     O_THETA,
+    ROUTE_FLOW,
+    ROUTE_FREE,
+    ROUTE_LANES,
 )
 from stochsep.core.rng import COLS
 
 
-def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
+def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
     """The lane kernel for rows [lo, hi), compiled on its own for one set of flags.
 
     TURB, GENERAL, FREE (constants of the closure): none, every row is mode 0 without
@@ -137,7 +145,10 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
     turbulence per lane (gust points generated stage by stage); FREE, calm rows of Hoerner's
     model with the attitude free, with DP on adaptive Dormand-Prince steps (:func:`_free_dp_step`,
     G_PITCH_TOL > 0), else on RK4's fixed steps (:func:`_lane_free_step`): two variants, so that
-    each compiles one step loop (the driver is chosen by G_PITCH_TOL). The kernel returns 0, or the
+    each compiles one step loop (the driver is chosen by G_PITCH_TOL); FLOW (a FLOW_* model), the plain
+    variant's calm rows of mode 0 with the aircraft's flow field of that model at the store
+    (theory §4.4). Each variant
+    loads the rows of its own route (ROUTE_LANES, ROUTE_FREE, ROUTE_FLOW). The kernel returns 0, or the
     step count at which the turbulent path found a stage outside the gust points generated for
     the step (the rows must then be run again on the general path).
 
@@ -150,6 +161,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
     that its compilation does not include :func:`run_one` (numba links a callee's IR into every
     caller and generates its machine code again there).
     """
+    ROUTE = ROUTE_FREE if FREE else ROUTE_LANES if FLOW == FLOW_NONE else ROUTE_FLOW
 
     def _lanes(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo, hi, nl, slack):
         """Run rows [lo, hi), hi - lo <= COLS, on LANES lanes (see :func:`_lanes_variant`)."""
@@ -193,7 +205,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
         else:
             cg = np.empty(0)
         capf = float(cap)
-        nxt = _lane_next(I, lo, hi, FREE)
+        nxt = _lane_next(I, lo, hi, ROUTE)
         nact = 0
         for l in range(LANES):
             if nxt < hi:
@@ -206,10 +218,11 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     )
                 if TURB:
                     _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
-                nxt = _lane_next(I, nxt + 1, hi, FREE)
+                nxt = _lane_next(I, nxt + 1, hi, ROUTE)
             else:
                 _lane_idle(F, L, l)
             nact += L[_ACTIVE * LANES + l]
+        hs, gf = _horseshoe_of(G)  # (the flow field's geometry, read once)
         steps = 0
         while nact > 0:
             steps += 1
@@ -250,28 +263,10 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     h = F[_H * LANES + l]
                     dxg = F[_GDX * LANES + l]
                     kb = F[_KB * LANES + l]
-                    u0 = F[_WU * LANES + l]
-                    u1 = F[(_WU + 1) * LANES + l]
-                    u2 = F[(_WU + 2) * LANES + l]
-                    u3 = F[(_WU + 3) * LANES + l]
-                    u4 = F[(_WU + 4) * LANES + l]
-                    u5 = F[(_WU + 5) * LANES + l]
-                    u6 = F[(_WU + 6) * LANES + l]
-                    u7 = F[(_WU + 7) * LANES + l]
-                    w0 = F[_WW * LANES + l]
-                    w1 = F[(_WW + 1) * LANES + l]
-                    w2 = F[(_WW + 2) * LANES + l]
-                    w3 = F[(_WW + 3) * LANES + l]
-                    w4 = F[(_WW + 4) * LANES + l]
-                    w5 = F[(_WW + 5) * LANES + l]
-                    w6 = F[(_WW + 6) * LANES + l]
-                    w7 = F[(_WW + 7) * LANES + l]
                     # stage 1 is in window cell 0 by the window's construction
                     p1x, p1z, v1x, v1z, jmin, jmax = _lane_step(
-                        (px, pz, vx, vz), t, h, h / 6.0, V, (kk, cl, cd), (g, hk, hcd0),
-                        (tb, tcl, tcd), True,
-                        (dxg, kb, F[_GF * LANES + l], u0, u1, u2, u3, u4, u5, u6, u7,
-                         w0, w1, w2, w3, w4, w5, w6, w7),
+                        (px, pz, vx, vz), t, h, V, (kk, cl, cd), (g, hk, hcd0),
+                        (tb, tcl, tcd), True, _lane_window(F, l, dxg, kb), FLOW_NONE, None,
                     )  # fmt: skip
                     miss += (
                         (jmin < 0.0)
@@ -295,11 +290,11 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     a1z = F[_A1Z * LANES + l]
                     qd1 = F[_QD1 * LANES + l]
                     p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, a7x, a7z, qd7, num, den, _f = _free_dp_step(
-                        (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), t, h, tol,
+                        (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), (t, h, tol),
                         (V, F[_KK * LANES + l], g, hk, hcd0), MODE_HOERNER, (tb, tcl, tcd),
                         (F[_KM * LANES + l], F[_DL * LANES + l], F[_MUNK * LANES + l],
                          F[_CMQ * LANES + l], F[_CSD * LANES + l], F[_LH * LANES + l]),
-                        (False, tb, tcl), False, calm_gs,
+                        (False, tb, tcl), False, calm_gs, FLOW_NONE, None,
                     )  # fmt: skip
                     acc = (not (num > den)) | (h <= _H_MIN)
                     hn = _dp_next(h, num, den, (F[_REJ * LANES + l] != 0.0) | (not acc), hmax)
@@ -355,11 +350,12 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                     cl = F[_CL * LANES + l]
                     cd = F[_CD * LANES + l]
                     h = F[_H * LANES + l]
+                    fl = _lane_flow(F, l, hs, gf, G)  # (read only with a FLOW model)
                     p1x, p1z, v1x, v1z, _jmin, _jmax = _lane_step(
-                        (px, pz, vx, vz), t, h, h / 6.0, V, (kk, cl, cd), (g, hk, hcd0),
+                        (px, pz, vx, vz), t, h, V, (kk, cl, cd), (g, hk, hcd0),
                         (tb, tcl, tcd), False,
                         (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), FLOW, fl,
                     )  # fmt: skip
                     _lane_close_step(
                         F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, dt, True
@@ -439,7 +435,7 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
                             )  # fmt: skip
                         if TURB:
                             _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
-                        nxt = _lane_next(I, nxt + 1, hi, FREE)
+                        nxt = _lane_next(I, nxt + 1, hi, ROUTE)
                     else:
                         _lane_idle(F, L, l)
                     nact += L[_ACTIVE * LANES + l] - 1
@@ -455,12 +451,15 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False):
         name = "_lanes_free" if DP else "_lanes_free_rk4"
     else:
         name = "_lanes_turb" if TURB else "_lanes_general" if GENERAL else "_lanes_plain"
+        name += "" if FLOW == FLOW_NONE else "_flow"
     _lanes.__name__ = _lanes.__qualname__ = name
     return njit(cache=True, error_model="numpy")(_lanes)
 
 
 #: rows [lo, hi) when every row is mode 0 without turbulence
 _lanes_plain = _lanes_variant(False, False)
+#: calm rows [lo, hi) of mode 0 with the aircraft's flow field, the horseshoe vortex
+_lanes_plain_flow = _lanes_variant(False, False, FLOW=FLOW_HORSESHOE)
 #: rows [lo, hi) when every row is mode 0, turbulent or not
 _lanes_turb = _lanes_variant(True, False)
 #: rows [lo, hi) with modes 0/1 and turbulence per lane

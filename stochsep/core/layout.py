@@ -59,10 +59,11 @@ I_ROUTE = 6
 NI = 7
 
 #: routes: the reference kernel (every input), the held-attitude lanes (plain, turbulent,
-#: general), the free-attitude lanes
+#: general), the free-attitude lanes, the calm lanes with the aircraft's flow field
 ROUTE_COLUMNS = 0
 ROUTE_LANES = 1
 ROUTE_FREE = 2
+ROUTE_FLOW = 3
 
 #: coefficients constant along the trajectory, taken from P (angle of attack held)
 MODE_CONSTANT = 0

@@ -32,15 +32,17 @@ from numba import njit
 
 from stochsep.core.air import (
     GUST_BUF,
-    _gust_at,
+    _air_at,
     _start_gusts,
     _start_gusts_given,
 )
+from stochsep.core.aircraft import _door
 from stochsep.core.clearance import (
     _hermite1,
     _refine,
     _seg_d2,
 )
+from stochsep.core.flow import _flow_record
 from stochsep.core.integrators import (
     _DP_A,
     _DP_C,
@@ -57,6 +59,7 @@ from stochsep.core.integrators import (
 )
 from stochsep.core.layout import (
     FLAG_IMPACT,
+    FLOW_NONE,
     G_CM_N,
     G_DT,
     G_G,
@@ -86,6 +89,7 @@ from stochsep.core.layout import (
     P_BZ,
     P_CD,
     P_CL,
+    P_CLA,
     P_CMQ,
     P_COS_A,
     P_CS,
@@ -187,16 +191,11 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         sth = math.sin(theta)
         cth = math.cos(theta)
     q = 0.0
-    km = dl = munk = cmq0 = csd = lh = 0.0
+    co = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if free:
         dt = G[G_PITCH_DT]
         q = p[P_Q0]
-        km = p[P_KM]
-        dl = p[P_DL]
-        munk = p[P_MUNK]
-        cmq0 = p[P_CMQ]
-        csd = p[P_CS]
-        lh = p[P_LH]
+        co = (p[P_KM], p[P_DL], p[P_MUNK], p[P_CMQ], p[P_CS], p[P_LH])
     th = theta
 
     turbulent = level >= 0
@@ -216,10 +215,9 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     pz = p[P_Z0]
     vx = p[P_VX0]
     vz = p[P_VZ0]
-    ug = 0.0
-    wg = 0.0
-    if turbulent:
-        ug, wg = _gust_at(px, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
+    gs = (dxg, row, bufs, nbuf, gust_table, rngs, gst, Z)  # (the gust source)
+    flow, fl = _flow_record(G, (V, p[P_CLA], ca, sa))  # (stochsep.core.air._with_flow's)
+    ug, wg = _air_at(px, pz, px + _door(0.0, V)[0], turbulent, gs, FLOW_NONE, fl)  # (recorded)
     tail = (ax, az, ex, ez, iee)  # (the chord: clearance.py's record)
     d0, n0x, n0z = _seg_d2(px, pz, tail)
     best = d0  # squared distances until the end
@@ -229,17 +227,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     bth = th
     nrec = rec.shape[0]
     if nrec > 0:
-        rec[0, R_T] = t
-        rec[0, R_X] = px
-        rec[0, R_Z] = pz
-        rec[0, R_VX] = vx
-        rec[0, R_VZ] = vz
-        rec[0, R_UG] = ug
-        rec[0, R_WG] = wg
-        rec[0, R_CLEARANCE] = math.sqrt(d0) - reach
-        if rec.shape[1] >= NREC:
-            rec[0, R_THETA] = th
-            rec[0, R_Q] = q
+        _record(rec, 0, (t, px, pz, vx, vz, ug, wg, math.sqrt(d0) - reach, th, q))
     # the tabulated C_m(alpha) of a free attitude, from G's tail (layout.G_CM_N)
     ncm = int(G[G_CM_N]) if free else 0
     cmt = ncm > 0
@@ -264,11 +252,12 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     hdp = dt
     rejected = False
     a1x = a1z = qd1 = 0.0
+    ae = (V, kk, g, hk, hcd0)
+    phys = ((tb, tcl, tcd), co, (cmt, cmb, cmc))
     if dp:
         _v, _w, _q, _c, _s, a1x, a1z, qd1, f = _dp_stage(
-            (px, pz, vx, vz, q, c0, s0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-            (V, kk, g, hk, hcd0), cmode, (tb, tcl, tcd), (km, dl, munk, cmq0, csd, lh),
-            (cmt, cmb, cmc), turbulent, (dxg, row, bufs, nbuf, gust_table, rngs, gst, Z),
+            (px, pz, vx, vz, q, c0, s0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+            ae, cmode, phys[0], phys[1], phys[2], turbulent, gs, flow, fl,
         )  # fmt: skip
         flags |= f
     while t < t_max - 1e-12:
@@ -277,61 +266,10 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             h = t_max - t
         qa = q  # (the pitch rate at the step's start: theta's path over the step)
         if dp:
-            # _free_dp_step's stages as a loop (one inlined stage, a seventh of the code to
-            # compile), each sum in its order and without its zero terms: the same arithmetic
-            K[0, 0] = vx - V
-            K[1, 0] = vz
-            K[2, 0] = a1x
-            K[3, 0] = a1z
-            K[4, 0] = q
-            K[5, 0] = qd1
-            y0 = (px, pz, vx, vz, q, c0, s0, t)
-            c1 = s1 = a7x = a7z = qd7 = 0.0
-            f = 0
-            for i in range(1, 7):
-                for r in range(6):
-                    acc = (h * _DP_A[i, 0]) * K[r, 0]
-                    for j in range(1, i):
-                        if _DP_A[i, j] != 0.0:
-                            acc = acc + (h * _DP_A[i, j]) * K[r, j]
-                    inc[r] = acc
-                vsx, vsz, qs, cs, ss, a_x, a_z, qd, fs = _dp_stage(
-                    y0, (_DP_C[i] * h, inc[0], inc[2], inc[3], inc[5], inc[4]),
-                    (V, kk, g, hk, hcd0), cmode, (tb, tcl, tcd), (km, dl, munk, cmq0, csd, lh),
-                    (cmt, cmb, cmc), turbulent,
-                    (dxg, row, bufs, nbuf, gust_table, rngs, gst, Z),
-                )  # fmt: skip
-                f |= fs
-                K[0, i] = vsx - V
-                K[1, i] = vsz
-                K[2, i] = a_x
-                K[3, i] = a_z
-                K[4, i] = qs
-                K[5, i] = qd
-                if i == 6:
-                    p1x = px + inc[0]
-                    p1z = pz + inc[1]
-                    v1x = vsx
-                    v1z = vsz
-                    dth = inc[4]
-                    th1 = th + dth
-                    q1 = qs
-                    c1 = cs
-                    s1 = ss
-                    a7x = a_x
-                    a7z = a_z
-                    qd7 = qd
-            for r in range(6):
-                acc = (h * _DP_E[0]) * K[r, 0]
-                for j in range(2, 7):
-                    acc = acc + (h * _DP_E[j]) * K[r, j]
-                inc[r] = acc  # (the error estimates, in the order of the states)
-            num, den = _dp_err(
-                (inc[0], inc[1], inc[2], inc[3], inc[4], inc[5]),
-                (px, pz, vx, vz, th, q),
-                (p1x, p1z, v1x, v1z, th1, q1),
-                tol,
-            )
+            p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, k7, num, den, f = _run_one_dp_step(
+                (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), (t, h, tol), ae, cmode,
+                phys, (turbulent, gs, flow, fl), (K, inc),
+            )  # fmt: skip
             ok = not (num > den) or h <= _H_MIN  # (the step is taken)
             hdp = _dp_next(h, num, den, rejected or not ok, hmax)
             if not ok:
@@ -339,9 +277,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                 continue
             rejected = False
             flags |= f
-            a1x = a7x
-            a1z = a7z
-            qd1 = qd7
+            a1x, a1z, qd1 = k7
             c0 = c1
             s0 = s1
             if abs(dth) > _TURN_MAX:
@@ -349,64 +285,11 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                 s0 = math.sin(th1)
             q = q1
         else:
-            # --- classical RK4 on (p, v) (and (theta, q) when free); gusts at the stage's earth x.
-            # Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the
-            # previous stage's rates; the sums accumulate k1 + 2 k2 + 2 k3 + k4 as _rk4_sum does.
-            # A free attitude's stages take the cos and sin of their theta by turning those of the
-            # step's start (:func:`_turn`), and the step's end turns them on by the step's change
-            # of theta (from libm after a turn of more than _TURN_MAX): no libm call in the lanes'
-            # step loop (:func:`_lane_free_step`).
-            a_x = a_z = kx = qs = qd = 0.0
-            skx = skz = sax = saz = sq = sqd = 0.0
-            cs = c0
-            ss = s0
-            for s in range(4):
-                ch = h if s == 3 else 0.5 * h
-                if s == 0:
-                    vsx = vx
-                    vsz = vz
-                    xs = px + V * t
-                    qs = q
-                else:
-                    vsx = _stage(vx, ch, a_x)
-                    vsz = _stage(vz, ch, a_z)
-                    xs = _stage_x(px, t, V, ch, kx)
-                    cs, ss = _turn(c0, s0, ch * qs)  # (theta + ch q of the previous stage)
-                    qs = _stage(q, ch, qd)
-                if turbulent:
-                    ug, wg = _gust_at(xs, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
-                if free:
-                    a_x, a_z, qd, f = _free_rhs(
-                        vsx, vsz, ug, wg, (qs, ss, cs), kk, cmode, (g, hk, hcd0),
-                        (tb, tcl, tcd), (km, dl, munk, cmq0, csd, lh), (cmt, cmb, cmc),
-                    )  # fmt: skip
-                else:
-                    a_x, a_z, _sa, _ca, _cl, _cd, _wn, f = _rhs(
-                        vsx, vsz, ug, wg, (kk, cl, cd), (mode != 0, sth, cth), mode,
-                        (g, hk, hcd0), (tb, tcl, tcd),
-                    )  # fmt: skip
-                flags |= f
-                kx = vsx - V
-                skx = _rk4_acc(skx, s, kx)
-                skz = _rk4_acc(skz, s, vsz)
-                sax = _rk4_acc(sax, s, a_x)
-                saz = _rk4_acc(saz, s, a_z)
-                sq = _rk4_acc(sq, s, qs)
-                sqd = _rk4_acc(sqd, s, qd)
-            h6 = h / 6.0
-            p1x = px + h6 * skx
-            p1z = pz + h6 * skz
-            v1x = vx + h6 * sax
-            v1z = vz + h6 * saz
-            th1 = th
-            if free:
-                dth = h6 * sq
-                th1 = th + dth
-                c0, s0 = _turn(c0, s0, dth)
-                if abs(dth) > _TURN_MAX:
-                    c0 = math.cos(th1)
-                    s0 = math.sin(th1)
-                q = q + h6 * sqd
+            p1x, p1z, v1x, v1z, th1, q, c0, s0, f = _run_one_rk4_step(
+                (px, pz, vx, vz, th, q, c0, s0), (t, h), ae, (mode, cmode, free),
+                (cl, cd, sth, cth), phys, (turbulent, gs, flow, fl),
+            )  # fmt: skip
+            flags |= f
         q0x = vx - V
         q0z = vz
         q1x = v1x - V
@@ -438,19 +321,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         n0x = n1x
         n0z = n1z
         if nrec > 0 and steps < nrec:
-            rec[steps, R_T] = t
-            rec[steps, R_X] = px
-            rec[steps, R_Z] = pz
-            rec[steps, R_VX] = vx
-            rec[steps, R_VZ] = vz
-            if turbulent:
-                ug, wg = _gust_at(px + V * t, dxg, bufs, nbuf, gust_table, row, rngs, gst, Z)
-            rec[steps, R_UG] = ug if turbulent else 0.0
-            rec[steps, R_WG] = wg if turbulent else 0.0
-            rec[steps, R_CLEARANCE] = math.sqrt(d1) - reach
-            if rec.shape[1] >= NREC:
-                rec[steps, R_THETA] = th
-                rec[steps, R_Q] = q
+            ug, wg = _air_at(px, pz, px + _door(t, V)[0], turbulent, gs, FLOW_NONE, fl)
+            _record(rec, steps, (t, px, pz, vx, vz, ug, wg, math.sqrt(d1) - reach, th, q))
         # --- termination: aft of the trailing edge by more than R + 1 m ---
         if ca * px + sa * pz < x_lim:
             break
@@ -465,6 +337,179 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     if best <= reach:
         flags |= FLAG_IMPACT
     return flags
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _record(rec, j, row):
+    """Row j of a trajectory's record: ``row`` in the columns ``R_*``.
+
+    ``row`` = (t, x, z, vx, vz, u_g, w_g, clearance, theta, q); theta and q only in a record
+    of NREC columns.
+    """
+    rec[j, R_T] = row[0]
+    rec[j, R_X] = row[1]
+    rec[j, R_Z] = row[2]
+    rec[j, R_VX] = row[3]
+    rec[j, R_VZ] = row[4]
+    rec[j, R_UG] = row[5]
+    rec[j, R_WG] = row[6]
+    rec[j, R_CLEARANCE] = row[7]
+    if rec.shape[1] >= NREC:
+        rec[j, R_THETA] = row[8]
+        rec[j, R_Q] = row[9]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
+    """One classical RK4 step of :func:`run_one` on (p, v), and (theta, q) when free.
+
+    Stage s starts from the step's state advanced by ch = 0, h/2, h/2, h along the previous
+    stage's rates, with the air at its point (:func:`stochsep.core.air._air_at`); the sums
+    accumulate k1 + 2 k2 + 2 k3 + k4 as :func:`_rk4_sum` does. A free attitude's stages take
+    the cos and sin of their theta by turning those of the step's start (:func:`_turn`), and
+    the step's end turns them on by the step's change of theta (from libm after a turn of more
+    than _TURN_MAX): no libm call in the lanes' step loop (:func:`_lane_free_step`).
+
+    ``y`` = (px, pz, vx, vz, theta, q, c0, s0) at the step's start, ``tt`` = (t, h), ``ae`` =
+    (V, kk, g, hk, hcd0), ``modes`` = (mode, cmode, free), ``coefs`` = (cl, cd, sth, cth) (the
+    row's constant coefficients and held attitude), ``phys`` = (tab, co, cmtab), ``air`` =
+    (gusty, gs, flow, fl) (:func:`_air_at`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1,
+    the cos and sin of theta1, and the stages' flags.
+    """
+    px, pz, vx, vz, th, q, c0, s0 = y
+    t, h = tt
+    V, kk, g, hk, hcd0 = ae
+    mode, cmode, free = modes
+    cl, cd, sth, cth = coefs
+    gusty, gs, flow, fl = air
+    flags = 0
+    a_x = a_z = kx = kz = qs = qd = 0.0
+    skx = skz = sax = saz = sq = sqd = 0.0
+    cs = c0
+    ss = s0
+    for s in range(4):
+        ch = h if s == 3 else 0.5 * h
+        if s == 0:
+            vsx = vx
+            vsz = vz
+            pxs = px
+            pzs = pz
+            xs = px + _door(t, V)[0]
+            qs = q
+        else:
+            vsx = _stage(vx, ch, a_x)
+            vsz = _stage(vz, ch, a_z)
+            pxs = _stage(px, ch, kx)
+            pzs = _stage(pz, ch, kz)
+            xs = _stage_x(px, t, V, ch, kx)
+            cs, ss = _turn(c0, s0, ch * qs)  # (theta + ch q of the previous stage)
+            qs = _stage(q, ch, qd)
+        ug, wg = _air_at(pxs, pzs, xs, gusty, gs, flow, fl)
+        if free:
+            a_x, a_z, qd, f = _free_rhs(
+                vsx, vsz, ug, wg, (qs, ss, cs), kk, cmode, (g, hk, hcd0), phys[0], phys[1],
+                phys[2],
+            )  # fmt: skip
+        else:
+            a_x, a_z, _sa, _ca, _cl, _cd, _wn, f = _rhs(
+                vsx, vsz, ug, wg, (kk, cl, cd), (mode != 0, sth, cth), mode, (g, hk, hcd0),
+                phys[0],
+            )  # fmt: skip
+        flags |= f
+        _xd, _zd, vdx, vdz = _door(t + ch, V)
+        kx = vsx - vdx
+        kz = vsz - vdz
+        skx = _rk4_acc(skx, s, kx)
+        skz = _rk4_acc(skz, s, kz)
+        sax = _rk4_acc(sax, s, a_x)
+        saz = _rk4_acc(saz, s, a_z)
+        sq = _rk4_acc(sq, s, qs)
+        sqd = _rk4_acc(sqd, s, qd)
+    h6 = h / 6.0
+    th1 = th
+    if free:
+        dth = h6 * sq
+        th1 = th + dth
+        c0, s0 = _turn(c0, s0, dth)
+        if abs(dth) > _TURN_MAX:
+            c0 = math.cos(th1)
+            s0 = math.sin(th1)
+        q = q + h6 * sqd
+    return px + h6 * skx, pz + h6 * skz, vx + h6 * sax, vz + h6 * saz, th1, q, c0, s0, flags
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _run_one_dp_step(y, k1, tt, ae, cmode, phys, air, scratch):
+    """One Dormand-Prince 5(4) step of :func:`run_one`: :func:`_free_dp_step` as a stage loop.
+
+    One inlined stage (:func:`_dp_stage`, a seventh of the code to compile), each sum in its
+    order and without its zero terms: the same arithmetic as the lanes' step. ``y`` = (px, pz,
+    vx, vz, theta, q, c0, s0) at the step's start, ``k1`` = (a1x, a1z, qd1) its rates (first
+    same as last), ``tt`` = (t, h, tol), ``ae`` = (V, kk, g, hk, hcd0), ``phys`` = (tab, co,
+    cmtab), ``air`` = (gusty, gs, flow, fl) as :func:`_dp_stage`'s, ``scratch`` = (K, inc): the
+    stages' rates (6, 7) and a stage's increments (6,). Returns the end state p1x, p1z, v1x, v1z, theta1, q1,
+    its cos and sin, the change of theta, the end's rates (a7x, a7z, qd7), the error as num,
+    den (:func:`_dp_err`) and the stages' flags.
+    """
+    px, pz, vx, vz, th, q, c0, s0 = y
+    a1x, a1z, qd1 = k1
+    t, h, tol = tt
+    V = ae[0]
+    gusty, gs, flow, fl = air
+    K, inc = scratch
+    K[0, 0] = vx - V
+    K[1, 0] = vz
+    K[2, 0] = a1x
+    K[3, 0] = a1z
+    K[4, 0] = q
+    K[5, 0] = qd1
+    y0 = (px, pz, vx, vz, q, c0, s0, t)
+    p1x = p1z = v1x = v1z = th1 = q1 = dth = 0.0
+    c1 = s1 = a7x = a7z = qd7 = 0.0
+    f = 0
+    for i in range(1, 7):
+        for r in range(6):
+            acc = (h * _DP_A[i, 0]) * K[r, 0]
+            for j in range(1, i):
+                if _DP_A[i, j] != 0.0:
+                    acc = acc + (h * _DP_A[i, j]) * K[r, j]
+            inc[r] = acc
+        vsx, vsz, qs, cs, ss, a_x, a_z, qd, fs = _dp_stage(
+            y0, (_DP_C[i] * h, inc[0], inc[1], inc[2], inc[3], inc[5], inc[4]),
+            ae, cmode, phys[0], phys[1], phys[2], gusty, gs, flow, fl,
+        )  # fmt: skip
+        f |= fs
+        K[0, i] = vsx - V
+        K[1, i] = vsz
+        K[2, i] = a_x
+        K[3, i] = a_z
+        K[4, i] = qs
+        K[5, i] = qd
+        if i == 6:
+            p1x = px + inc[0]
+            p1z = pz + inc[1]
+            v1x = vsx
+            v1z = vsz
+            dth = inc[4]
+            th1 = th + dth
+            q1 = qs
+            c1 = cs
+            s1 = ss
+            a7x = a_x
+            a7z = a_z
+            qd7 = qd
+    for r in range(6):
+        acc = (h * _DP_E[0]) * K[r, 0]
+        for j in range(2, 7):
+            acc = acc + (h * _DP_E[j]) * K[r, j]
+        inc[r] = acc  # (the error estimates, in the order of the states)
+    num, den = _dp_err(
+        (inc[0], inc[1], inc[2], inc[3], inc[4], inc[5]),
+        (px, pz, vx, vz, th, q),
+        (p1x, p1z, v1x, v1z, th1, q1),
+        tol,
+    )
+    return p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, (a7x, a7z, qd7), num, den, f
 
 
 @njit(cache=True, error_model="numpy")

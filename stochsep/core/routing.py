@@ -2,15 +2,18 @@
 
 Each row's inputs give it a set of *features* (:func:`row_features`: the attitude held on
 Hoerner's model, turbulence, the attitude free, tabulated aerodynamics, a tabulated C_m, no
-step to take). Each variant declares the features it can run (:data:`VARIANTS`); the reference
+step to take, the aircraft's flow field). Each variant declares the features it can run (:data:`VARIANTS`); the reference
 kernel (:func:`stochsep.core.reference.run_column`) runs every row. A row goes to the lane
 family whose widest variant holds all its features, else to the reference kernel; a column
 block of the held-attitude family goes to the first of its variants that holds the union of
 its rows' features. The route is written into the row (``I[I_ROUTE]``) and the lanes load only
 the rows of their own route, so a row can reach no variant that lacks one of its features.
 
-A new per-row input (a flow field, a moving aircraft) is a new feature bit set in
-:func:`row_features`: until a variant declares it, its rows run on the reference kernel.
+A new per-row input is a new feature bit set in :func:`row_features`: until a variant declares
+it, its rows run on the reference kernel. The aircraft's flow field (:data:`FEAT_FLOW`) was the
+first: the horseshoe vortex's calm rows of mode 0 run on the plain lanes compiled with it
+(``plain_flow``, a family of its own), every other row with a flow field on the reference
+kernel (a surveyed table's rows all: :data:`FEAT_FLOW_TABLE`).
 """
 
 from __future__ import annotations
@@ -20,7 +23,10 @@ from typing import NamedTuple
 import numpy as np
 
 from stochsep.core.layout import (
+    FLOW_HORSESHOE,
+    FLOW_NONE,
     G_CM_N,
+    G_FLOW,
     G_TMAX,
     I_LEVEL,
     I_MODE,
@@ -31,6 +37,7 @@ from stochsep.core.layout import (
     MODE_HOERNER,
     MODE_TABLE,
     ROUTE_COLUMNS,
+    ROUTE_FLOW,
     ROUTE_FREE,
     ROUTE_LANES,
 )
@@ -50,6 +57,10 @@ FEAT_CM_TABLE = 16
 FEAT_NO_STEP = 32
 #: an aerodynamic mode no variant knows
 FEAT_UNKNOWN_MODE = 64
+#: the aircraft's flow field at the store, the horseshoe vortex (G_FLOW; theory §4.4)
+FEAT_FLOW = 128
+#: the aircraft's flow field from a surveyed table (or a model no variant knows)
+FEAT_FLOW_TABLE = 256
 
 #: the features of each aerodynamic mode
 MODE_FEATURES = {
@@ -80,12 +91,13 @@ VARIANTS: tuple[Variant, ...] = (
     Variant("turb", ROUTE_LANES, FEAT_TURB),
     Variant("general", ROUTE_LANES, FEAT_HELD_HOERNER | FEAT_TURB),
     Variant("free", ROUTE_FREE, FEAT_FREE),
+    Variant("plain_flow", ROUTE_FLOW, FEAT_FLOW),
 )
 
 #: the widest variant of each lane family: a row goes to the first family whose widest holds it
 FAMILIES: tuple[tuple[int, int], ...] = tuple(
     (route, max(v.features for v in VARIANTS if v.route == route))
-    for route in (ROUTE_LANES, ROUTE_FREE)
+    for route in (ROUTE_LANES, ROUTE_FREE, ROUTE_FLOW)
 )
 
 
@@ -109,6 +121,10 @@ def row_features(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> np.ndarray:
         feats |= (feats & FEAT_FREE != 0) * FEAT_CM_TABLE
     if not 0.0 < G[G_TMAX] - 1e-12:
         feats |= FEAT_NO_STEP
+    if G[G_FLOW] == FLOW_HORSESHOE:
+        feats |= FEAT_FLOW
+    elif G[G_FLOW] != FLOW_NONE:
+        feats |= FEAT_FLOW_TABLE
     return feats
 
 

@@ -61,6 +61,34 @@ properties:
             maximum: 100
             default: null
             description: "when set, the z_A of both chord ends (m); the key the calibration fits"
+      flow_field:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "the aircraft's steady flow (the wing's downwash) at the store, added to the air it flies through (theory §4.4)"
+        properties:
+          model: {enum: [none, horseshoe, table], default: none, description: "none: the free stream (the paper's, bit for bit); horseshoe: one horseshoe vortex of the wing (aircraft.wing, aircraft.door_station); table: a surveyed (u, w)/V over (x_A, z_A), optionally over the aircraft's C_L (aircraft.flow_field.table)"}
+          table:
+            type: [string, "null"]
+            maxLength: 4096
+            default: null
+            description: "CSV (x_m, z_m, u_over_v, w_over_v, optionally cl) or NetCDF (u_over_v, w_over_v over x, z in m, optionally cl) survey of the flow at the door's station; required by model table; relative paths are tried from the config file's folder"
+      wing:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "the wing's horseshoe vortex (aircraft.flow_field.model horseshoe; theory §4.4)"
+        properties:
+          span: {type: number, exclusiveMinimum: 0, maximum: 100, default: 40.41, description: "wing span b (m); the vortex span is b' = pi b / 4 (elliptic loading)"}
+          quarter_chord:
+            type: array
+            items: {type: number, minimum: -50, maximum: 50}
+            minItems: 2
+            maxItems: 2
+            default: [9.0, 3.0]
+            description: "the wing's quarter chord, where the bound vortex lies, (x_A, z_A) from the door (m) [assumption]"
+          core_radius: {type: number, minimum: 0, maximum: 10, default: 0.5, description: "vortex core radius r_c (m): the Biot-Savart law regularised within it [assumption]"}
+      door_station: {type: number, minimum: 0, maximum: 50, default: 2.1, description: "the door's lateral station y_A from the plane of symmetry (m), where the flow field is evaluated; with the horseshoe inboard of its tip, < pi b / 8 [assumption]"}
   atmosphere:
     type: object
     default: {}
