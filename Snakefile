@@ -19,6 +19,7 @@ include: "workflow/rules/fields.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/calibrate.smk"
 include: "workflow/rules/release.smk"
+include: "workflow/rules/aircraft_models.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/report.smk"
 

@@ -122,6 +122,16 @@ calibrate:
   agreement: 0.002        # m, largest accepted |fitted - configured| height
   grid: null              # null = the envelope grid above
 
+aircraft_models:          # the study under each aircraft model, each recalibrated (stochsep.aircraft_models)
+  enabled: true
+  models: [paper, downwash]   # paper (the free stream) | downwash (aircraft.flow_field.model horseshoe)
+  grid: null              # null = the envelope grid above (the main run's)
+  realizations: null      # null = envelope.realizations
+  release:                # the release limits of every model (release_limit's axis and estimators)
+    target: 0.01
+    levels: [none, strong]
+    budget: null          # null = release_limit.monte_carlo.budget
+
 figures:
   examples:
     - {store: II, airspeed: 75.0, alpha: 55.0}

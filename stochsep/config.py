@@ -311,6 +311,9 @@ def _check_stages(cfg: dict[str, Any]) -> None:
                 f"config key 'calibrate.key': {cal['key']!r} is not allowed; expected the dotted "
                 "name of a numeric config key (such as aircraft.tail.height)"
             )
+    from stochsep.aircraft_models import check_section  # light; it imports this module
+
+    check_section(cfg)
     sens = cfg["sensitivity"]
     for name, design in sens["designs"].items() if sens["enabled"] else ():
         for i, s in enumerate(design.get("stores", stores) if design["kind"] == "relative" else []):

@@ -1302,7 +1302,7 @@ def trajectory(
 
 
 #: the kernel paths :func:`warm` compiles: each is one numba entry point with what it links
-KERNEL_PATHS = ("calm", "general", "turbulent", "trajectory", "steered", "free")
+KERNEL_PATHS = ("calm", "general", "turbulent", "trajectory", "steered", "free", "flow")
 
 
 def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
@@ -1314,7 +1314,9 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
     reference kernel; ``steered``: the reference kernel's parallel driver, which runs
     :func:`evaluate` with ``innovations`` and the rows no lane takes (tabulated aerodynamics,
     a free attitude in turbulence); ``free``: the free-attitude lane variant (calm rows with
-    ``aero.hold: free``, the free-pitch stage). Each path compiles only
+    ``aero.hold: free``, the free-pitch stage); ``flow``: the plain lane variant with the
+    aircraft's flow field (calm constant-angle rows with ``aircraft.flow_field.model:
+    horseshoe``; its other rows run on the reference kernel). Each path compiles only
     what it links, so that two processes can warm disjoint sets at once (the pipeline's compile
     step). Returns the wall seconds per path, in the order given.
     """
@@ -1333,6 +1335,8 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
     cfg = load_config(None)
     held = load_config({**cfg, "aero": {**cfg["aero"], "hold": "pitch_attitude"}})
     free = load_config({**cfg, "aero": {**cfg["aero"], "hold": "free"}})
+    ac = {**cfg["aircraft"], "flow_field": {"model": "horseshoe", "table": None}}
+    flow = load_config({**cfg, "aircraft": ac})
     seconds: dict[str, float] = {}
     for path in paths:
         t0 = time.perf_counter()
@@ -1344,6 +1348,8 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
             evaluate(samples("strong"), cfg)
         elif path == "free":
             evaluate(samples("none"), free)
+        elif path == "flow":
+            evaluate(samples("none"), flow)
         elif path == "trajectory":
             trajectory(cfg, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
         else:

@@ -52,6 +52,7 @@ __all__ = [
     "rule_params",
     "run_config",
     "run_trajectories",
+    "step_aircraft_models",
     "step_calibrate",
     "step_compile",
     "step_evaluate",
@@ -421,6 +422,7 @@ def step_summary(
     release: str | None = None,
     temperature: str | None = None,
     free_pitch: str | None = None,
+    aircraft_models: str | None = None,
 ) -> None:
     """``results/<study>/summary.md``: headline numbers beside the paper's.
 
@@ -441,6 +443,9 @@ def step_summary(
         release=open_dataset(release, what="release limit") if release else None,
         temperature=open_dataset(temperature, what="temperature scan") if temperature else None,
         free_pitch=open_dataset(free_pitch, what="free pitch") if free_pitch else None,
+        aircraft_models=(
+            open_dataset(aircraft_models, what="aircraft models") if aircraft_models else None
+        ),
         main_run=MAIN_RUN,
     )
     with atomic_path(output) as tmp:
@@ -468,6 +473,29 @@ def step_release_limit(
     log(
         f"release limit: {int(ds['n_calls'].sum()):,} trajectories in "
         f"{time.perf_counter() - t0:.1f} s -> {netcdf}"
+    )
+
+
+def step_aircraft_models(
+    params: Sequence[str], netcdf: str, figures: Sequence[str], threads: int = 1
+) -> None:
+    """The study under each aircraft model: ``aircraft_models/aircraft_models.nc`` and a figure.
+
+    See :func:`stochsep.aircraft_models.aircraft_models_study`.
+    """
+    from stochsep.aircraft_models import aircraft_models_study
+    from stochsep.plots import plot_aircraft_models, save_figure
+
+    cfg = config_from_params(params)
+    t0 = time.perf_counter()
+    ds = aircraft_models_study(cfg, threads=threads, progress=True)
+    write_netcdf(ds, netcdf)
+    for path in figures:
+        save_figure(plot_aircraft_models(ds), path)
+    log(
+        f"aircraft models {ds.attrs['models']}: tail heights "
+        + ", ".join(f"{float(h):+.4f} m" for h in ds["tail_height"].values)
+        + f"; {time.perf_counter() - t0:.1f} s -> {netcdf}"
     )
 
 
@@ -547,8 +575,8 @@ def step_free_pitch(
 #: 88.0-105.0 s wall against 78.0-92.8 s for this one (3 runs each, every path, this 2-core
 #: machine). Leaf functions that two groups share, such as the parameter fill, compile in both.
 _WARM_GROUPS = {
-    True: (("calm", "general", "free"), ("turbulent", "trajectory", "steered")),
-    False: (("calm", "turbulent"), ("trajectory", "steered", "free")),
+    True: (("calm", "general", "free"), ("turbulent", "trajectory", "steered", "flow")),
+    False: (("calm", "turbulent"), ("trajectory", "steered", "free", "flow")),
 }
 
 
@@ -574,7 +602,9 @@ def warm_paths(cfg: Mapping[str, Any] | None) -> tuple[str, ...]:
     warmed only where rows with ``aero.hold: free`` are in the config (a study, variant or
     design that the scattered evaluate jobs run). The free-pitch stage (``free_pitch``) is one
     job: it compiles the variant itself, beside the other jobs, rather than on the compile
-    step's critical path. ``None``: every path.
+    step's critical path. The flow-field lanes (``flow``) are warmed where the horseshoe runs:
+    an ``aircraft.flow_field`` in the config or an aircraft model with the downwash
+    (``aircraft_models``). ``None``: every path.
     """
     if cfg is None:
         return KERNEL_PATHS
@@ -583,7 +613,30 @@ def warm_paths(cfg: Mapping[str, Any] | None) -> tuple[str, ...]:
         skip.add("general")
     if not _holds(cfg, "free"):
         skip.add("free")
+    if not _flows(cfg):
+        skip.add("flow")
     return tuple(p for p in KERNEL_PATHS if p not in skip)
+
+
+def _flows(cfg: Mapping[str, Any]) -> bool:
+    """Whether a study runs the horseshoe anywhere: its config tree, or an aircraft model's."""
+
+    def tree(node: Any) -> bool:
+        if isinstance(node, Mapping):
+            ff = node.get("flow_field")
+            if isinstance(ff, Mapping) and ff.get("model") == "horseshoe":
+                return True
+            return any(tree(v) for v in node.values())
+        if isinstance(node, list | tuple):
+            return any(tree(v) for v in node)
+        return False
+
+    from stochsep.aircraft_models import EFFECTS, MODELS
+
+    am = cfg.get("aircraft_models") or {}
+    models = am.get("models", ()) if am.get("enabled") else ()
+    effects = {e for m in models for e in MODELS.get(m, ())}
+    return tree(cfg) or any(EFFECTS[e][2] == "horseshoe" for e in effects)
 
 
 def _warm(paths: str) -> list[str]:

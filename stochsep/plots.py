@@ -24,6 +24,7 @@ from matplotlib.patches import Circle, Polygon, Rectangle
 from stochsep.io import atomic_path
 
 __all__ = [
+    "plot_aircraft_models",
     "plot_attitude",
     "plot_free_pitch",
     "plot_release",
@@ -531,4 +532,120 @@ def plot_sobol(sobol: xr.Dataset, *, title: str | None = None) -> Figure:
     axes[0, 0].legend(fontsize=7)
     if title:
         fig.suptitle(title)
+    return fig
+
+
+def plot_aircraft_models(ds: xr.Dataset) -> Figure:
+    """Table 2, the turbulence effects and the release limits under each aircraft model.
+
+    Left: every Table 2 cell (store × turbulence level) per model with its interval
+    (``ci_lower`` to ``ci_upper``: the discretisation estimate of a calm cell, the Monte Carlo
+    interval of a turbulent one), the paper's value as a black bar. Middle: every turbulence
+    effect (turbulent − calm on the same points) per model with its paired interval (± z s.e.
+    at the dataset's ``confidence``), the paper's (its Table 2 differences) as black bars.
+    Right: the release limits at the dataset's target per store and level, per model, each
+    with its interval from ``release_limit`` up to ``release_limit_upper`` (an open end drawn
+    to the axis' edge, ▲; a limit below the axis ▼).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.aircraft_models.aircraft_models_study`'s result.
+    """
+    from statistics import NormalDist
+
+    from stochsep.paper import FIGURE3_NO_RISK_BELOW_KTAS, KNOT
+
+    z = NormalDist().inv_cdf(0.5 + float(ds.attrs.get("confidence", 0.95)) / 2)
+    models = [str(m) for m in ds["model"].values]
+    colours = [f"C{i}" for i in range(len(models))]
+    width = 0.7 / max(len(models), 1)
+    fig = _figure(figsize=(15.0, 4.4), layout="constrained")
+    ax_p, ax_e, ax_v = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.4, 1.1, 0.9]})
+
+    def value(var: str, m: str | None, s: str, lv: str) -> float:
+        sel = {"store": s, "turbulence": lv} | ({"model": m} if m is not None else {})
+        return 100.0 * float(ds[var].sel(sel))
+
+    def offset(i: int) -> float:
+        return (i - (len(models) - 1) / 2) * width
+
+    cells = [(str(s), str(lv)) for s in ds["store"].values for lv in ds["turbulence"].values]
+    turb = [(s, lv) for s, lv in cells if lv != "none"]
+    for ax, keys in ((ax_p, cells), (ax_e, turb)):
+        x = np.arange(len(keys), dtype=float)
+        for i, (m, col) in enumerate(zip(models, colours, strict=True)):
+            if ax is ax_p:
+                y = np.array([value("impact_probability", m, s, lv) for s, lv in keys])
+                lo = y - np.array([value("ci_lower", m, s, lv) for s, lv in keys])
+                hi = np.array([value("ci_upper", m, s, lv) for s, lv in keys]) - y
+            else:
+                y = np.array([value("turbulence_effect", m, s, lv) for s, lv in keys])
+                lo = hi = z * np.array([value("turbulence_effect_se", m, s, lv) for s, lv in keys])
+            ax.errorbar(
+                x + offset(i), y, yerr=[lo, hi], fmt="o", color=col, markersize=4, capsize=2,
+                label=m,
+            )  # fmt: skip
+        if ax is ax_p:
+            ref = [value("paper_probability", None, s, lv) for s, lv in keys]
+        else:
+            ref = [
+                value("paper_probability", None, s, lv)
+                - value("paper_probability", None, s, "none")
+                if "none" in ds["turbulence"].values
+                else np.nan
+                for s, lv in keys
+            ]
+        ax.plot(x, ref, "_", color="k", markersize=16, markeredgewidth=2, label="paper (Table 2)")
+        ax.set_xticks(x, [f"{s}\n{lv}" for s, lv in keys], fontsize=7)
+        ax.legend(fontsize=7, loc="best")
+    ax_e.axhline(0.0, color="0.6", linewidth=0.8)
+    ax_p.set_ylabel("envelope impact probability (%)")
+    ax_p.set_title(
+        f"Table 2, each model recalibrated on store {ds.attrs['calibration_store']} "
+        f"({ds.attrs['calibration_level']})",
+        fontsize=9,
+    )
+    ax_e.set_ylabel("turbulence effect (points)")
+    ax_e.set_title(
+        f"turbulent − calm on the same points, paired {100 * float(ds.attrs.get('confidence', 0.95)):g} % "
+        "interval",
+        fontsize=9,
+    )
+    v = ds["airspeed"].values
+    v0, v1 = float(v[0]), float(v[-1])
+    groups = [
+        (str(s), str(lv))
+        for s in ds["release_store"].values
+        for lv in ds["release_turbulence"].values
+    ]
+    xg = np.arange(len(groups), dtype=float)
+    for i, (m, col) in enumerate(zip(models, colours, strict=True)):
+        for k, (s, lv) in enumerate(groups):
+            sel = {"model": m, "release_store": s, "release_turbulence": lv}
+            lim = float(ds["release_limit"].sel(sel))
+            up = float(ds["release_limit_upper"].sel(sel))
+            a = lim if np.isfinite(lim) else v0
+            b = up if np.isfinite(up) else v1
+            xk = xg[k] + offset(i)
+            ax_v.plot([xk, xk], [a, b], "-", color=col, linewidth=3, alpha=0.5)
+            marker = "o" if np.isfinite(lim) else "v"
+            ax_v.plot([xk], [a], marker, color=col, markersize=5, label=m if k == 0 else None)
+            if not np.isfinite(up):
+                ax_v.plot([xk], [b], "^", color=col, markersize=5)
+    v_paper = FIGURE3_NO_RISK_BELOW_KTAS * KNOT
+    ax_v.axhline(v_paper, color="0.5", linestyle=":", linewidth=1.0)
+    ax_v.text(
+        xg[0] - 0.45, v_paper, " paper: no risk below ~110 KTAS (calm)", fontsize=6,
+        ha="left", va="bottom", color="0.4",
+    )  # fmt: skip
+    ax_v.set_xticks(xg, [f"{s}\n{lv}" for s, lv in groups], fontsize=7)
+    ax_v.set_ylim(v0 - 1.0, v1 + 1.0)
+    ax_v.set_ylabel("release limit (m/s)")
+    ax_v.set_title(
+        f"release limit at P ≤ {float(ds['target']):g} (●), bar: its interval",
+        fontsize=8,
+    )
+    ax_v.legend(fontsize=7, loc="lower right")
+    fig.suptitle("The study under each aircraft model, each recalibrated", fontsize=10)
     return fig

@@ -33,6 +33,7 @@ from stochsep.errors import InputError
 
 __all__ = [
     "Z95",
+    "cell_weights",
     "envelope_estimates",
     "flyable_mean",
     "masked_trapezoid_weights",
@@ -225,6 +226,50 @@ def _flyable_weights(
     return np.asarray(np.outer(wv, wa).ravel()[env])
 
 
+def _cell_weights(
+    stats: xr.Dataset, shape: tuple[int, int] | None, env: np.ndarray, fly: np.ndarray
+) -> np.ndarray:
+    """Quadrature weights of one (store, level) cell's points at envelope positions ``env``.
+
+    Over the whole envelope where every point is flyable (``fly``), else over the flyable ones
+    (a grid's flyable airspeeds, a random design's flyable points); sums to 1.
+    """
+    if fly.all():
+        w = point_weights(stats, env)
+        return np.asarray(w / w.sum())
+    if shape is None:
+        return np.where(fly, 1.0 / max(int(fly.sum()), 1), 0.0)
+    return _flyable_grid_weights(shape, env, fly)
+
+
+def cell_weights(stats: xr.Dataset, store: str, level: str) -> tuple[np.ndarray, np.ndarray]:
+    """The points of one (store, level) cell and the weights :func:`envelope_estimates` gives them.
+
+    Parameters
+    ----------
+    stats : xarray.Dataset
+        Per-point statistics, as for :func:`envelope_estimates`.
+    store, level : str
+        The cell.
+
+    Returns
+    -------
+    rows : ndarray of int
+        Positions along ``point`` of the cell's points.
+    weights : ndarray
+        Their quadrature weights (sum 1; 0 on unflyable points, all NaN where none is
+        flyable): the cell's probability is ``sum(weights * p_point[rows])``.
+    """
+    from stochsep.study import flyable_counts
+
+    m = (np.asarray(stats["store"].values).astype(str) == store) & (
+        np.asarray(stats["turbulence"].values).astype(str) == level
+    )
+    env = np.asarray(stats["envelope_point"].values, dtype=np.int64)[m]
+    fly = flyable_counts(stats)[0][m] > 0
+    return np.flatnonzero(m), _cell_weights(stats, _grid_shape(stats), env, fly)
+
+
 def envelope_estimates(stats: xr.Dataset) -> pd.DataFrame:
     """Envelope impact probability of every (store, level), with labelled errors.
 
@@ -291,14 +336,12 @@ def envelope_estimates(stats: xr.Dataset) -> pd.DataFrame:
             w_all = point_weights(stats, env[m])
             w_all = w_all / w_all.sum()
             flyable_fraction = float(np.sum(w_all[fly[m]]))
+            w = _cell_weights(stats, shape, env[m], fly[m])
             if fly[m].all():
-                w = w_all
                 wc = coarse[env[m]] if coarse is not None else None
             elif shape is None:
-                w = np.where(fly[m], 1.0 / max(int(fly[m].sum()), 1), 0.0)
                 wc = None
             else:
-                w = _flyable_grid_weights(shape, env[m], fly[m])
                 wc = _flyable_coarse_weights(shape, env[m], fly[m])
             if not fly[m].any():
                 p = se = float("nan")

@@ -57,6 +57,7 @@ __all__ = [
     "clopper_pearson",
     "estimate_cell",
     "monte_carlo_counts",
+    "release_limit_upper",
     "release_limits",
     "release_settings",
     "release_study",
@@ -522,6 +523,49 @@ def release_limits(
                         f"airspeed {airspeeds[0]:g} m/s"
                     )
     return limits, reasons
+
+
+def release_limit_upper(ds: xr.Dataset) -> xr.DataArray:
+    """The other end of each release limit's interval: the first airspeed proven above target.
+
+    The stage's limit (``release_limit``) is the highest airspeed up to which every airspeed
+    has ``ci_upper`` <= target. Above it the cells are either undecided or ``ci_lower`` >
+    target; the first airspeed above the limit with ``ci_lower`` > target is this bound (the
+    first of the axis where the limit is NaN). Where P rises with airspeed, the airspeed at
+    which P reaches the target lies between the two: ``[release_limit,
+    release_limit_upper]`` is the limit's interval, at the stage's confidence at either end, and
+    no narrower than the airspeed step.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`release_study`'s result.
+
+    Returns
+    -------
+    xarray.DataArray
+        Over (``store``, ``turbulence``, ``target``), m/s; +inf where no airspeed of the axis
+        above the limit has ``ci_lower`` > target.
+    """
+    lo = ds["ci_lower"].transpose("store", "turbulence", "airspeed").values
+    lim = ds["release_limit"].transpose("store", "turbulence", "target").values
+    v = np.asarray(ds["airspeed"].values, dtype=float)
+    targets = np.asarray(ds["target"].values, dtype=float)
+    out = np.full(lim.shape, np.inf)
+    for i, j, q in np.ndindex(*lim.shape):
+        above = (lo[i, j] > targets[q]) & ~(v <= lim[i, j])  # NaN limit: every airspeed
+        if above.any():
+            out[i, j, q] = v[int(np.argmax(above))]
+    return xr.DataArray(
+        out,
+        dims=("store", "turbulence", "target"),
+        coords={k: ds[k] for k in ("store", "turbulence", "target")},
+        attrs={
+            "units": "m s-1",
+            "long_name": "lowest airspeed above release_limit with ci_lower > target (inf: none "
+            "on the axis); [release_limit, this] is the limit's interval",
+        },
+    )
 
 
 def release_study(

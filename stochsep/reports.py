@@ -34,13 +34,18 @@ from stochsep import paper
 __all__ = [
     "POOR_LOO",
     "IndexFinding",
+    "aircraft_models_section",
+    "calm_cell_sentences",
     "curvature_section",
     "flyable_envelope_sentences",
     "index_finding",
+    "model_pairs",
     "ranking_text",
+    "release_limit_sentences",
     "sensitivity_summary",
     "study_summary",
     "table2_section",
+    "turbulence_effect_sentences",
 ]
 
 #: A PCE leave-one-out error above this is reported as a poor surrogate whose ranking carries
@@ -657,6 +662,7 @@ def study_summary(
     release: Any = None,
     temperature: Any = None,
     free_pitch: Any = None,
+    aircraft_models: Any = None,
     main_run: str = "envelope",
     n_paper: int = paper.N_TRAJECTORIES,
 ) -> str:
@@ -678,6 +684,8 @@ def study_summary(
         The temperature scan (:func:`temperature_section`).
     free_pitch : xarray.Dataset, optional
         The free-attitude envelope (:func:`free_pitch_section`).
+    aircraft_models : xarray.Dataset, optional
+        The study under each aircraft model (:func:`aircraft_models_section`).
     """
     main = table[table["run"] == main_run]
     var = table[table["run"] != main_run]
@@ -749,6 +757,8 @@ def study_summary(
         lines += temperature_section(temperature, main)
     if free_pitch is not None:
         lines += free_pitch_section(free_pitch)
+    if aircraft_models is not None:
+        lines += aircraft_models_section(aircraft_models)
     if sensitivity:
         lines += ["", sensitivity.strip()]
     return "\n".join(lines) + "\n"
@@ -1072,4 +1082,397 @@ def _calibration_lines(cal: Mapping[str, Any], main: Any) -> list[str]:
     lines.append(
         "- Residuals of the other Table 2 cells (ours − paper, points): " + ", ".join(res) + "."
     )
+    return lines
+
+
+# ---------------------------------------------------------------- the aircraft models
+#: The aircraft's effects whose questions the section asks (issue #30), in its words.
+AIRCRAFT_EFFECTS = {
+    "downwash": "the wing's downwash",
+    "plunge": "the aircraft's plunge in the same turbulence",
+}
+
+
+def model_pairs(ds: Any, effect: str) -> list[tuple[str, str]]:
+    """The pairs (without, with) of models that differ by ``effect`` alone.
+
+    ``ds`` is :func:`stochsep.aircraft_models.aircraft_models_study`'s result; a model's
+    effects are its ``effect_on`` flags. An effect the dataset does not know (not run) has no
+    pair.
+    """
+    if effect not in [str(e) for e in ds["effect"].values]:
+        return []
+    on = {
+        str(m): {str(e) for e in ds["effect"].values if int(ds["effect_on"].sel(model=m, effect=e))}
+        for m in ds["model"].values
+    }
+    return [(a, b) for a in on for b in on if effect not in on[a] and on[b] == on[a] | {effect}]
+
+
+def _not_run(ds: Any, effect: str, question: str) -> str:
+    models = ", ".join(f"`{m}`" for m in ds["model"].values)
+    return (
+        f"**{AIRCRAFT_EFFECTS.get(effect, effect).capitalize()}**: not yet run. No two models of "
+        f"this study differ by it alone (models: {models}), so {question} is not answered here."
+    )
+
+
+def _cell(ds: Any, var: str, model: str, store: str, level: str) -> float:
+    return float(ds[var].sel(model=model, store=store, turbulence=level))
+
+
+def calm_cell_sentences(ds: Any, effect: str = "downwash") -> list[str]:
+    """Whether ``effect`` brings the calm Table 2 cells nearer the paper's, computed.
+
+    For every pair of models that differ by ``effect`` alone and every store but the
+    calibration's (whose calm cell each model is fitted to): the cell without and with the
+    effect beside the paper's, *nearer* when its distance to the paper shrinks, and whether
+    the change exceeds the two cells' discretisation estimates together.
+
+    Returns
+    -------
+    list of str
+        Markdown bullets; one sentence saying the effect was not run where no pair exists.
+    """
+    pairs = model_pairs(ds, effect)
+    if not pairs:
+        return [
+            "- "
+            + _not_run(ds, effect, "whether it brings the calm cells nearer the paper's Table 2")
+        ]
+    cal = str(ds.attrs.get("calibration_store", ""))
+    out = []
+    for a, b in pairs:
+        nearer: list[str] = []
+        further: list[str] = []
+        same: list[str] = []
+        for st in (str(s) for s in ds["store"].values):
+            pp = float(ds["paper_probability"].sel(store=st, turbulence="none"))
+            if st == cal or not math.isfinite(pp):
+                continue
+            x, y = (100 * _cell(ds, "impact_probability", m, st, "none") for m in (a, b))
+            dx, dy = (100 * _cell(ds, "discretisation", m, st, "none") for m in (a, b))
+            p = 100 * pp
+            off_x, off_y = round(abs(x - p), 2), round(abs(y - p), 2)  # as printed
+            verdict = (
+                "nearer" if off_y < off_x else "further from" if off_y > off_x else "no nearer"
+            )
+            {"nearer": nearer, "further from": further}.get(verdict, same).append(st)
+            beyond = abs(y - x) > dx + dy
+            out.append(
+                f"- {AIRCRAFT_EFFECTS.get(effect, effect).capitalize()} (`{a}` → `{b}`) moves "
+                f"store {st}'s calm cell from {x:.2f} % to {y:.2f} % (paper {p:.2f} %): "
+                f"**{verdict}** the paper ({off_x:.2f} → {off_y:.2f} points off), a change of "
+                f"{y - x:+.2f} points, {'more' if beyond else 'less'} than the two "
+                f"discretisation estimates together (± {dx:.2f}, ± {dy:.2f})."
+            )
+        n = len(nearer) + len(further) + len(same)
+        if n:
+            out.append(
+                f"- So `{b}` brings {len(nearer)} of the {n} calm cells that are not fitted "
+                "nearer the paper"
+                + (f" ({_and([f'store {s}' for s in nearer])})" if nearer else "")
+                + (f" and moves {_and([f'store {s}' for s in further])} further" if further else "")
+                + (f", leaving {_and([f'store {s}' for s in same])} as far" if same else "")
+                + f"; store {cal}'s is the calibration's in both models."
+            )
+    return out
+
+
+def _z(ds: Any) -> float:
+    from statistics import NormalDist
+
+    return NormalDist().inv_cdf(0.5 + float(ds.attrs.get("confidence", 0.95)) / 2)
+
+
+def turbulence_effect_sentences(ds: Any, effect: str) -> list[str]:
+    """Whether ``effect`` shrinks or grows the turbulence effect, and changes its sign, computed.
+
+    For every pair of models that differ by ``effect`` alone and every turbulent cell: the
+    change of the turbulence effect between them against its paired standard error
+    (``effect_change_se``). A cell's effect *grows* (*shrinks*) where the change's interval
+    (at the dataset's ``confidence``) excludes 0 and the effect's size rises (falls); it
+    *changes sign* where both effects are distinguishable from zero and their signs differ.
+    Where one of the two is not distinguishable from zero, its sign there is open.
+
+    Returns
+    -------
+    list of str
+        Markdown bullets; one saying the effect was not run where no pair exists.
+    """
+    pairs = model_pairs(ds, effect)
+    name = AIRCRAFT_EFFECTS.get(effect, effect).capitalize()
+    if not pairs:
+        return [
+            "- "
+            + _not_run(
+                ds,
+                effect,
+                "whether it shrinks or grows the turbulence effect, or changes its sign anywhere,",
+            )
+        ]
+    z = _z(ds)
+    out = []
+    for a, b in pairs:
+        grows: list[str] = []
+        shrinks: list[str] = []
+        same: list[str] = []
+        flips: list[str] = []
+        open_: list[str] = []
+        reversed_: list[str] = []
+        for st in (str(s) for s in ds["store"].values):
+            for lv in (str(x) for x in ds["turbulence"].values if x != "none"):
+                ea, eb = (_cell(ds, "turbulence_effect", m, st, lv) for m in (a, b))
+                if not _finite(ea, eb):
+                    continue
+                d = float(ds["effect_change"].sel(model=b, base_model=a, store=st, turbulence=lv))
+                se = float(
+                    ds["effect_change_se"].sel(model=b, base_model=a, store=st, turbulence=lv)
+                )
+                label = f"{st}/{lv} ({100 * ea:+.2f} → {100 * eb:+.2f})"
+                sa, sb = (
+                    bool(int(ds["effect_significant"].sel(model=m, store=st, turbulence=lv)))
+                    for m in (a, b)
+                )
+                flipped = sa and sb and (ea > 0) != (eb > 0)
+                if flipped:
+                    flips.append(f"{st}/{lv}")
+                elif not (sa and sb):
+                    open_.append(f"{st}/{lv}")
+                if abs(d) <= z * se:
+                    same.append(label)
+                elif flipped:
+                    reversed_.append(label)
+                elif abs(eb) > abs(ea):
+                    grows.append(label)
+                else:
+                    shrinks.append(label)
+        n = len(grows) + len(shrinks) + len(reversed_) + len(same)
+        parts = [
+            f"grows it in {len(grows)} of the {n} turbulent cells"
+            + (f" ({', '.join(grows)})" if grows else "")
+        ]
+        parts.append(
+            f"shrinks it in {len(shrinks)}" + (f" ({', '.join(shrinks)})" if shrinks else "")
+        )
+        if reversed_:
+            parts.append(f"reverses it in {len(reversed_)} ({', '.join(reversed_)})")
+        parts.append(
+            f"changes it by no more than its paired {100 * float(ds.attrs.get('confidence', 0.95)):g} % "
+            f"interval in {len(same)}"
+        )
+        sign = (
+            f"It **changes the sign** of the turbulence effect in {_and(flips)}, where both "
+            "effects are distinguishable from zero."
+            if flips
+            else "It changes the sign of the turbulence effect **nowhere** where both effects "
+            "are distinguishable from zero"
+            + (
+                f"; in {_and(open_)} one of them is not, so the sign there is open."
+                if open_
+                else "."
+            )
+        )
+        out.append(
+            f"- {name} (`{a}` → `{b}`), turbulence effect in points: "
+            + "; ".join(parts)
+            + ". "
+            + sign
+        )
+    return out
+
+
+def _limit_text(lim: float, up: float, v0: float, v1: float) -> str:
+    lo = f"{lim:g}" if math.isfinite(lim) else f"< {v0:g}"
+    hi = f"{up:g}" if math.isfinite(up) else f"> {v1:g}"
+    head = f"{lim:g} m/s" if math.isfinite(lim) else "none on the axis"
+    return f"{head} ({lo}–{hi})"
+
+
+def _limit_bounds(lim: float, up: float) -> tuple[float, float]:
+    return (lim if math.isfinite(lim) else -math.inf), up
+
+
+def release_limit_sentences(ds: Any, effect: str) -> list[str]:
+    """Whether ``effect`` moves a release limit by more than its interval, computed.
+
+    For every pair of models that differ by ``effect`` alone, every store and level of the
+    limits: the limit without and with the effect, each with its interval [``release_limit``,
+    ``release_limit_upper``]; the effect moves a limit *by more than its interval* where the
+    two intervals do not overlap.
+
+    Returns
+    -------
+    list of str
+        Markdown bullets; one saying the effect was not run where no pair exists.
+    """
+    pairs = model_pairs(ds, effect)
+    name = AIRCRAFT_EFFECTS.get(effect, effect).capitalize()
+    if not pairs:
+        return [
+            "- "
+            + _not_run(ds, effect, "whether it moves a release limit by more than its interval")
+        ]
+    v = ds["airspeed"].values
+    v0, v1 = float(v[0]), float(v[-1])
+    out = []
+    for a, b in pairs:
+        moved: list[str] = []
+        within: list[str] = []
+        for st in (str(s) for s in ds["release_store"].values):
+            for lv in (str(x) for x in ds["release_turbulence"].values):
+                sel = {"release_store": st, "release_turbulence": lv}
+                la, lb = (float(ds["release_limit"].sel(model=m, **sel)) for m in (a, b))
+                ua, ub = (float(ds["release_limit_upper"].sel(model=m, **sel)) for m in (a, b))
+                (xa, ya), (xb, yb) = _limit_bounds(la, ua), _limit_bounds(lb, ub)
+                shift = f"{lb - la:+g} m/s" if _finite(la, lb) else "a shift off the axis"
+                text = (
+                    f"store {st} {lv} {_limit_text(la, ua, v0, v1)} → "
+                    f"{_limit_text(lb, ub, v0, v1)}, {shift}"
+                )
+                (moved if xa > yb or xb > ya else within).append(text)
+        n = len(moved) + len(within)
+        out.append(
+            f"- {name} (`{a}` → `{b}`) moves {len(moved)} of the {n} release limits at "
+            f"P ≤ {_target_label(float(ds['target']))} by more than their intervals (the two "
+            "intervals do not overlap)"
+            + (": " + "; ".join(moved) if moved else "")
+            + (f". Within their intervals: {'; '.join(within)}." if within else ".")
+        )
+    return out
+
+
+def aircraft_models_section(ds: Any) -> list[str]:
+    """The summary's section on the aircraft models, every sentence computed from ``ds``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`stochsep.aircraft_models.aircraft_models_study`'s result.
+
+    Returns
+    -------
+    list of str
+        Markdown lines: the models and their recalibrated tail heights; Table 2 per model
+        beside the paper's with the turbulence effects; the release limits with their
+        intervals; and the answers to the three questions (:func:`calm_cell_sentences`,
+        :func:`turbulence_effect_sentences`, :func:`release_limit_sentences`), each saying
+        "not yet run" for an effect no pair of models isolates.
+    """
+    models = [str(m) for m in ds["model"].values]
+    conf = 100 * float(ds.attrs.get("confidence", 0.95))
+    cal_st, cal_lv = ds.attrs["calibration_store"], ds.attrs["calibration_level"]
+    target = 100 * float(ds.attrs["calibration_target"])
+    lines = [
+        "",
+        "## The aircraft's own effects: the study under each aircraft model",
+        "",
+        "Each model switches on some of the aircraft's effects beyond the paper ("
+        + "; ".join(f"`{m}`: {ds['model_keys'].sel(model=m).item()}" for m in models)
+        + f"). Each is recalibrated: `{ds.attrs['calibration_key']}` is fitted again (the "
+        f"`calibrate` rule's scan and bisection) so that store {cal_st} ({cal_lv}) gives the "
+        f"paper's {target:.2f} %, because the paper's lost Figure 2 (the aircraft's geometry) "
+        f"is what the calibration stands for. Envelope: {ds.attrs['design_note']}. Every model "
+        "runs the same random streams (the same gusts), so a change between two models carries "
+        "the paired standard error of their per-trajectory differences.",
+        "",
+        f"| model | tail height (m) | store {cal_st}, {cal_lv} (%) |",
+        "|---|---|---|",
+    ]
+    for m in models:
+        lines.append(
+            f"| {m} | {float(ds['tail_height'].sel(model=m)):+.3f} | "
+            f"{100 * float(ds['calibrated_probability'].sel(model=m)):.2f} |"
+        )
+    lines += [
+        "",
+        "Impact probability (%) beside the paper's Table 2: a calm cell ± its discretisation "
+        "estimate, a turbulent one ± its Monte Carlo s.e.; then the turbulence effect (points, "
+        "turbulent − calm on the same points) ± its paired s.e. (* where its "
+        f"{conf:g} % interval excludes 0).",
+        "",
+        "| store | turbulence | paper's Table 2 | " + " | ".join(models) + " |",
+        "|---|---|---|" + "---|" * len(models),
+    ]
+    for st in (str(s) for s in ds["store"].values):
+        for lv in (str(x) for x in ds["turbulence"].values):
+            pp = float(ds["paper_probability"].sel(store=st, turbulence=lv))
+            cells = []
+            for m in models:
+                p = 100 * _cell(ds, "impact_probability", m, st, lv)
+                if lv == "none":
+                    cells.append(f"{p:.2f} ± {100 * _cell(ds, 'discretisation', m, st, lv):.2f}")
+                    continue
+                e = 100 * _cell(ds, "turbulence_effect", m, st, lv)
+                se = 100 * _cell(ds, "turbulence_effect_se", m, st, lv)
+                star = (
+                    " *"
+                    if int(ds["effect_significant"].sel(model=m, store=st, turbulence=lv))
+                    else ""
+                )
+                cells.append(
+                    f"{p:.2f} ± {100 * _cell(ds, 'mc_se', m, st, lv):.2f}; effect "
+                    f"{e:+.2f} ± {se:.2f}{star}"
+                )
+            lines.append(
+                f"| {st} | {lv} | {'—' if not math.isfinite(pp) else f'{100 * pp:.2f}'} | "
+                + " | ".join(cells)
+                + " |"
+            )
+    v = ds["airspeed"].values
+    v0, v1 = float(v[0]), float(v[-1])
+    rconf = 100 * float(ds.attrs["release_confidence"])
+    lines += [
+        "",
+        f"Release limits at P ≤ {_target_label(float(ds['target']))} (m/s; the release-limit "
+        f"stage's estimators, budget {int(ds.attrs['release_budget']):,} trajectories per "
+        f"airspeed): the highest airspeed of the axis {v0:g}–{v1:g} m/s whose {rconf:g} % "
+        "upper bound, and every lower airspeed's, stays below the target; in brackets its "
+        "interval, up to the first airspeed above it whose lower bound exceeds the target. The "
+        f"paper (Figure 3) finds no risk below about {paper.FIGURE3_NO_RISK_BELOW_KTAS:g} KTAS "
+        f"({paper.FIGURE3_NO_RISK_BELOW_KTAS * paper.KNOT:.1f} m/s) without turbulence."
+        + (
+            f" The aircraft cannot fly below {float(ds.attrs['lowest_flyable_airspeed']):g} m/s "
+            "(its level-flight trim), so a limit below that has no safe release airspeed."
+            if "lowest_flyable_airspeed" in ds.attrs
+            else ""
+        ),
+        "",
+        "| store | turbulence | " + " | ".join(models) + " |",
+        "|---|---|" + "---|" * len(models),
+    ]
+    for st in (str(s) for s in ds["release_store"].values):
+        for lv in (str(x) for x in ds["release_turbulence"].values):
+            sel = {"release_store": st, "release_turbulence": lv}
+            lines.append(
+                f"| {st} | {lv} | "
+                + " | ".join(
+                    _limit_text(
+                        float(ds["release_limit"].sel(model=m, **sel)),
+                        float(ds["release_limit_upper"].sel(model=m, **sel)),
+                        v0,
+                        v1,
+                    )
+                    for m in models
+                )
+                + " |"
+            )
+    lines += [
+        "",
+        "**Does the aircraft's plunge shrink or grow the turbulence effect, and does it change "
+        "its sign anywhere?** (and what the downwash does to it)",
+        "",
+        *turbulence_effect_sentences(ds, "plunge"),
+        *turbulence_effect_sentences(ds, "downwash"),
+        "",
+        f"**Does downwash bring the calm cells of the stores other than {cal_st} nearer the "
+        "paper?**",
+        "",
+        *calm_cell_sentences(ds, "downwash"),
+        "",
+        "**Does either move a release limit by more than its interval?**",
+        "",
+        *release_limit_sentences(ds, "downwash"),
+        *release_limit_sentences(ds, "plunge"),
+    ]
     return lines

@@ -188,6 +188,22 @@ RULE_SECTIONS: dict[str, tuple[str, ...]] = {
         "temperature",
     ),
     "free_pitch": (*PHYSICS, "stores", "envelope.airspeed", "envelope.alpha", "free_pitch"),
+    "aircraft_models": (
+        *PHYSICS,
+        "stores",
+        "envelope",
+        "fields.confidence",
+        "fields.interval",
+        "statistics",
+        "calibrate.target",
+        "calibrate.store",
+        "calibrate.level",
+        "calibrate.bracket",
+        "calibrate.tolerance",
+        "calibrate.grid",
+        "release_limit",
+        "aircraft_models",
+    ),
 }
 
 

@@ -79,3 +79,17 @@ def test_the_free_variant_is_warmed_only_where_evaluate_jobs_run_a_free_attitude
     cfg["variants"] = {"free": {"aero": {"hold": "free"}}}
     assert "free" in warm_paths(cfg)
     assert "free" in warm_paths(stochsep.load_config("config/free.yaml"))
+
+
+def test_the_flow_field_lanes_are_warmed_only_where_the_horseshoe_runs():
+    cfg = stochsep.load_config("config/config.yaml")
+    assert "flow" in warm_paths(cfg)  # (the default study's aircraft models: the downwash)
+    off = stochsep.load_config(
+        {**cfg, "aircraft_models": {**cfg["aircraft_models"], "enabled": False}}
+    )
+    assert "flow" not in warm_paths(off)
+    ac = {**off["aircraft"], "flow_field": {"model": "horseshoe", "table": None}}
+    assert "flow" in warm_paths(stochsep.load_config({**off, "aircraft": ac}))
+    assert "flow" in warm_paths(
+        {**off, "variants": {"dw": {"aircraft": {"flow_field": {"model": "horseshoe"}}}}}
+    )

@@ -506,7 +506,15 @@ def test_default_study_builds_its_dag(tmp_path):
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     out = proc.stdout + proc.stderr
-    for rule in ("evaluate", "impact_field", "calibrate", "sobol", "pce", "summary"):
+    for rule in (
+        "evaluate",
+        "impact_field",
+        "calibrate",
+        "aircraft_models",
+        "sobol",
+        "pce",
+        "summary",
+    ):
         assert rule in out
 
 

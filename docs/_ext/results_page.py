@@ -43,6 +43,7 @@ FIGURES = (
     Figure("figures/release_limit.png", "release_limit.rst"),
     Figure("figures/temperature.png", "temperature.rst"),
     Figure("figures/free_pitch.png", "free_pitch.rst"),
+    Figure("figures/aircraft_models.png", "aircraft_models.rst"),
     Figure("figures/sobol_indices.png", "sobol_figure.rst"),
     Figure("figures/indicator_measures.png", "indicator.rst"),
 )

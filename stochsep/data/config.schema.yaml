@@ -421,6 +421,45 @@ properties:
         properties:
           airspeed: {type: integer, minimum: 2, maximum: 100000}
           alpha: {type: integer, minimum: 2, maximum: 100000}
+  aircraft_models:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "the study under each aircraft model, each recalibrated on the calibrate case (rule aircraft_models, stochsep.aircraft_models; issue #30)"
+    properties:
+      enabled: {type: boolean, default: false, description: "run the aircraft_models rule: aircraft_models/aircraft_models.nc, figures/aircraft_models.png, a summary section; the default study enables it"}
+      models:
+        type: array
+        items: {type: string}
+        minItems: 1
+        uniqueItems: true
+        default: [paper, downwash]
+        description: "aircraft models, each a set of the aircraft's effects beyond the paper (stochsep.aircraft_models.MODELS): paper (none: aircraft.flow_field.model none), downwash (the wing's horseshoe vortex: aircraft.flow_field.model horseshoe); a model this version does not run is refused"
+      grid:
+        type: [object, "null"]
+        default: null
+        description: "envelope grid of every model's calibration and Table 2; null = the study's envelope.grid (the main run's)"
+        additionalProperties: false
+        required: [airspeed, alpha]
+        properties:
+          airspeed: {type: integer, minimum: 2, maximum: 100000}
+          alpha: {type: integer, minimum: 2, maximum: 100000}
+      realizations: {type: [integer, "null"], minimum: 1, default: null, description: "turbulence realisations per envelope point; null = envelope.realizations (the main run's)"}
+      release:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "the release limits of every model (the release_limit stage's axis, confidence and estimators)"
+        properties:
+          target: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.01, description: "target probability of a tail strike of the limits"}
+          levels:
+            type: array
+            items: {enum: [none, weak, moderate, strong]}
+            minItems: 1
+            uniqueItems: true
+            default: [none, strong]
+            description: "turbulence levels of the limits"
+          budget: {type: [integer, "null"], minimum: 8192, maximum: 33554432, default: null, description: "largest Monte Carlo sample of one airspeed cell; null = release_limit.monte_carlo.budget"}
   figures:
     type: object
     default: {}

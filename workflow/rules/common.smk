@@ -31,6 +31,7 @@ CALIBRATE = STUDY_CONFIG["calibrate"]["enabled"]
 RELEASE = STUDY_CONFIG["release_limit"]["enabled"]
 TEMPERATURE = STUDY_CONFIG["temperature"]["enabled"]
 FREE_PITCH = STUDY_CONFIG["free_pitch"]["enabled"]
+AIRCRAFT_MODELS = STUDY_CONFIG["aircraft_models"]["enabled"]
 # Marker of the compiled-kernel cache, warmed once before the scattered jobs start.
 KERNELS = f"{R}/logs/compile_kernels.txt"
 # Runs whose per-trajectory records are kept (config section `records`).
@@ -112,6 +113,12 @@ def final_outputs():
             f"{R}/figures/release_limit.png",
             f"{R}/figures/release_limit.svg",
         ]
+    if AIRCRAFT_MODELS:
+        out += [
+            f"{R}/aircraft_models/aircraft_models.nc",
+            f"{R}/figures/aircraft_models.png",
+            f"{R}/figures/aircraft_models.svg",
+        ]
     for fig in FIGURE_OF_VARIANT:
         out += [f"{R}/figures/{fig}.png", f"{R}/figures/{fig}.svg"]
     if SENSITIVITY:
@@ -169,6 +176,8 @@ def summary_inputs(wildcards):
         inputs["temperature"] = f"{R}/temperature/temperature.nc"
     if FREE_PITCH:
         inputs["free_pitch"] = f"{R}/free_pitch/free_pitch.nc"
+    if AIRCRAFT_MODELS:
+        inputs["aircraft_models"] = f"{R}/aircraft_models/aircraft_models.nc"
     return inputs
 
 

@@ -14,4 +14,5 @@ step_summary(
     release=snakemake.input.get("release"),
     temperature=snakemake.input.get("temperature"),
     free_pitch=snakemake.input.get("free_pitch"),
+    aircraft_models=snakemake.input.get("aircraft_models"),
 )
