@@ -70,7 +70,7 @@ MODELS: dict[str, tuple[str, ...]] = {
     "downwash": ("downwash",),
 }
 
-#: Models of issue #30 that need an effect not implemented yet, and what they wait for.
+#: Aircraft models that need an effect not implemented yet, and what they wait for.
 NOT_YET: dict[str, str] = {
     "plunge": "the aircraft's plunge in the same turbulence (aircraft.gust_response: plunge)",
     "downwash+plunge": "the aircraft's plunge in the same turbulence (aircraft.gust_response: "
@@ -104,7 +104,7 @@ def check_section(cfg: Mapping[str, Any]) -> None:
     ------
     ConfigError
         A model this version does not know (the message names the key, the models it runs
-        and, for a model of issue #30 not implemented yet, what it waits for); where the
+        and, for a model not implemented yet, what it waits for); where the
         section is enabled, a calibration store that is not one of the study's stores.
     """
     sec = cfg["aircraft_models"]

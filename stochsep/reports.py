@@ -1086,7 +1086,7 @@ def _calibration_lines(cal: Mapping[str, Any], main: Any) -> list[str]:
 
 
 # ---------------------------------------------------------------- the aircraft models
-#: The aircraft's effects whose questions the section asks (issue #30), in its words.
+#: The aircraft's effects whose questions the section asks, in its words.
 AIRCRAFT_EFFECTS = {
     "downwash": "the wing's downwash",
     "plunge": "the aircraft's plunge in the same turbulence",

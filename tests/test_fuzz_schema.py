@@ -34,12 +34,14 @@ from stochsep import ConfigError
 from stochsep.config import _LOADED, schema
 
 #: the optional lists and mappings that default to null, given (a variant, stores of the
-#: stages, the calibration grid), so that their keys have an entry to probe
+#: stages, the calibration's and the aircraft models' grids), so that their keys have an entry
+#: to probe
 EXTRAS: dict[str, Any] = {
     "variants": {"v": {"stores": ["I"], "levels": ["none"]}},
     "release_limit": {"stores": ["I"]},
     "free_pitch": {"stores": ["I"]},
     "calibrate": {"grid": {"airspeed": 61, "alpha": 181}},
+    "aircraft_models": {"grid": {"airspeed": 61, "alpha": 181}},
 }
 #: the defaults of every key, with the extras
 BASE = {k: v for k, v in stochsep.load_config(EXTRAS).items() if k != _LOADED}
@@ -298,6 +300,8 @@ UNBOUNDED: dict[str, str] = {
     "temperature.step": "too large or too small: 3 to 121 offsets (_check_ranges)",
     "calibrate.key": "a dotted key: checked to name a numeric key when calibrate is enabled",
     "calibrate.store": "a store name: checked against stores when calibrate is enabled",
+    "aircraft_models.models[0]": "a model name: checked at load against the models this version "
+    "runs (stochsep.aircraft_models.MODELS) and those it names as not yet implemented",
     "calibrate.bracket[0]": "in the units of calibrate.key, whatever they are; must rise",
     "calibrate.bracket[1]": "as calibrate.bracket[0]",
     "calibrate.tolerance": "key units; one wider than the bracket ends the bisection at once",

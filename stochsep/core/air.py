@@ -120,7 +120,7 @@ def _with_flow(px, pz, ug, wg, model, fl):
     """
     if model == FLOW_NONE:
         return ug, wg
-    fx, fz = _flow_earth(px, pz, model, fl)
+    fx, fz = _flow_earth(px, pz, model, fl)  # (out of line: see _flow_earth)
     return ug + fx, wg + fz
 
 

@@ -173,12 +173,16 @@ def _flow_model(xa, za, model, fl):
     return 0.0, 0.0
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _flow_earth(px, pz, model, fl):
     """The flow (m/s, earth axes) at the door-relative earth position (px, pz) (m).
 
     :func:`_flow_model` at the point turned into aircraft axes, x_A = ca px + sa pz, z_A = -sa
-    px + ca pz, its velocity turned back into earth axes.
+    px + ca pz, its velocity turned back into earth axes. Out of line: numba's inliner copies a
+    callee's whole body into every call site before the branches of a variant's constants are
+    pruned; inlined, this body at every stage of every variant made the plain lanes' compile
+    2.7 times as long (37.8 s against 14.0 s at 9d0309a, cold, one thread). The price: the
+    horseshoe's lanes call it at every stage and do not vectorise (0.38 of the calm rate).
     """
     ca = fl[2]
     sa = fl[3]

@@ -425,7 +425,7 @@ properties:
     type: object
     default: {}
     additionalProperties: false
-    description: "the study under each aircraft model, each recalibrated on the calibrate case (rule aircraft_models, stochsep.aircraft_models; issue #30)"
+    description: "the study under each aircraft model, each recalibrated on the calibrate case (rule aircraft_models, stochsep.aircraft_models)"
     properties:
       enabled: {type: boolean, default: false, description: "run the aircraft_models rule: aircraft_models/aircraft_models.nc, figures/aircraft_models.png, a summary section; the default study enables it"}
       models:
@@ -444,7 +444,7 @@ properties:
         properties:
           airspeed: {type: integer, minimum: 2, maximum: 100000}
           alpha: {type: integer, minimum: 2, maximum: 100000}
-      realizations: {type: [integer, "null"], minimum: 1, default: null, description: "turbulence realisations per envelope point; null = envelope.realizations (the main run's)"}
+      realizations: {type: [integer, "null"], minimum: 1, maximum: 100000, default: null, description: "turbulence realisations per envelope point; null = envelope.realizations (the main run's)"}
       release:
         type: object
         default: {}
