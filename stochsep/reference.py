@@ -92,14 +92,12 @@ def reference_trajectory(
     V = airspeed
     k = rho * length * diameter / (2.0 * mass)
     R = 0.5 * math.hypot(length, diameter)
-    c, s = math.cos(pitch), math.sin(pitch)
+    air = None if flow is None else _earth_air(flow, pitch)
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
-        if flow is None:
+        if air is None:
             return _translation(y[2], y[3], V, k, cl, cd, g)
-        # the point into aircraft axes, the flow back into earth axes
-        u, w = flow(c * y[0] + s * y[1], c * y[1] - s * y[0])
-        ux, uz = c * u - s * w, s * u + c * w
+        ux, uz = air(y[0], y[1])
         d = _translation(y[2] - ux, y[3] - uz, V, k, cl, cd, g)
         return [y[2] - V, y[3], d[2], d[3]]
 
@@ -116,6 +114,23 @@ def reference_trajectory(
         rtol,
         atol,
     )
+
+
+def _earth_air(
+    flow: Callable[[float, float], tuple[float, float]], pitch: float
+) -> Callable[[float, float], tuple[float, float]]:
+    """The aircraft's flow as the air's velocity (earth axes) at a door-relative earth position.
+
+    ``flow(x_A, z_A)`` gives it in aircraft axes: the point is turned into them by ``pitch``
+    (rad), the velocity turned back (theory §4.4).
+    """
+    c, s = math.cos(pitch), math.sin(pitch)
+
+    def air(x: float, z: float) -> tuple[float, float]:
+        u, w = flow(c * x + s * z, c * z - s * x)
+        return c * u - s * w, s * u + c * w
+
+    return air
 
 
 def _translation(
@@ -323,13 +338,7 @@ def reference_free_trajectory(
     ReferenceResult
     """
     if flow is not None:
-        c, s = math.cos(pitch), math.sin(pitch)
-
-        def air(x: float, z: float) -> tuple[float, float]:
-            u, w = flow(c * x + s * z, c * z - s * x)
-            return c * u - s * w, s * u + c * w
-
-        release = {**release, "air": air}
+        release = {**release, "air": _earth_air(flow, pitch)}
     eq = free_equations(**release)
     R = 0.5 * math.hypot(release["length"], release["diameter"])
     return _closest(
