@@ -31,8 +31,9 @@ then shows the import and cache load.
 With ``--flow`` it prints only the cost of the aircraft's flow field (theory §4.4): the rate of
 ``stochsep.evaluate`` on the same calm samples without it, with the horseshoe vortex and with a
 surveyed table (``config/flow_table_example.csv``), and on strong-turbulence samples without it
-and with the horseshoe (whose turbulent rows run on the reference kernel), alternating in one
-process, each the best of ``--rounds`` rounds of 3 calls, and the ratios to the rate without it.
+and with the horseshoe (whose turbulent rows run on the reference kernel), with the aircraft's
+plunge (theory §4.5; on the reference kernel too) and with both, alternating in one process,
+each the best of ``--rounds`` rounds of 3 calls, and the ratios to the rate without them.
 
 With ``--compile-profile`` it prints only where the compile time of every kernel path goes
 (one fresh process, empty private cache): seconds per path, the share in LLVM, and the
@@ -119,11 +120,12 @@ def flow_field(rounds: int, threads: int, quick: bool) -> None:
 
     base = stochsep.load_config()
 
-    def with_flow(model: str) -> dict:
+    def with_flow(model: str, response: str = "none") -> dict:
         ff = {"model": model, "table": str(ROOT / "config" / "flow_table_example.csv")}
         if model != "table":
             ff["table"] = None
-        return stochsep.load_config({**base, "aircraft": {**base["aircraft"], "flow_field": ff}})
+        ac = {**base["aircraft"], "flow_field": ff, "gust_response": response}
+        return stochsep.load_config({**base, "aircraft": ac})
 
     n_calm = 20_000 if quick else 200_000
     n_turb = 5_000 if quick else 40_000
@@ -133,6 +135,8 @@ def flow_field(rounds: int, threads: int, quick: bool) -> None:
         "calm, table": (samples(n_calm), with_flow("table")),
         "strong": (samples(n_turb, turbulence="strong"), base),
         "strong, horseshoe": (samples(n_turb, turbulence="strong"), with_flow("horseshoe")),
+        "strong, plunge": (samples(n_turb, turbulence="strong"), with_flow("none", "plunge")),
+        "strong, both": (samples(n_turb, turbulence="strong"), with_flow("horseshoe", "plunge")),
     }
     for ds, cfg in cases.values():  # (compile each path first)
         stochsep.evaluate(ds.isel(sample=slice(0, 64)), cfg, threads=threads)
@@ -141,7 +145,10 @@ def flow_field(rounds: int, threads: int, quick: bool) -> None:
         for name, (ds, cfg) in cases.items():
             run = lambda ds=ds, cfg=cfg: stochsep.evaluate(ds, cfg, threads=threads)  # noqa: E731
             best[name] = min(best[name], _best(3, run))
-    print(f"== the aircraft's flow field: trajectories/s, best of {rounds} x 3 calls, one process")
+    print(
+        "== the aircraft's flow field and plunge: trajectories/s, best of "
+        f"{rounds} x 3 calls, one process"
+    )
     for name, (ds, _cfg) in cases.items():
         ref = "strong" if name.startswith("strong") else "calm"
         rate = ds.sizes["sample"] / best[name]

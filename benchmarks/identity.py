@@ -152,7 +152,7 @@ def run_paths(n: int) -> dict[str, dict[str, str]]:
 
     import stochsep
     from stochsep import engine
-    from stochsep.core import kernel
+    from stochsep.core import kernel, layout
 
     base = stochsep.load_config()
     tmp = Path(tempfile.mkdtemp(prefix="stochsep-identity-"))
@@ -256,8 +256,29 @@ def run_paths(n: int) -> dict[str, dict[str, str]]:
         out = np.zeros((kernel.NOUT, m))
         flags = np.zeros(m, np.int64)
         kernel.run_serial(*args, out, flags)
-        res[name] = {"out": _digest(out), "flags": _digest(flags)}
+        # (by row name: a row a tree does not have is new there, not a difference)
+        rows = {f"out.{r}": getattr(layout, r, None) for r in _OUT_ROWS}
+        res[name] = {k: _digest(out[j]) for k, j in rows.items() if j is not None}
+        res[name]["flags"] = _digest(flags)
+    if hasattr(layout, "G_PLUNGE"):
+        # the aircraft's plunge (theory §4.5): new against trees without it
+        def plunge(c):
+            return stochsep.load_config(
+                {**c, "aircraft": {**c["aircraft"], "gust_response": "plunge"}}
+            )
+
+        ev("plunge, mixed levels", mixed.isel(sample=slice(0, small)), plunge(const))
+        ev("plunge, free rk45, strong", free_strong.isel(sample=slice(0, small)), plunge(rk45))
+        res["trajectory, plunge"] = _dataset_hashes(
+            stochsep.trajectory(plunge(const), **one, turbulence="strong", seed=3)
+        )
     return res
+
+
+#: the kernel's output rows by name (those a tree lacks are skipped)
+_OUT_ROWS = (
+    "O_CLEARANCE", "O_T", "O_X", "O_Z", "O_T_END", "O_STEPS", "O_THETA", "O_VZA0", "O_DZA",
+)  # fmt: skip
 
 
 # ------------------------------------------------------------------ the command line

@@ -28,6 +28,7 @@ aircraft:                 # C-130H-like transport (theory §2.2) [assumption]
     quarter_chord: [9.0, 3.0]   # m (x_A, z_A) from the door
     core_radius: 0.5      # m
   door_station: 2.1       # m from the plane of symmetry, where the flow is evaluated [assumption]
+  gust_response: none     # none (the paper's undisturbed aircraft) | plunge (it moves in the same gusts; theory §4.5)
 
 atmosphere:
   density: 1.189          # kg/m^3 (the paper's value); null = ISA at altitude/isa_offset
@@ -124,7 +125,7 @@ calibrate:
 
 aircraft_models:          # the study under each aircraft model, each recalibrated (stochsep.aircraft_models)
   enabled: true
-  models: [paper, downwash]   # paper (the free stream) | downwash (aircraft.flow_field.model horseshoe)
+  models: [paper, downwash, plunge, downwash+plunge]   # paper | downwash (aircraft.flow_field.model horseshoe) | plunge (aircraft.gust_response plunge) | both
   grid: null              # null = the envelope grid above (the main run's)
   realizations: null      # null = envelope.realizations
   release:                # the release limits of every model (release_limit's axis and estimators)

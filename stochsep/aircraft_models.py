@@ -2,8 +2,10 @@
 
 The paper's aircraft only carries the door and the tail: the store falls through the free
 stream and the aircraft flies on undisturbed. An *aircraft model* switches on some of the
-aircraft's effects beyond the paper (:data:`EFFECTS`; theory §4.4): ``paper`` none of them,
-``downwash`` the wing's downwash at the store (``aircraft.flow_field.model: horseshoe``).
+aircraft's effects beyond the paper (:data:`EFFECTS`; theory §4.4, §4.5): ``paper`` none of
+them, ``downwash`` the wing's downwash at the store (``aircraft.flow_field.model:
+horseshoe``), ``plunge`` the aircraft moving in the same gusts (``aircraft.gust_response:
+plunge``), ``downwash+plunge`` both.
 For each model (:func:`aircraft_models_study`):
 
 1. **Recalibration.** The tail height (``aircraft.tail.height``) is fitted again so that the
@@ -54,6 +56,7 @@ __all__ = [
     "ModelsSettings",
     "aircraft_models_study",
     "check_section",
+    "clearance_change_sd",
     "model_config",
     "models_settings",
     "paired_change_se",
@@ -62,20 +65,19 @@ __all__ = [
 #: Each of the aircraft's effects beyond the paper: (config key, value off, value on).
 EFFECTS: dict[str, tuple[str, Any, Any]] = {
     "downwash": ("aircraft.flow_field.model", "none", "horseshoe"),
+    "plunge": ("aircraft.gust_response", "none", "plunge"),
 }
 
 #: Each aircraft model this version runs: the effects it switches on (every other one off).
 MODELS: dict[str, tuple[str, ...]] = {
     "paper": (),
     "downwash": ("downwash",),
+    "plunge": ("plunge",),
+    "downwash+plunge": ("downwash", "plunge"),
 }
 
 #: Aircraft models that need an effect not implemented yet, and what they wait for.
-NOT_YET: dict[str, str] = {
-    "plunge": "the aircraft's plunge in the same turbulence (aircraft.gust_response: plunge)",
-    "downwash+plunge": "the aircraft's plunge in the same turbulence (aircraft.gust_response: "
-    "plunge)",
-}
+NOT_YET: dict[str, str] = {}
 
 #: Trajectories evaluated at once (their per-trajectory strikes are kept for the pairing).
 CHUNK = 1 << 18
@@ -189,13 +191,13 @@ def _log(progress: bool, msg: str) -> None:
 
 def _envelope(
     design: xr.Dataset, cfg: Mapping[str, Any], threads: int | None
-) -> tuple[xr.Dataset, np.ndarray, np.ndarray]:
-    """The design's per-point statistics under ``cfg``, and every trajectory's strike and flyable.
+) -> tuple[xr.Dataset, np.ndarray, np.ndarray, np.ndarray]:
+    """The design's per-point statistics under ``cfg``; every trajectory's strike, flyable, clearance.
 
     The statistics are the evaluate jobs' (:func:`stochsep.study.evaluate_range`, gathered by
     :func:`stochsep.study.combine_partials` and :func:`stochsep.study.point_statistics`); the
     strikes (bool, one per trajectory, in trajectory order) are kept for the pairing of two
-    models and never written.
+    models, the clearances (m) for :func:`clearance_change_sd`; neither is written.
     """
     from stochsep.sampling import n_trajectories
     from stochsep.study import blocks, combine_partials, evaluate_range, point_statistics
@@ -203,6 +205,7 @@ def _envelope(
     n = n_trajectories(design)
     hits = np.zeros(n, dtype=bool)
     fly = np.zeros(n, dtype=bool)
+    clear = np.zeros(n)
     parts = []
     for lo, hi in blocks(0, n, CHUNK):
         part, rec = evaluate_range(design, cfg, lo, hi, records=("all", 1), threads=threads)
@@ -212,7 +215,40 @@ def _envelope(
         idx = np.asarray(rec["sample"].values, dtype=np.int64)
         hits[idx] = np.asarray(rec["impact"].values, dtype=bool)
         fly[idx] = np.asarray(rec["flyable"].values, dtype=bool)
-    return point_statistics(design, combine_partials(parts)), hits, fly
+        clear[idx] = np.asarray(rec["min_clearance"].values, dtype=float)
+    return point_statistics(design, combine_partials(parts)), hits, fly, clear
+
+
+def clearance_change_sd(
+    design: xr.Dataset, clearance: np.ndarray, flyable: np.ndarray, store: str, level: str
+) -> float:
+    """The standard deviation (m) of the clearance change that turbulence makes, in one cell.
+
+    Every turbulent trajectory of the cell (``store``, ``level``) against the calm trajectory
+    of its envelope point (same store inputs, airspeed and angle of attack): the spread of
+    ``clearance_turbulent - clearance_calm`` over the cell's flyable trajectories. It measures
+    how far the gusts move the store *relative to the tail*, which alone decides a strike:
+    with the aircraft's plunge the tail moves in the same gusts. NaN for the calm level or a
+    cell without flyable trajectories.
+    """
+    if level == "none":
+        return float("nan")
+    st = np.asarray(design["store"].values).astype(str)
+    lv = np.asarray(design["turbulence"].values).astype(str)
+    ep = np.asarray(design["envelope_point"].values, dtype=np.int64)
+    first = np.asarray(design["first_sample"].values, dtype=np.int64)
+    reps = np.asarray(design["realizations"].values, dtype=np.int64)
+    calm = {int(e): int(f) for e, f in zip(ep[(st == store) & (lv == "none")], first[(st == store) & (lv == "none")], strict=True)}  # fmt: skip
+    diffs = []
+    for p in np.flatnonzero((st == store) & (lv == level)):
+        c = calm.get(int(ep[p]))
+        if c is None or not flyable[c]:
+            continue
+        sl = slice(first[p], first[p] + reps[p])
+        d = clearance[sl][flyable[sl]] - clearance[c]
+        diffs.append(d)
+    d = np.concatenate(diffs) if diffs else np.zeros(0)
+    return float(np.std(d, ddof=1)) if d.size > 1 else float("nan")
 
 
 def paired_change_se(
@@ -330,6 +366,7 @@ def aircraft_models_study(
             "discretisation",
             "effect",
             "effect_se",
+            "clearance_change_sd",
         )
     }
     counts = {k: np.zeros((nm, ns, nl), dtype=np.int64) for k in ("n_trials", "n_impacts")}
@@ -350,7 +387,12 @@ def aircraft_models_study(
         _log(
             progress, f"{model}: tail height {height[i]:+.4f} m ({time.perf_counter() - t0:.1f} s)"
         )
-        stats, hits[model], fly = _envelope(design, mcfg, threads)
+        stats, hits[model], fly, clear = _envelope(design, mcfg, threads)
+        for j, st in enumerate(stores):
+            for q, lv in enumerate(levels):
+                cells["clearance_change_sd"][i, j, q] = clearance_change_sd(
+                    design, clear, fly, st, lv
+                )
         if flyable is None:
             flyable, stats0 = fly, stats
         elif not np.array_equal(fly, flyable):
@@ -477,6 +519,7 @@ def _dataset(
             "discretisation": (dims, cells["discretisation"], {"units": "1", "long_name": "discretisation estimate of the cell, |P_h - P_2h|"}),
             "turbulence_effect": (dims, cells["effect"], {"units": "1", "long_name": "turbulent - calm envelope impact probability on the same points (NaN for the calm level)"}),
             "turbulence_effect_se": (dims, cells["effect_se"], {"units": "1", "long_name": "paired standard error of turbulence_effect"}),
+            "clearance_change_sd": (dims, cells["clearance_change_sd"], {"units": "m", "long_name": "standard deviation of the clearance change turbulence makes (turbulent - calm trajectory of the same envelope point), over the cell's flyable trajectories: the store's motion relative to the tail (NaN for the calm level)"}),
             "effect_significant": (dims, significant, {"units": "1", "long_name": f"1 where the {conf} interval of turbulence_effect excludes 0"}),
             "n_trials": (dims, counts["n_trials"], {"units": "1", "long_name": "trajectories of the cell"}),
             "n_impacts": (dims, counts["n_impacts"], {"units": "1", "long_name": "tail strikes of the cell"}),

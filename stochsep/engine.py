@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from stochsep import aero as aero_mod
-from stochsep import flowfield
+from stochsep import flowfield, plunge
 from stochsep.atmosphere import G0, air_density, isa_density
 from stochsep.config import load_config
 from stochsep.core import drivers, layout, reference
@@ -101,6 +101,9 @@ ROW_RANGES: dict[str, tuple[float, float, str]] = {
 #: dims and components of the gust innovations of a steered run (:func:`innovations`)
 INNOVATION_DIMS = ("sample", "gust_point", "component")
 INNOVATION_COMPONENTS = ("z_u", "z_w1", "z_w2")
+#: the components with the aircraft's plunge (aircraft.gust_response: plunge): z_a, the
+#: deviate of the aircraft's stationary start, is read at gust point 0 only (0 elsewhere)
+INNOVATION_COMPONENTS_PLUNGE = (*INNOVATION_COMPONENTS, "z_a")
 
 SAMPLE_ATTRS: dict[str, dict[str, str]] = {
     "mass": {"units": "kg", "long_name": "store mass"},
@@ -149,6 +152,18 @@ TRIM_ATTRS: dict[str, dict[str, str]] = {
 THETA_ATTRS = {
     "units": "degree",
     "long_name": "store attitude (axis above the horizon) at closest approach",
+}
+
+#: the outputs of the aircraft's plunge (aircraft.gust_response: plunge), by kernel output row
+PLUNGE_OUTPUTS = {
+    "aircraft_vz0": (
+        layout.O_VZA0,
+        {"units": "m s-1", "long_name": "aircraft vertical velocity at release (plunge rate)"},
+    ),
+    "aircraft_dz_closest": (
+        layout.O_DZA,
+        {"units": "m", "long_name": "aircraft plunge (door height change) at closest approach"},
+    ),
 }
 
 
@@ -763,7 +778,8 @@ def _globals(
 
     dt (s), t_max (s), g (m/s^2), Hoerner k, cd0 + delta_cd0, the free attitude's step (s), the
     number n of breakpoints of the C_m table (0 without one), the free attitude's tolerance
-    (0 for RK4 at fixed steps: :func:`pitch_tolerance`), and with a table
+    (0 for RK4 at fixed steps: :func:`pitch_tolerance`), the flow field's model and block
+    index (filled below), whether the aircraft plunges (theory §4.5), and with a table
     (:class:`stochsep.aero.MomentTable`) its breakpoints (rad) and PCHIP pieces (4, n - 1);
     then the flow field's model and block (:func:`stochsep.flowfield.with_flow`, theory §4.4;
     ``flow_table`` a loaded :class:`stochsep.flowfield.FlowTable` for ``model: table``).
@@ -780,6 +796,7 @@ def _globals(
         pitch_tolerance(cfg),
         float(layout.FLOW_NONE),
         0.0,
+        1.0 if plunge.plunge_on(cfg) else 0.0,
     ]
     assert len(head) == layout.NG
     if moment_table is None:
@@ -821,6 +838,7 @@ def _build(ds: xr.Dataset, cfg: dict[str, Any]) -> dict[str, Any]:
     pitch = trim.pitch
     # the kernel takes one column per trajectory: P (NP, n), I (NI, n)
     P = _param_columns(v, cfg, rho, alpha, pitch, aircraft_cl(trim, cfg, v["rows"]), table)
+    plunge.plunge_rows(P, cfg, rho, v["rows"], pitch, v["codes"])
     gust_table, row_of_code = _gust_rows(v["codes"], cfg)
     ints = _int_columns(v, cfg, row_of_code)
     _check_gust_buffer(P, cfg, turbulent=bool(np.any(row_of_code >= 0)))
@@ -940,8 +958,15 @@ def _run_steered(
     return out, flags
 
 
-def _innovation_array(innovations: Any, n: int) -> np.ndarray:
-    """The checked innovations as a C-ordered float64 array (n, K, 3)."""
+def _components(cfg: Mapping[str, Any]) -> tuple[str, ...]:
+    """The innovations' components: z_u, z_w1, z_w2, and z_a with the aircraft's plunge."""
+    return INNOVATION_COMPONENTS_PLUNGE if plunge.plunge_on(cfg) else INNOVATION_COMPONENTS
+
+
+def _innovation_array(
+    innovations: Any, n: int, components: tuple[str, ...] = INNOVATION_COMPONENTS
+) -> np.ndarray:
+    """The checked innovations as a C-ordered float64 array (n, K, len(components))."""
     if isinstance(innovations, xr.DataArray):
         if innovations.dims != INNOVATION_DIMS:
             raise InputError(f"innovations: dims {innovations.dims}, expected {INNOVATION_DIMS}")
@@ -949,10 +974,12 @@ def _innovation_array(innovations: Any, n: int) -> np.ndarray:
     Z = np.asarray(innovations)
     if Z.dtype.kind not in "iuf":
         raise InputError(f"innovations: dtype {Z.dtype} is not numeric; expected float64")
-    if Z.ndim != 3 or Z.shape[0] != n or Z.shape[2] != 3 or Z.shape[1] < 1:
+    m = len(components)
+    if Z.ndim != 3 or Z.shape[0] != n or Z.shape[2] != m or Z.shape[1] < 1:
+        extra = " (aircraft.gust_response 'plunge' adds z_a)" if m > 3 else ""
         raise InputError(
-            f"innovations: shape {Z.shape}, expected ({n}, K >= 1, 3): one row of "
-            f"{INNOVATION_COMPONENTS} per sample and gust grid point"
+            f"innovations: shape {Z.shape}, expected ({n}, K >= 1, {m}): one row of "
+            f"{components} per sample and gust grid point{extra}"
         )
     Z = np.ascontiguousarray(Z, dtype=np.float64)
     bad = ~np.isfinite(Z).all(axis=(1, 2))
@@ -991,6 +1018,8 @@ def gust_points(
     reach = max(float(rel["offset"][0]), 0.0) + (
         float(np.max(v["airspeed"])) + abs(float(rel["velocity"][0])) + 10.0
     ) * float(cfg["integration"]["t_max"])
+    if plunge.plunge_on(cfg):  # (the wing, ahead of the door, reads the field there)
+        reach += float(np.sum(np.abs(cfg["aircraft"]["wing"]["quarter_chord"])))
     return math.ceil(reach / _gust_spacing(cfg)) + layout.GUST_AHEAD + 3
 
 
@@ -1020,7 +1049,10 @@ def innovations(
     xarray.DataArray
         float64 over ``(sample, gust_point, component)`` = (n, K, 3), components
         ``z_u, z_w1, z_w2`` (1, standard normal) of grid points ``x_k = k`` ·
-        ``turbulence.spacing`` in the air mass; zeros for samples without turbulence.
+        ``turbulence.spacing`` in the air mass; zeros for samples without turbulence. With
+        ``aircraft.gust_response: plunge``, (n, K, 4): a fourth component ``z_a``, the
+        deviate of the aircraft's stationary start (theory §4.5), at gust point 0 (0 at the
+        others); the plunge is driven by the same field, so steering these steers it too.
     """
     cfg = load_config(config)
     ds = _as_samples(samples)
@@ -1029,12 +1061,13 @@ def innovations(
         raise InputError(f"innovations: n_points = {K}; allowed: >= 1")
     arrays = _build(ds, cfg)
     n = arrays["P"].shape[1]
-    Z = np.zeros((n, K, 3))
+    comps = _components(cfg)
+    Z = np.zeros((n, K, len(comps)))
     drivers.draw_innovations(arrays["I"], arrays["gust_table"], arrays["seed_words"], Z)
     return xr.DataArray(
         Z,
         dims=INNOVATION_DIMS,
-        coords={"sample": arrays["index"], "component": list(INNOVATION_COMPONENTS)},
+        coords={"sample": arrays["index"], "component": list(comps)},
         attrs={
             "units": "1",
             "long_name": "standard-normal innovations of the Dryden u/w gust generator",
@@ -1073,8 +1106,10 @@ def evaluate(
     innovations : numpy.ndarray or xarray.DataArray, optional
         Steer the turbulence: float64 (n, K, 3) over ``(sample, gust_point, component)``, the
         standard-normal innovations ``(z_u, z_w1, z_w2)`` of each trajectory's gust grid
-        points, in place of its seeded stream (see :func:`innovations`, :func:`gust_points`).
-        Rows without turbulence ignore them. Default: the seeded streams.
+        points, in place of its seeded stream (see :func:`innovations`, :func:`gust_points`);
+        with ``aircraft.gust_response: plunge`` a fourth component ``z_a``, the aircraft's
+        stationary start, read at gust point 0. Rows without turbulence ignore them. Default:
+        the seeded streams.
 
     Returns
     -------
@@ -1085,6 +1120,10 @@ def evaluate(
         trim (theory §2.2, §2.3): ``trim_cl`` (1), ``flyable`` (int8, 1 where ``trim_cl <=
         aircraft.cl_max / aircraft.stall_margin**2``) and ``aircraft_pitch`` (degree). A
         trajectory is computed whether its aircraft can fly or not; ``flyable`` marks it.
+        With ``aero.hold: free`` also ``theta_closest`` (degree); with
+        ``aircraft.gust_response: plunge`` (theory §4.5) also ``aircraft_vz0`` (m s-1, the
+        aircraft's vertical velocity at release, 0 without turbulence) and
+        ``aircraft_dz_closest`` (m, its plunge at the closest approach).
 
     Raises
     ------
@@ -1104,7 +1143,7 @@ def evaluate(
     if innovations is None:
         out, flags = _run(arrays, threads, progress, block)
     else:
-        Z = _innovation_array(innovations, arrays["P"].shape[1])
+        Z = _innovation_array(innovations, arrays["P"].shape[1], _components(cfg))
         out, flags = _run_steered(arrays, Z, threads)
     _check_table_flags(flags, arrays, cfg)
     # one Dataset constructor (a merge per assigned variable costs more than a small batch)
@@ -1135,6 +1174,9 @@ def evaluate(
         data["theta_closest"] = xr.Variable(
             "sample", np.degrees(out[layout.O_THETA]), dict(THETA_ATTRS)
         )
+    if plunge.plunge_on(cfg):
+        for name, (row, attrs) in PLUNGE_OUTPUTS.items():
+            data[name] = xr.Variable("sample", out[row], dict(attrs))
     index = xr.Variable("sample", arrays["index"], {"long_name": "global sample index"})
     return xr.Dataset(data, coords={"sample": index})
 
@@ -1202,10 +1244,11 @@ def trajectory(
         ``z_aircraft`` (aircraft axes from the door, m), ``vx``, ``vz`` (earth frame, m/s),
         ``u_g``, ``w_g`` (gust at the store, m/s), ``clearance`` (m), with a flow field of the
         aircraft (``aircraft.flow_field``) its velocity at the store ``u_f``, ``w_f`` (earth
-        axes, m/s), and with ``aero.hold: free`` the attitude ``theta`` (degree) and pitch rate
-        ``q`` (degree/s);
-        attributes hold the summary outputs of :func:`evaluate` and the tail geometry
-        (aircraft axes).
+        axes, m/s), with ``aircraft.gust_response: plunge`` the door's (and the tail's) height
+        change ``aircraft_dz`` (m), and with ``aero.hold: free`` the attitude ``theta``
+        (degree) and pitch rate ``q`` (degree/s); attributes hold the summary outputs of
+        :func:`evaluate` (``aircraft_vz0`` and ``aircraft_dz_closest`` with the plunge),
+        ``gust_response`` and the tail geometry (aircraft axes).
     """
     cfg = dict(load_config(config))
     cfg["seed"] = int(seed)
@@ -1228,7 +1271,7 @@ def trajectory(
     nrec = math.ceil(cfg["integration"]["t_max"] / step) + 2
     inputs = _kernel_inputs(arrays)
     while True:
-        rec = np.full((nrec, layout.NREC), np.nan)
+        rec = np.full((nrec, layout.NREC_DOOR), np.nan)
         out = np.zeros(layout.NOUT)
         flags = reference.run_one(
             np.ascontiguousarray(inputs[0][:, 0]),
@@ -1270,6 +1313,11 @@ def trajectory(
         uf, wf = flow_uw(xa, za, airspeed * one, cla * one, c * one, s * one, arrays["G"])
         spec["u_f"] = (c * uf - s * wf, "m s-1", "the aircraft's flow field at the store, x")
         spec["w_f"] = (s * uf + c * wf, "m s-1", "the aircraft's flow field at the store, z")
+    plunges = plunge.plunge_on(cfg)
+    if plunges:
+        spec["aircraft_dz"] = (
+            rec[:, layout.R_DZ], "m", "aircraft plunge: the door's (and tail's) height change"
+        )  # fmt: skip
     if free:
         spec["theta"] = (np.degrees(rec[:, layout.R_THETA]), "degree", "store attitude")
         spec["q"] = (np.degrees(rec[:, layout.R_Q]), "degree s-1", "store pitch rate")
@@ -1285,6 +1333,8 @@ def trajectory(
             "flyable": int(bool(arrays["trim"].flyable[0])),
             "hold": cfg["aero"]["hold"],
             "flow_field": cfg["aircraft"]["flow_field"]["model"],
+            "gust_response": cfg["aircraft"].get("gust_response") or "none",
+            **({name: out[row] for name, (row, _a) in PLUNGE_OUTPUTS.items()} if plunges else {}),
             **({"theta_closest_deg": math.degrees(out[layout.O_THETA])} if free else {}),
             "tail_leading_edge": list(tail["leading_edge"]),
             "tail_trailing_edge": list(tail["trailing_edge"]),

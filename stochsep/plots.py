@@ -110,6 +110,8 @@ def plot_trajectories(
         ax.plot([a["x_closest"]], [a["z_closest"]], "x", color=line.get_color())
         if "u_f" in tr:
             _flow_arrows(ax, tr)
+        if "aircraft_dz" in tr:
+            _moving_tail(ax, tr, poly, line.get_color())
     ax.set_xlabel("x, aircraft axes from the door (m, forward +)")
     ax.set_ylabel("z, aircraft axes from the door (m, up +)")
     ax.set_aspect("equal", adjustable="datalim")
@@ -118,6 +120,39 @@ def plot_trajectories(
     if title:
         ax.set_title(title)
     return fig
+
+
+def _moving_tail(ax: Axes, tr: xr.Dataset, poly: np.ndarray, color: Any) -> None:
+    """The aircraft's plunge (``aircraft_dz``): the path and the tail against the undisturbed aircraft.
+
+    The solid path is relative to the door, which moves; dotted, the same path relative to
+    where the door would be without the plunge (each point moved by the door's d(t), earth z,
+    turned into aircraft axes), and the tail outlined where the plunge has carried it at the
+    closest approach.
+    """
+    a = float(tr.attrs["pitch_attitude_deg"]) * np.pi / 180.0
+    c, s = np.cos(a), np.sin(a)
+    d = tr["aircraft_dz"].values
+    ax.plot(
+        tr["x_aircraft"].values + s * d,
+        tr["z_aircraft"].values + c * d,
+        ":",
+        color=color,
+        lw=1.2,
+        label="the same path against the undisturbed aircraft",
+    )
+    dc = float(tr.attrs["aircraft_dz_closest"])
+    ax.add_patch(
+        Polygon(
+            poly + np.array([s * dc, c * dc]),
+            closed=True,
+            fill=False,
+            ec=color,
+            ls="--",
+            lw=1.0,
+            label=f"tail at the closest approach (the aircraft's plunge {dc:+.2f} m)",
+        )
+    )
 
 
 def _flow_arrows(ax: Axes, tr: xr.Dataset, n: int = 12) -> None:

@@ -2,8 +2,9 @@
 
 It shares no code with the compiled kernel: the equations of theory §4.1 and the clearance of
 theory §6.2 are written out again here, integrated by an adaptive scipy method, and the closest
-approach is found on the solver's dense output. Turbulence is not modelled here (no gusts); the
-aircraft's flow field (theory §4.4) enters as a given function of the position.
+approach is found on the solver's dense output. The gusts and the aircraft's flow field (theory
+§4.4) enter as given functions of the position; the aircraft's plunge (theory §4.5) as two more
+states, the door's height change and rate, driven by the given gust at the wing.
 """
 
 from __future__ import annotations
@@ -55,6 +56,8 @@ def reference_trajectory(
     atol: float = 1e-10,
     g: float = 9.80665,
     flow: Callable[[float, float], tuple[float, float]] | None = None,
+    gust: Callable[[float], tuple[float, float]] | None = None,
+    plunge: tuple[float, float, float] | None = None,
 ) -> ReferenceResult:
     """Integrate one store release with scipy and return its closest approach to the tail.
 
@@ -84,6 +87,14 @@ def reference_trajectory(
         The aircraft's flow field (theory §4.4): ``flow(x_A, z_A)`` gives its velocity (u, w)
         (m/s, aircraft axes) at a point (m from the door, aircraft axes); the store's relative
         wind is then taken against it. None: the free stream.
+    gust : callable, optional
+        The frozen gust field: ``gust(x_E)`` gives (u_g, w_g) (m/s) at earth x (m; the door is
+        at x = V t). None: calm air.
+    plunge : (float, float, float), optional
+        The aircraft's plunge (theory §4.5): (tau (s), the wing's earth x at release (m), the
+        plunge rate at release (m/s)); with it the door moves by d(t), tau d'' + d' =
+        w_g(x_wing), and the store leaves it with the aircraft's vertical velocity. Needs
+        ``gust``.
 
     Returns
     -------
@@ -94,16 +105,28 @@ def reference_trajectory(
     R = 0.5 * math.hypot(length, diameter)
     air = None if flow is None else _earth_air(flow, pitch)
 
-    def rhs(_t: float, y: np.ndarray) -> list[float]:
-        if air is None:
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        ux = uz = 0.0
+        if air is not None:
+            ux, uz = air(y[0], y[1])
+        if gust is not None:
+            ug, wg = gust(y[0] + V * t)
+            ux, uz = ux + ug, uz + wg
+        if air is None and gust is None:
             return _translation(y[2], y[3], V, k, cl, cd, g)
-        ux, uz = air(y[0], y[1])
         d = _translation(y[2] - ux, y[3] - uz, V, k, cl, cd, g)
-        return [y[2] - V, y[3], d[2], d[3]]
+        if plunge is None:
+            return [y[2] - V, y[3], d[2], d[3]]
+        tau, xw0, _vd0 = plunge
+        _u, ww = gust(xw0 + V * t)  # type: ignore[misc]
+        return [y[2] - V, y[3] - y[5], d[2], d[3], y[5], (ww - y[5]) / tau]
 
+    y0 = [0.0, 0.0, V, 0.0]
+    if plunge is not None:
+        y0 = [0.0, 0.0, V, plunge[2], 0.0, plunge[2]]
     return _closest(
         rhs,
-        [0.0, 0.0, V, 0.0],
+        y0,
         R,
         thickness,
         pitch,

@@ -44,6 +44,7 @@ from stochsep.config import axis_size, load_config
 from stochsep.engine import evaluate, gust_points
 from stochsep.errors import ConfigError, InputError
 from stochsep.paper import KNOT
+from stochsep.plunge import plunge_on
 from stochsep.reliability import lognormal_interval, subset_simulation
 from stochsep.sensitivity.distributions import parse_distribution
 from stochsep.trim import cl_limit, level_flight
@@ -384,7 +385,10 @@ def _subset(
     K = gust_points(probe, cfg) if turbulent else 0
     params: dict[str, Any] = {"alpha": s.alpha}
     znames = [f"z{j:04d}" for j in range(3 * K)]
-    params.update({z: chaospy.Normal(0.0, 1.0) for z in znames})
+    # the aircraft's plunge (theory §4.5): its stationary start's deviate, steered with the
+    # gusts (the plunge is driven by the same field)
+    aname = ["z_a"] if turbulent and plunge_on(cfg) else []
+    params.update({z: chaospy.Normal(0.0, 1.0) for z in [*znames, *aname]})
 
     def limit_state(ds: xr.Dataset) -> np.ndarray:
         ids = ds["sample"].values
@@ -393,6 +397,11 @@ def _subset(
         if turbulent:
             var = ds.variables  # (a Variable per name: no DataArray built per column)
             Z = np.stack([var[z].values for z in znames], axis=1).reshape(ids.size, K, 3)
+            if aname:
+                Za = np.zeros((ids.size, K, 4))
+                Za[:, :, :3] = Z
+                Za[:, 0, 3] = var["z_a"].values
+                Z = Za
         res = evaluate(samples, cfg, threads=threads, innovations=Z)
         return res["min_clearance"].values
 

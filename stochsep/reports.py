@@ -1342,6 +1342,55 @@ def release_limit_sentences(ds: Any, effect: str) -> list[str]:
     return out
 
 
+def relative_motion_lines(ds: Any) -> list[str]:
+    """The store's motion relative to the tail per model: a table and its ratios, computed.
+
+    ``clearance_change_sd`` (the spread of the clearance change that turbulence makes, per
+    store and turbulent level) of every model beside the paper model's, and for every pair of
+    models that differ by the plunge alone the range of its ratio over the cells. Empty when
+    the dataset has no such variable.
+    """
+    if "clearance_change_sd" not in ds:
+        return []
+    models = [str(m) for m in ds["model"].values]
+    lines = [
+        "",
+        "The store's motion relative to the tail: the standard deviation (m) of the clearance "
+        "change turbulence makes, every turbulent trajectory against the calm one of its "
+        "envelope point.",
+        "",
+        "| store | turbulence | " + " | ".join(models) + " |",
+        "|---|---|" + "---|" * len(models),
+    ]
+    for st in (str(x) for x in ds["store"].values):
+        for lv in (str(x) for x in ds["turbulence"].values if x != "none"):
+            vals = [_cell(ds, "clearance_change_sd", m, st, lv) for m in models]
+            lines.append(f"| {st} | {lv} | " + " | ".join(f"{v:.3f}" for v in vals) + " |")
+    for a, b in model_pairs(ds, "plunge"):
+        r = [
+            _cell(ds, "clearance_change_sd", b, st, lv)
+            / _cell(ds, "clearance_change_sd", a, st, lv)
+            for st in (str(x) for x in ds["store"].values)
+            for lv in (str(x) for x in ds["turbulence"].values if x != "none")
+        ]
+        r = [x for x in r if math.isfinite(x)]
+        if r:
+            lines += [
+                "",
+                f"With the aircraft's plunge (`{a}` → `{b}`) that spread is {min(r):.2f}–"
+                f"{max(r):.2f} times the model's without it over the {len(r)} turbulent cells: "
+                + (
+                    "the tail moving in the same gusts takes out part of the store's motion "
+                    "relative to it."
+                    if max(r) < 1.0
+                    else "the plunge adds to the store's motion relative to the tail."
+                    if min(r) > 1.0
+                    else "smaller in some cells, larger in others."
+                ),
+            ]
+    return lines
+
+
 def aircraft_models_section(ds: Any) -> list[str]:
     """The summary's section on the aircraft models, every sentence computed from ``ds``.
 
@@ -1419,6 +1468,7 @@ def aircraft_models_section(ds: Any) -> list[str]:
                 + " | ".join(cells)
                 + " |"
             )
+    lines += relative_motion_lines(ds)
     v = ds["airspeed"].values
     v0, v1 = float(v[0]), float(v[-1])
     rconf = 100 * float(ds.attrs["release_confidence"])

@@ -36,7 +36,7 @@ def _tiny(**section):
 
 @pytest.fixture(scope="module")
 def study():
-    """The tiny study under the paper and downwash models (a cold numba cache: ~1 min more)."""
+    """The tiny study under the four models (a cold numba cache: about 1 min more)."""
     cfg = _tiny()
     return cfg, aircraft_models_study(cfg)
 
@@ -81,7 +81,11 @@ def test_the_dataset_has_the_documented_layout(study, tmp_path):
         if unit != "–":
             assert ds[name].attrs["units"] == unit, name
         assert "long_name" in ds[name].attrs, name
-    assert list(ds["model"].values) == ["paper", "downwash"]
+    assert list(ds["model"].values) == ["paper", "downwash", "plunge", "downwash+plunge"]
+    # the plunge changes nothing in calm air, where every model is calibrated: the same heights
+    h = ds["tail_height"]
+    assert float(h.sel(model="plunge")) == float(h.sel(model="paper"))
+    assert float(h.sel(model="downwash+plunge")) == float(h.sel(model="downwash"))
     assert list(ds["turbulence"].values) == ["none", "strong"]
     assert list(ds["release_store"].values) == ["II"]
     for key in ("Conventions", "config_sha256", "design_note", "grid", "calibration_target"):
@@ -216,7 +220,51 @@ def test_the_downwash_model_sets_the_flow_field_alone():
     assert down["aircraft"]["flow_field"]["model"] == "horseshoe"
     same = {k: v for k, v in down["aircraft"].items() if k != "flow_field"}
     assert same == {k: v for k, v in paper_cfg["aircraft"].items() if k != "flow_field"}
-    assert set(MODELS) == {"paper", "downwash"}
+    assert set(MODELS) == {"paper", "downwash", "plunge", "downwash+plunge"}
+    plunge = model_config(cfg, "plunge")
+    both = model_config(cfg, "downwash+plunge")
+    assert plunge["aircraft"]["gust_response"] == "plunge" == both["aircraft"]["gust_response"]
+    assert paper_cfg["aircraft"]["gust_response"] == "none" == down["aircraft"]["gust_response"]
+    assert plunge["aircraft"]["flow_field"]["model"] == "none"
+    assert both["aircraft"]["flow_field"]["model"] == "horseshoe"
+
+
+def test_the_relative_motion_is_the_clearance_change_by_a_second_method(study):
+    """clearance_change_sd against the trajectories evaluated here and matched by their inputs."""
+    import pandas as pd
+
+    from stochsep.sampling import envelope_design
+
+    cfg, ds = study
+    samples = envelope_design(cfg)
+    for model in ("paper", "plunge"):
+        mcfg = _at_height(cfg, model, float(ds["tail_height"].sel(model=model)))
+        ev = stochsep.evaluate(samples, mcfg)
+        df = pd.DataFrame(
+            {
+                "store": samples["store"].values.astype(str),
+                "level": samples["turbulence"].values.astype(str),
+                "v": samples["airspeed"].values,
+                "a": samples["alpha"].values,
+                "c": ev["min_clearance"].values,
+                "fly": ev["flyable"].values.astype(bool),
+            }
+        )
+        df = df[df["fly"]]
+        calm = df[df["level"] == "none"].set_index(["store", "v", "a"])["c"]
+        for st in ds["store"].values:
+            turb = df[(df["store"] == str(st)) & (df["level"] == "strong")]
+            keys = [(str(st), v, a) for v, a in zip(turb["v"], turb["a"], strict=True)]
+            d = turb["c"].values - calm.loc[keys].values
+            got = float(ds["clearance_change_sd"].sel(model=model, store=st, turbulence="strong"))
+            assert got == pytest.approx(float(np.std(d, ddof=1)), rel=1e-12)
+            assert 0.05 < got < 5.0
+        assert np.isnan(ds["clearance_change_sd"].sel(model=model, turbulence="none")).all()
+    # the plunge moves the tail with the gusts: the spread differs from the paper model's
+    a, b = (
+        ds["clearance_change_sd"].sel(model=m, turbulence="strong") for m in ("paper", "plunge")
+    )
+    assert np.all(a.values != b.values)
 
 
 def test_settings_take_the_main_runs_design_unless_told():
@@ -232,14 +280,9 @@ def test_settings_take_the_main_runs_design_unless_told():
     ("section", "pattern"),
     [
         (
-            {"models": ["paper", "plunge"]},
-            r"'aircraft_models\.models\[1\]': 'plunge' is not allowed \('plunge' needs the "
-            r"aircraft's plunge.*not implemented yet\); expected one of 'paper', 'downwash'",
-        ),
-        (
             {"models": ["wake"]},
             r"'aircraft_models\.models\[0\]': 'wake' is not allowed; expected one of 'paper', "
-            r"'downwash'",
+            r"'downwash', 'plunge', 'downwash\+plunge'",
         ),
         ({"models": ["paper", "paper"]}, r"'aircraft_models\.models'"),
         ({"models": []}, r"'aircraft_models\.models'"),
@@ -256,7 +299,7 @@ def test_a_bad_section_is_refused_naming_the_key(section, pattern):
 
 def test_an_unknown_model_is_refused_even_when_the_stage_is_off():
     with pytest.raises(stochsep.ConfigError, match=r"aircraft_models\.models\[0\]"):
-        stochsep.load_config({"aircraft_models": {"enabled": False, "models": ["plunge"]}})
+        stochsep.load_config({"aircraft_models": {"enabled": False, "models": ["wake"]}})
 
 
 def test_the_calibration_store_must_be_a_store_when_enabled():

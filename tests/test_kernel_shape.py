@@ -29,7 +29,7 @@ WIDE = {
 }
 #: (file, function): lines, for the functions still over the limit
 LONG = {
-    ("reference.py", "run_one"): 211,
+    ("reference.py", "run_one"): 209,
     ("lanes.py", "_lanes_variant"): 319,
     ("lanes.py", "_lanes"): 277,
 }

@@ -18,7 +18,7 @@ from stochsep.engine import _build, _kernel_inputs
 from tests.conftest import random_paper_samples
 
 COLS = kernel.COLS
-G0 = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02, 0.0, 0.0, 0.0, 0.0])
+G0 = np.array([0.2, 5.0, 9.80665, 1.1, 0.26, 0.02, 0.0, 0.0, 0.0, 0.0, 0.0])
 assert G0.size == layout.NG
 
 
@@ -144,6 +144,25 @@ def test_a_flow_field_takes_calm_constant_rows_to_its_lanes_and_the_rest_to_the_
         assert w == want, (i, modes[i], levels[i], w)
         assert w == "columns" or can_run(w, modes[i], levels[i], False, 5.0, flow=True)
     assert "plain_flow" not in _where(ints, G0)  # (the same rows without it: no flow lanes)
+
+
+def test_the_plunge_takes_turbulent_rows_to_the_reference_and_leaves_calm_rows_on_lanes():
+    """The aircraft's plunge: no variant runs it, and in calm air the aircraft does not move."""
+    n = 4 * COLS + 3
+    modes = np.resize([0, 1, 3, 0, 2], n)
+    levels = np.resize([-1, 0, -1, 0, 1], n)
+    ints = _ints(modes, levels)
+    G = G0.copy()
+    G[layout.G_PLUNGE] = 1.0
+    assert all(routing.FEAT_PLUNGE & v.features == 0 for v in routing.VARIANTS)
+    feats = routing.row_features(ints, G, 0, n)
+    np.testing.assert_array_equal((feats & routing.FEAT_PLUNGE) != 0, levels >= 0)
+    plain = _where(ints, G0)
+    for i, w in enumerate(_where(ints, G)):
+        # (a calm row keeps the lanes it had, perhaps a narrower variant of their family)
+        want = "columns" if levels[i] >= 0 else plain[i]
+        assert (w == "columns") == (want == "columns"), (i, modes[i], levels[i], w)
+        assert w == "columns" or can_run(w, modes[i], levels[i], False, 5.0)
 
 
 def _new_input(monkeypatch, rows):

@@ -18,6 +18,7 @@ from stochsep.core import routing
 from stochsep.core.air import (
     _NO_Z,
 )
+from stochsep.core.aircraft import _aircraft_deviate
 from stochsep.core.gusts import (
     P_ZERO,
     draw_uw_innovations,
@@ -246,7 +247,7 @@ def _drive_columns(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, ro
             i = rows[j]
             wsi = ws
             if steered:
-                wsi = (ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8], Z[i])
+                wsi = (ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7], ws[8], ws[9], Z[i])
             nbuf[0] = 0
             fl = run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, wsi)
             if steered:
@@ -370,19 +371,27 @@ def draw_innovations(I, gust_table, seed_words, Z):
     ``Z`` (``float64[n, K, 3]``) receives, for every turbulent column i of I (gust row >= 0,
     level with nonzero intensities), the first 3 K deviates of its stream keyed as run_one
     keys it (spawn key ``I[I_SPAWN:, i]``), in the generator's order; other rows get zeros.
+    With a fourth component (``float64[n, K, 4]``, the aircraft's plunge) ``Z[i, 0, 3]``
+    receives the deviate z_a of its stationary start from the aircraft's stream, as run_one
+    draws it (:func:`stochsep.core.aircraft._aircraft_deviate`), and ``Z[i, k, 3]`` is 0 for k > 0.
     """
     spawn = np.zeros(4, np.uint32)
     pool = np.zeros(4, np.uint64)
     rng = np.zeros(4, np.uint64)
+    spawn_a = np.zeros(N_SPAWN + 1, np.uint32)
+    ip = np.zeros(I.shape[0], np.int64)
     for i in range(Z.shape[0]):
         level = I[I_LEVEL, i]
+        for k in range(Z.shape[1]):
+            for c in range(Z.shape[2]):
+                Z[i, k, c] = 0.0
         if level < 0 or gust_table[level, P_ZERO] != 0.0:
-            for k in range(Z.shape[1]):
-                Z[i, k, 0] = 0.0
-                Z[i, k, 1] = 0.0
-                Z[i, k, 2] = 0.0
             continue
         for q in range(N_SPAWN):
             spawn[q] = np.uint32(I[I_SPAWN + q, i])
         init_stream_into(seed_words, spawn, pool, rng)
         draw_uw_innovations(rng, Z[i])
+        if Z.shape[2] > 3 and Z.shape[1] > 0:
+            for r in range(I.shape[0]):
+                ip[r] = I[r, i]
+            Z[i, 0, 3] = _aircraft_deviate(ip, seed_words, spawn_a, pool, rng)

@@ -42,10 +42,12 @@ from stochsep.core.layout import (
     I_SPAWN,
     N_SPAWN,
     O_CLEARANCE,
+    O_DZA,
     O_STEPS,
     O_T,
     O_T_END,
     O_THETA,
+    O_VZA0,
     O_X,
     O_Z,
     P_AX,
@@ -162,6 +164,8 @@ def _lane_h(F, l, G, dt):
 def _lane_finish(F, L, l, out, flags, P):
     i = L[_ROW * LANES + l]
     out[O_THETA, i] = P[P_THETA, i]
+    out[O_VZA0, i] = 0.0  # (no lane runs the aircraft's plunge: routing.FEAT_PLUNGE)
+    out[O_DZA, i] = 0.0
     best = math.sqrt(F[_BEST * LANES + l])
     reach = F[_REACH * LANES + l]
     ca = F[_CA * LANES + l]

@@ -28,18 +28,24 @@ P_Z0 = 15  #: initial door-relative z (m)
 P_VX0 = 16  #: initial earth-frame velocity x (m/s)
 P_VZ0 = 17  #: initial earth-frame velocity z (m/s)
 P_CLA = 18  #: the aircraft's lift coefficient C_L,A (trim; 1): scales its flow field (G_FLOW)
+# the aircraft's plunge in the same gusts (aircraft.gust_response: plunge, G_PLUNGE; theory §4.5)
+P_LAG = 19  #: the plunge lag's length V tau = 2 m_A / (rho S_W C_L,alpha) (m)
+P_PK1 = 20  #: stationary start: E[dd(0) | s] = P_PK1 s1 + P_PK2 s2 (1/1, s the w filter's state)
+P_PK2 = 21
+P_PL3 = 22  #: stationary start: the conditional standard deviation of dd(0) (m/s per unit z_a)
+P_XW0 = 23  #: the wing quarter chord's earth x at release (m), x_w cos a_A - z_w sin a_A
 #: rows of every trajectory
-NP = 19
+NP = 24
 # rows read only when the attitude is free (aero.hold: free; theory §4.2)
-P_KM = 19  #: rho S L / (2 I_yy) (1/m^2): ``q' = P_KM |w|^2 (C_m + C_mq q L / (2 |w|))``
-P_DL = 20  #: cg_offset / L (1): static moment -C_N(alpha) cg_offset / L
-P_MUNK = 21  #: munk_factor (k2 - k1) Vol / (S L) (1): Munk couple P_MUNK sin 2 alpha
-P_CMQ = 22  #: constant pitch damping C_mq (1)
-P_CS = 23  #: strip-theory damping: ``C_mq -= P_CS |sin alpha|`` (1)
-P_LH = 24  #: L / 2 (m)
-P_Q0 = 25  #: initial pitch rate (rad/s)
+P_KM = 24  #: rho S L / (2 I_yy) (1/m^2): ``q' = P_KM |w|^2 (C_m + C_mq q L / (2 |w|))``
+P_DL = 25  #: cg_offset / L (1): static moment -C_N(alpha) cg_offset / L
+P_MUNK = 26  #: munk_factor (k2 - k1) Vol / (S L) (1): Munk couple P_MUNK sin 2 alpha
+P_CMQ = 27  #: constant pitch damping C_mq (1)
+P_CS = 28  #: strip-theory damping: ``C_mq -= P_CS |sin alpha|`` (1)
+P_LH = 29  #: L / 2 (m)
+P_Q0 = 30  #: initial pitch rate (rad/s)
 #: rows of a free-attitude batch
-NP_FREE = 26
+NP_FREE = 31
 
 # --- I: int64 (NI, n) ------------------------------------------------------------------------
 I_MODE = 0  #: aerodynamic mode (:data:`MODE_CONSTANT` ...)
@@ -108,7 +114,9 @@ G_PITCH_TOL = 7
 G_FLOW = 8
 #: index in G of the flow field's block (``FB_*`` below; 0 without a flow field)
 G_FLOW_AT = 9
-NG = 10
+#: the aircraft's response to the gusts (aircraft.gust_response): 0 none, 1 plunge (theory §4.5)
+G_PLUNGE = 10
+NG = 11
 #: with a C_m table, ``G[NG:]`` holds its breakpoints (rad, ``G[G_CM_N]`` of them), then its
 #: piecewise-cubic coefficients (shape (4, n - 1), scipy PPoly layout) row by row; the flow
 #: field's block follows at ``G[G_FLOW_AT]``
@@ -140,7 +148,9 @@ O_Z = 3  #: z of the closest approach, aircraft axes (m)
 O_T_END = 4  #: end time (s)
 O_STEPS = 5  #: steps taken
 O_THETA = 6  #: store attitude at the closest approach (rad; free attitude only)
-NOUT = 7
+O_VZA0 = 7  #: the aircraft's vertical velocity at release, dd(0) (m/s; 0 without the plunge)
+O_DZA = 8  #: the aircraft's plunge d at the closest approach (m; 0 without the plunge)
+NOUT = 9
 #: the evaluation outputs by kernel output row (the engine's names)
 OUTPUT_NAMES = ("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")
 
@@ -148,6 +158,13 @@ OUTPUT_NAMES = ("min_clearance", "t_closest", "x_closest", "z_closest", "t_end")
 R_T, R_X, R_Z, R_VX, R_VZ, R_UG, R_WG, R_CLEARANCE, R_THETA, R_Q = range(10)
 #: columns of a record with the attitude (a record of 8 columns leaves out theta and q)
 NREC = 10
+#: the door's plunge d (m, earth z), in a record of :data:`NREC_DOOR` columns
+R_DZ = 10
+NREC_DOOR = 11
+
+#: the extra spawn-key word of the aircraft's stream (its stationary start's one deviate z_a):
+#: the trajectory's key words, then this one
+A_STREAM_WORD = 0x61697263
 
 # --- the reference kernel's gust grid ------------------------------------------------------
 #: gust ring-buffer length (grid points); points are generated lazily as the store advances

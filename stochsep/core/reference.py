@@ -36,7 +36,7 @@ from stochsep.core.air import (
     _start_gusts,
     _start_gusts_given,
 )
-from stochsep.core.aircraft import _door
+from stochsep.core.aircraft import _aircraft_deviate, _door_at
 from stochsep.core.clearance import (
     _hermite1,
     _refine,
@@ -67,20 +67,24 @@ from stochsep.core.layout import (
     G_HK,
     G_PITCH_DT,
     G_PITCH_TOL,
+    G_PLUNGE,
     G_TMAX,
     I_LEVEL,
     I_MODE,
     MODE_FREE_HOERNER,
+    N_SPAWN,
     NG,
     NI,
     NOUT,
     NP_FREE,
     NREC,
     O_CLEARANCE,
+    O_DZA,
     O_STEPS,
     O_T,
     O_T_END,
     O_THETA,
+    O_VZA0,
     O_X,
     O_Z,
     P_AX,
@@ -96,8 +100,12 @@ from stochsep.core.layout import (
     P_DL,
     P_KK,
     P_KM,
+    P_LAG,
     P_LH,
     P_MUNK,
+    P_PK1,
+    P_PK2,
+    P_PL3,
     P_Q0,
     P_REACH,
     P_SIN_A,
@@ -107,8 +115,10 @@ from stochsep.core.layout import (
     P_VZ0,
     P_X0,
     P_XLIM,
+    P_XW0,
     P_Z0,
     R_CLEARANCE,
+    R_DZ,
     R_Q,
     R_T,
     R_THETA,
@@ -199,7 +209,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     th = theta
 
     turbulent = level >= 0
-    bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o, Z = ws
+    bufs, nbuf, gst, pool, rngs, spawn, _p, _i, _o, aws, Z = ws
     row = max(level, 0)
     dxg = gust_table[row, 0]
     if turbulent:
@@ -216,8 +226,12 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     vx = p[P_VX0]
     vz = p[P_VZ0]
     gs = (dxg, row, bufs, nbuf, gust_table, rngs, gst, Z)  # (the gust source)
+    plunge = turbulent and G[G_PLUNGE] != 0.0
+    ac, vd = _plunge_start(p, ip, seed_words, plunge, gst[0], Z, aws, gs, pool)
+    vd0 = vd
+    vz += vd  # (the store leaves the door with the aircraft's vertical velocity)
     flow, fl = _flow_record(G, (V, p[P_CLA], ca, sa))  # (stochsep.core.air._with_flow's)
-    ug, wg = _air_at(px, pz, px + _door(0.0, V)[0], turbulent, gs, FLOW_NONE, fl)  # (recorded)
+    ug, wg = _air_at(px, pz, px + _door_at(0.0, V, ac, gs)[0], turbulent, gs, FLOW_NONE, fl)
     tail = (ax, az, ex, ez, iee)  # (the chord: clearance.py's record)
     d0, n0x, n0z = _seg_d2(px, pz, tail)
     best = d0  # squared distances until the end
@@ -225,17 +239,12 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     bpx = px
     bpz = pz
     bth = th
+    bdz = 0.0
     nrec = rec.shape[0]
     if nrec > 0:
-        _record(rec, 0, (t, px, pz, vx, vz, ug, wg, math.sqrt(d0) - reach, th, q))
+        _record(rec, 0, (t, px, pz, vx, vz, ug, wg, math.sqrt(d0) - reach, th, q, 0.0))
     # the tabulated C_m(alpha) of a free attitude, from G's tail (layout.G_CM_N)
-    ncm = int(G[G_CM_N]) if free else 0
-    cmt = ncm > 0
-    cmb = tb
-    cmc = tcl
-    if cmt:
-        cmb = G[NG : NG + ncm]
-        cmc = G[NG + ncm : NG + ncm + 4 * (ncm - 1)].reshape((4, ncm - 1))
+    cmt, cmb, cmc = _cm_table(G, free, tb, tcl)
     steps = 0
     c0 = 1.0
     s0 = 0.0
@@ -260,6 +269,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             ae, cmode, phys[0], phys[1], phys[2], turbulent, gs, flow, fl,
         )  # fmt: skip
         flags |= f
+    air = (turbulent, gs, flow, fl, ac)
+    dz1 = 0.0
     while t < t_max - 1e-12:
         h = hdp if dp else dt
         if t + h > t_max:
@@ -268,7 +279,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         if dp:
             p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, k7, num, den, f = _run_one_dp_step(
                 (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), (t, h, tol), ae, cmode,
-                phys, (turbulent, gs, flow, fl), (K, inc),
+                phys, air, (K, inc),
             )  # fmt: skip
             ok = not (num > den) or h <= _H_MIN  # (the step is taken)
             hdp = _dp_next(h, num, den, rejected or not ok, hmax)
@@ -287,13 +298,15 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         else:
             p1x, p1z, v1x, v1z, th1, q, c0, s0, f = _run_one_rk4_step(
                 (px, pz, vx, vz, th, q, c0, s0), (t, h), ae, (mode, cmode, free),
-                (cl, cd, sth, cth), phys, (turbulent, gs, flow, fl),
+                (cl, cd, sth, cth), phys, air,
             )  # fmt: skip
             flags |= f
+        _x1, dz1, vdx1, vdz1 = _door_at(t + h, V, ac, gs)
         q0x = vx - V
-        q0z = vz
-        q1x = v1x - V
-        q1z = v1z
+        q0z = vz - vd
+        q1x = v1x - vdx1
+        q1z = v1z - vdz1
+        vd = vdz1
         # --- continuous clearance check over the step ---
         d1, n1x, n1z = _seg_d2(p1x, p1z, tail)
         if d1 < best:
@@ -302,6 +315,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             bpx = p1x
             bpz = p1z
             bth = th1
+            bdz = dz1
         if n0x * q0x + n0z * q0z < 0.0 and n1x * q1x + n1z * q1z > 0.0:
             # the distance has an interior minimum: safeguarded Newton on its derivative
             dm, sm, x, z = _refine((h, px, pz, q0x, q0z, p1x, p1z, q1x, q1z), tail)
@@ -311,6 +325,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                 bpx = x
                 bpz = z
                 bth = _hermite1(sm, h, th, qa, th1, q)  # (cubic in the step, as the path)
+                if plunge:
+                    bdz = _door_at(tbest, V, ac, gs)[1]
         t += h
         steps += 1
         px = p1x
@@ -321,30 +337,58 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         n0x = n1x
         n0z = n1z
         if nrec > 0 and steps < nrec:
-            ug, wg = _air_at(px, pz, px + _door(t, V)[0], turbulent, gs, FLOW_NONE, fl)
-            _record(rec, steps, (t, px, pz, vx, vz, ug, wg, math.sqrt(d1) - reach, th, q))
+            ug, wg = _air_at(px, pz, px + _door_at(t, V, ac, gs)[0], turbulent, gs, FLOW_NONE, fl)
+            _record(rec, steps, (t, px, pz, vx, vz, ug, wg, math.sqrt(d1) - reach, th, q, dz1))
         # --- termination: aft of the trailing edge by more than R + 1 m ---
         if ca * px + sa * pz < x_lim:
             break
-    best = math.sqrt(best)
-    out[O_CLEARANCE] = best - reach
+    return flags | _write_out(
+        out, (best, reach, tbest, bpx, bpz, bth, bdz), (ca, sa), (t, steps, vd0)
+    )
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _cm_table(G, free, tb, tcl):
+    """The tabulated C_m(alpha) of a free attitude from G's tail (layout.G_CM_N): (on, breaks, pieces).
+
+    Without one, ``tb`` and ``tcl`` stand in (never read).
+    """
+    ncm = int(G[G_CM_N]) if free else 0
+    if ncm > 0:
+        return True, G[NG : NG + ncm], G[NG + ncm : NG + ncm + 4 * (ncm - 1)].reshape((4, ncm - 1))
+    return False, tb, tcl
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _write_out(out, best, axes, end):
+    """Write :func:`run_one`'s outputs; return the impact flag.
+
+    ``best`` = (squared distance, reach, t, x, z, theta, plunge d) of the closest approach
+    (door-relative earth axes), ``axes`` = (cos, sin) of the aircraft's attitude, ``end`` =
+    (t_end, steps, the aircraft's plunge rate at release).
+    """
+    d2, reach, tbest, bpx, bpz, bth, bdz = best
+    ca, sa = axes
+    t, steps, vd0 = end
+    dist = math.sqrt(d2)
+    out[O_CLEARANCE] = dist - reach
     out[O_T] = tbest
     out[O_X] = ca * bpx + sa * bpz
     out[O_Z] = -sa * bpx + ca * bpz
     out[O_T_END] = t
     out[O_STEPS] = steps
     out[O_THETA] = bth
-    if best <= reach:
-        flags |= FLAG_IMPACT
-    return flags
+    out[O_VZA0] = vd0
+    out[O_DZA] = bdz
+    return FLAG_IMPACT if dist <= reach else 0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _record(rec, j, row):
     """Row j of a trajectory's record: ``row`` in the columns ``R_*``.
 
-    ``row`` = (t, x, z, vx, vz, u_g, w_g, clearance, theta, q); theta and q only in a record
-    of NREC columns.
+    ``row`` = (t, x, z, vx, vz, u_g, w_g, clearance, theta, q, d); theta and q only in a
+    record of NREC columns or more, the door's plunge d in one of NREC_DOOR.
     """
     rec[j, R_T] = row[0]
     rec[j, R_X] = row[1]
@@ -357,6 +401,8 @@ def _record(rec, j, row):
     if rec.shape[1] >= NREC:
         rec[j, R_THETA] = row[8]
         rec[j, R_Q] = row[9]
+    if rec.shape[1] > R_DZ:
+        rec[j, R_DZ] = row[10]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -373,15 +419,16 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
     ``y`` = (px, pz, vx, vz, theta, q, c0, s0) at the step's start, ``tt`` = (t, h), ``ae`` =
     (V, kk, g, hk, hcd0), ``modes`` = (mode, cmode, free), ``coefs`` = (cl, cd, sth, cth) (the
     row's constant coefficients and held attitude), ``phys`` = (tab, co, cmtab), ``air`` =
-    (gusty, gs, flow, fl) (:func:`_air_at`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1,
-    the cos and sin of theta1, and the stages' flags.
+    (gusty, gs, flow, fl, ac) (:func:`_air_at`; ``ac`` the aircraft's motion,
+    :func:`stochsep.core.aircraft._door_at`). Returns the end state p1x, p1z, v1x, v1z, theta1,
+    q1, the cos and sin of theta1, and the stages' flags.
     """
     px, pz, vx, vz, th, q, c0, s0 = y
     t, h = tt
     V, kk, g, hk, hcd0 = ae
     mode, cmode, free = modes
     cl, cd, sth, cth = coefs
-    gusty, gs, flow, fl = air
+    gusty, gs, flow, fl, ac = air
     flags = 0
     a_x = a_z = kx = kz = qs = qd = 0.0
     skx = skz = sax = saz = sq = sqd = 0.0
@@ -394,7 +441,7 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
             vsz = vz
             pxs = px
             pzs = pz
-            xs = px + _door(t, V)[0]
+            xs = px + _door_at(t, V, ac, gs)[0]
             qs = q
         else:
             vsx = _stage(vx, ch, a_x)
@@ -416,7 +463,7 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
                 phys[0],
             )  # fmt: skip
         flags |= f
-        _xd, _zd, vdx, vdz = _door(t + ch, V)
+        _xd, _zd, vdx, vdz = _door_at(t if s == 0 else t + ch, V, ac, gs)  # (the stage's time)
         kx = vsx - vdx
         kz = vsz - vdz
         skx = _rk4_acc(skx, s, kx)
@@ -447,7 +494,8 @@ def _run_one_dp_step(y, k1, tt, ae, cmode, phys, air, scratch):
     vx, vz, theta, q, c0, s0) at the step's start, ``k1`` = (a1x, a1z, qd1) its rates (first
     same as last), ``tt`` = (t, h, tol), ``ae`` = (V, kk, g, hk, hcd0), ``phys`` = (tab, co,
     cmtab), ``air`` = (gusty, gs, flow, fl) as :func:`_dp_stage`'s, ``scratch`` = (K, inc): the
-    stages' rates (6, 7) and a stage's increments (6,). Returns the end state p1x, p1z, v1x, v1z, theta1, q1,
+    stages' rates (6, 7) and a stage's increments (6,); with ``ac`` in ``air``, the door's
+    velocity at each stage's time (:func:`stochsep.core.aircraft._door_at`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1,
     its cos and sin, the change of theta, the end's rates (a7x, a7z, qd7), the error as num,
     den (:func:`_dp_err`) and the stages' flags.
     """
@@ -455,10 +503,11 @@ def _run_one_dp_step(y, k1, tt, ae, cmode, phys, air, scratch):
     a1x, a1z, qd1 = k1
     t, h, tol = tt
     V = ae[0]
-    gusty, gs, flow, fl = air
+    gusty, gs, flow, fl, ac = air
     K, inc = scratch
-    K[0, 0] = vx - V
-    K[1, 0] = vz
+    _xd, _zd, vdx, vdz = _door_at(t, V, ac, gs)
+    K[0, 0] = vx - vdx
+    K[1, 0] = vz - vdz
     K[2, 0] = a1x
     K[3, 0] = a1z
     K[4, 0] = q
@@ -479,8 +528,9 @@ def _run_one_dp_step(y, k1, tt, ae, cmode, phys, air, scratch):
             ae, cmode, phys[0], phys[1], phys[2], gusty, gs, flow, fl,
         )  # fmt: skip
         f |= fs
-        K[0, i] = vsx - V
-        K[1, i] = vsz
+        _xd, _zd, vdx, vdz = _door_at(t + _DP_C[i] * h, V, ac, gs)
+        K[0, i] = vsx - vdx
+        K[1, i] = vsz - vdz
         K[2, i] = a_x
         K[3, i] = a_z
         K[4, i] = qs
@@ -517,8 +567,9 @@ def workspace():
     """Scratch arrays for :func:`run_one` and :func:`run_column`.
 
     For :func:`run_one`: gust ring buffer, counter, gust state, RNG pool, RNG state and spawn
-    key; one parameter, integer and output column for :func:`run_column`; and the (empty)
-    gust innovations, which select the seeded stream.
+    key; one parameter, integer and output column for :func:`run_column`; the aircraft's
+    plunge ring buffer, its count, its stream's spawn key and state (:func:`_plunge_start`);
+    and the (empty) gust innovations, which select the seeded stream.
     """
     return (
         np.empty((1, GUST_BUF, 2)),
@@ -530,8 +581,10 @@ def workspace():
         np.zeros(NP_FREE),
         np.zeros(NI, np.int64),
         np.zeros(NOUT),
+        (np.zeros((GUST_BUF, 2)), np.zeros(1, np.int64), np.zeros(N_SPAWN + 1, np.uint32),
+         np.zeros(4, np.uint64)),
         np.zeros((0, 3)),
-    )
+    )  # fmt: skip
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -551,3 +604,28 @@ def run_column(P, I, i, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     for k in range(NOUT):
         out[k, i] = orow[k]
     return fl
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _plunge_start(p, ip, seed_words, plunge, gst, Z, aws, gs, pool):
+    """The aircraft's motion record ``ac`` of :func:`stochsep.core.aircraft._door_at`, and dd(0).
+
+    With the plunge (theory §4.5) the rate at grid point 0 comes from the joint stationary
+    distribution of the w filter's state s (``gst[1:3]``, just drawn) and the lag:
+    ``dd = P_PK1 s1 + P_PK2 s2 + P_PL3 z_a``, z_a from the aircraft's stream
+    (:func:`stochsep.core.aircraft._aircraft_deviate`) or, steered, ``Z[0, 3]``; the lag then
+    runs along the field to the wing's x at release, where d = 0. Without it: (False, ...), 0.
+    """
+    ab, na, spawn_a, rng_a = aws
+    if not plunge:
+        return (False, 1.0, 0.0, 0.0, ab, na), 0.0
+    if Z.shape[0] > 0:
+        za = Z[0, 3]
+    else:
+        za = _aircraft_deviate(ip, seed_words, spawn_a, pool, rng_a)
+    ab[0, 0] = p[P_PK1] * gst[1] + p[P_PK2] * gst[2] + p[P_PL3] * za
+    ab[0, 1] = 0.0
+    na[0] = 1
+    ac0 = (True, p[P_LAG], p[P_XW0], 0.0, ab, na)
+    _x, d0, _vx, vd = _door_at(0.0, p[P_V], ac0, gs)
+    return (True, p[P_LAG], p[P_XW0], d0, ab, na), vd

@@ -13,7 +13,9 @@ A new per-row input is a new feature bit set in :func:`row_features`: until a va
 it, its rows run on the reference kernel. The aircraft's flow field (:data:`FEAT_FLOW`) was the
 first: the horseshoe vortex's calm rows of mode 0 run on the plain lanes compiled with it
 (``plain_flow``, a family of its own), every other row with a flow field on the reference
-kernel (a surveyed table's rows all: :data:`FEAT_FLOW_TABLE`).
+kernel (a surveyed table's rows all: :data:`FEAT_FLOW_TABLE`). The aircraft's plunge
+(:data:`FEAT_PLUNGE`) was the second: its turbulent rows run on the reference kernel (a calm
+row's aircraft does not move, so it keeps its lane).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from stochsep.core.layout import (
     FLOW_NONE,
     G_CM_N,
     G_FLOW,
+    G_PLUNGE,
     G_TMAX,
     I_LEVEL,
     I_MODE,
@@ -61,6 +64,8 @@ FEAT_UNKNOWN_MODE = 64
 FEAT_FLOW = 128
 #: the aircraft's flow field from a surveyed table (or a model no variant knows)
 FEAT_FLOW_TABLE = 256
+#: the aircraft's plunge in the same gusts (G_PLUNGE; theory §4.5), on a turbulent row
+FEAT_PLUNGE = 512
 
 #: the features of each aerodynamic mode
 MODE_FEATURES = {
@@ -125,6 +130,8 @@ def row_features(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> np.ndarray:
         feats |= FEAT_FLOW
     elif G[G_FLOW] != FLOW_NONE:
         feats |= FEAT_FLOW_TABLE
+    if G[G_PLUNGE] != 0.0:
+        feats |= (I[I_LEVEL, lo:hi] >= 0) * FEAT_PLUNGE
     return feats
 
 

@@ -88,6 +88,7 @@ properties:
             default: [9.0, 3.0]
             description: "the wing's quarter chord, where the bound vortex lies, (x_A, z_A) from the door (m) [assumption]"
           core_radius: {type: number, minimum: 0, maximum: 10, default: 0.5, description: "vortex core radius r_c (m): the Biot-Savart law regularised within it [assumption]"}
+      gust_response: {enum: [none, plunge], default: none, description: "the aircraft's response to the gusts the store flies through (theory §4.5): none (the paper's undisturbed aircraft, bit for bit); plunge (the whole aircraft, door and tail, moves vertically with the lag tau = 2 m_A / (rho S_W V C_L,alpha) on the gust at the wing's quarter chord aircraft.wing.quarter_chord, started from its stationary distribution; the attitude does not change, also with aircraft.pitch_attitude set)"}
       door_station: {type: number, minimum: 0, maximum: 50, default: 2.1, description: "the door's lateral station y_A from the plane of symmetry (m), where the flow field is evaluated; with the horseshoe inboard of its tip, < pi b / 8 [assumption]"}
   atmosphere:
     type: object
@@ -433,8 +434,8 @@ properties:
         items: {type: string}
         minItems: 1
         uniqueItems: true
-        default: [paper, downwash]
-        description: "aircraft models, each a set of the aircraft's effects beyond the paper (stochsep.aircraft_models.MODELS): paper (none: aircraft.flow_field.model none), downwash (the wing's horseshoe vortex: aircraft.flow_field.model horseshoe); a model this version does not run is refused"
+        default: [paper, downwash, plunge, downwash+plunge]
+        description: "aircraft models, each a set of the aircraft's effects beyond the paper (stochsep.aircraft_models.MODELS): paper (none: aircraft.flow_field.model none, aircraft.gust_response none), downwash (the wing's horseshoe vortex: aircraft.flow_field.model horseshoe), plunge (the aircraft moving in the same gusts: aircraft.gust_response plunge), downwash+plunge (both); a model this version does not run is refused"
       grid:
         type: [object, "null"]
         default: null
