@@ -28,6 +28,7 @@ change of the angle of attack.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -104,8 +105,14 @@ def wing_x0(cfg: Mapping[str, Any], pitch: np.ndarray) -> np.ndarray:
     return np.asarray(x0, dtype=float)
 
 
+@functools.lru_cache(maxsize=64)
 def _w_filter(length_scale: float, sigma: float, spacing: float) -> dict[str, Any]:
-    return _second_order_block(length_scale, sigma, spacing)
+    """The Dryden w filter's matrices (:func:`stochsep.turbulence._second_order_block`), cached.
+
+    Every evaluate call with the plunge needs them per level; the release limits' subset
+    simulation makes many small calls. The arrays are shared: read them, never write.
+    """
+    return _second_order_block(float(length_scale), float(sigma), float(spacing))
 
 
 def stationary_start(

@@ -126,15 +126,23 @@ def _field(Z, params):
     return u, s @ C, s[0]
 
 
-def test_plunge_trajectories_agree_with_dop853():
+@pytest.mark.parametrize("flow", ["none", "horseshoe"])
+def test_plunge_trajectories_agree_with_dop853(flow):
     """The kernel against scipy's DOP853 with the store, the door's d and dd as states.
 
-    At dt = 0.1 s: on a gust grid of 5 m the field's interpolant has a kink every 0.06-0.1 s,
-    and RK4 at the default 0.2 s steps over them misses DOP853 by up to 1 cm in turbulence
-    with or without the plunge (0.1 s: 1.6 mm without, 1.5 mm with it, on these 12).
+    With the wing's downwash too (``horseshoe``: both of the aircraft's effects at once). At
+    dt = 0.05 s: on a gust grid of 5 m the field's interpolant has a kink every 0.06-0.1 s, and
+    RK4 at the default 0.2 s steps over them misses DOP853 by up to 1 cm in turbulence with or
+    without the plunge (on these 12: 9.6 mm without it, 11.0 mm with it; at 0.1 s 1.6 and
+    1.5 mm, 2.4 mm with the downwash too; at 0.05 s 0.85 and 0.88 mm).
     """
-    n = 12
-    cfg = _config(integration={"dt": 0.1})
+    from tests.test_flow_kernel import _flow_of
+
+    n = 12 if flow == "none" else 6
+    cfg = _config(integration={"dt": 0.05})
+    cfg = stochsep.load_config(
+        {**cfg, "aircraft": {**cfg["aircraft"], "flow_field": {"model": flow, "table": None}}}
+    )
     rng = np.random.default_rng(17)
     names = rng.choice(list(PAPER_STORES), n)
     mld = np.array([PAPER_STORES[s] for s in names])
@@ -179,6 +187,7 @@ def test_plunge_trajectories_agree_with_dop853():
             cl=cl, cd=cd, rho=RHO, pitch=pitch,
             leading_edge=tuple(tail["leading_edge"]), trailing_edge=tuple(tail["trailing_edge"]),
             thickness=tail["thickness"], gust=gust, plunge=(tau, xi0, vd0),
+            flow=None if flow == "none" else _flow_of(cfg, V[i])[0],
         )  # fmt: skip
         diff = abs(ours["min_clearance"].values[i] - ref.min_clearance)
         assert diff <= 2e-3, (i, diff)

@@ -36,7 +36,7 @@ from stochsep.core.air import (
     _start_gusts,
     _start_gusts_given,
 )
-from stochsep.core.aircraft import _aircraft_deviate, _door_at
+from stochsep.core.aircraft import _aircraft_deviate, _door, _door_at
 from stochsep.core.clearance import (
     _hermite1,
     _refine,
@@ -231,7 +231,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
     vd0 = vd
     vz += vd  # (the store leaves the door with the aircraft's vertical velocity)
     flow, fl = _flow_record(G, (V, p[P_CLA], ca, sa))  # (stochsep.core.air._with_flow's)
-    ug, wg = _air_at(px, pz, px + _door_at(0.0, V, ac, gs)[0], turbulent, gs, FLOW_NONE, fl)
+    ug, wg = _air_at(px, pz, px + _door(0.0, V)[0], turbulent, gs, FLOW_NONE, fl)
     tail = (ax, az, ex, ez, iee)  # (the chord: clearance.py's record)
     d0, n0x, n0z = _seg_d2(px, pz, tail)
     best = d0  # squared distances until the end
@@ -277,8 +277,8 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
             h = t_max - t
         qa = q  # (the pitch rate at the step's start: theta's path over the step)
         if dp:
-            p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, k7, num, den, f = _run_one_dp_step(
-                (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), (t, h, tol), ae, cmode,
+            p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, k7, num, den, f, door1 = _run_one_dp_step(
+                (px, pz, vx, vz, th, q, c0, s0), (a1x, a1z, qd1), (t, h, tol, vd), ae, cmode,
                 phys, air, (K, inc),
             )  # fmt: skip
             ok = not (num > den) or h <= _H_MIN  # (the step is taken)
@@ -296,15 +296,15 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
                 s0 = math.sin(th1)
             q = q1
         else:
-            p1x, p1z, v1x, v1z, th1, q, c0, s0, f = _run_one_rk4_step(
-                (px, pz, vx, vz, th, q, c0, s0), (t, h), ae, (mode, cmode, free),
+            p1x, p1z, v1x, v1z, th1, q, c0, s0, f, door1 = _run_one_rk4_step(
+                (px, pz, vx, vz, th, q, c0, s0), (t, h, vd), ae, (mode, cmode, free),
                 (cl, cd, sth, cth), phys, air,
             )  # fmt: skip
             flags |= f
-        _x1, dz1, vdx1, vdz1 = _door_at(t + h, V, ac, gs)
+        dz1, vdz1 = door1  # (the door's plunge and its rate at the step's end)
         q0x = vx - V
         q0z = vz - vd
-        q1x = v1x - vdx1
+        q1x = v1x - V
         q1z = v1z - vdz1
         vd = vdz1
         # --- continuous clearance check over the step ---
@@ -337,7 +337,7 @@ def run_one(p, ip, G, tb, tcl, tcd, gust_table, seed_words, out, rec, ws):
         n0x = n1x
         n0z = n1z
         if nrec > 0 and steps < nrec:
-            ug, wg = _air_at(px, pz, px + _door_at(t, V, ac, gs)[0], turbulent, gs, FLOW_NONE, fl)
+            ug, wg = _air_at(px, pz, px + _door(t, V)[0], turbulent, gs, FLOW_NONE, fl)
             _record(rec, steps, (t, px, pz, vx, vz, ug, wg, math.sqrt(d1) - reach, th, q, dz1))
         # --- termination: aft of the trailing edge by more than R + 1 m ---
         if ca * px + sa * pz < x_lim:
@@ -416,15 +416,17 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
     the step's end turns them on by the step's change of theta (from libm after a turn of more
     than _TURN_MAX): no libm call in the lanes' step loop (:func:`_lane_free_step`).
 
-    ``y`` = (px, pz, vx, vz, theta, q, c0, s0) at the step's start, ``tt`` = (t, h), ``ae`` =
+    ``y`` = (px, pz, vx, vz, theta, q, c0, s0) at the step's start, ``tt`` = (t, h, the door's
+    vertical velocity at t), ``ae`` =
     (V, kk, g, hk, hcd0), ``modes`` = (mode, cmode, free), ``coefs`` = (cl, cd, sth, cth) (the
     row's constant coefficients and held attitude), ``phys`` = (tab, co, cmtab), ``air`` =
     (gusty, gs, flow, fl, ac) (:func:`_air_at`; ``ac`` the aircraft's motion,
-    :func:`stochsep.core.aircraft._door_at`). Returns the end state p1x, p1z, v1x, v1z, theta1,
-    q1, the cos and sin of theta1, and the stages' flags.
+    :func:`stochsep.core.aircraft._door_at`, evaluated once at t + h/2 for stages 2 and 3 and
+    once at t + h). Returns the end state p1x, p1z, v1x, v1z, theta1, q1, the cos and sin of
+    theta1, the stages' flags and the door's (d, d') at t + h.
     """
     px, pz, vx, vz, th, q, c0, s0 = y
-    t, h = tt
+    t, h, vdz = tt
     V, kk, g, hk, hcd0 = ae
     mode, cmode, free = modes
     cl, cd, sth, cth = coefs
@@ -434,6 +436,7 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
     skx = skz = sax = saz = sq = sqd = 0.0
     cs = c0
     ss = s0
+    vdm = dz1 = 0.0
     for s in range(4):
         ch = h if s == 3 else 0.5 * h
         if s == 0:
@@ -441,7 +444,7 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
             vsz = vz
             pxs = px
             pzs = pz
-            xs = px + _door_at(t, V, ac, gs)[0]
+            xs = px + _door(t, V)[0]
             qs = q
         else:
             vsx = _stage(vx, ch, a_x)
@@ -463,8 +466,15 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
                 phys[0],
             )  # fmt: skip
         flags |= f
-        _xd, _zd, vdx, vdz = _door_at(t if s == 0 else t + ch, V, ac, gs)  # (the stage's time)
-        kx = vsx - vdx
+        # the door's velocity at the stage's time: (V, d'); d' at t given, at t + h/2 once
+        if s == 1:
+            vdm = _door_at(t + ch, V, ac, gs)[3]
+            vdz = vdm
+        elif s == 2:
+            vdz = vdm
+        elif s == 3:
+            _xd, dz1, _vx, vdz = _door_at(t + h, V, ac, gs)
+        kx = vsx - V
         kz = vsz - vdz
         skx = _rk4_acc(skx, s, kx)
         skz = _rk4_acc(skz, s, kz)
@@ -482,7 +492,8 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
             c0 = math.cos(th1)
             s0 = math.sin(th1)
         q = q + h6 * sqd
-    return px + h6 * skx, pz + h6 * skz, vx + h6 * sax, vz + h6 * saz, th1, q, c0, s0, flags
+    end = (px + h6 * skx, pz + h6 * skz, vx + h6 * sax, vz + h6 * saz)
+    return end[0], end[1], end[2], end[3], th1, q, c0, s0, flags, (dz1, vdz)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -497,22 +508,22 @@ def _run_one_dp_step(y, k1, tt, ae, cmode, phys, air, scratch):
     stages' rates (6, 7) and a stage's increments (6,); with ``ac`` in ``air``, the door's
     velocity at each stage's time (:func:`stochsep.core.aircraft._door_at`). Returns the end state p1x, p1z, v1x, v1z, theta1, q1,
     its cos and sin, the change of theta, the end's rates (a7x, a7z, qd7), the error as num,
-    den (:func:`_dp_err`) and the stages' flags.
+    den (:func:`_dp_err`), the stages' flags and the door's (d, d') at t + h.
     """
     px, pz, vx, vz, th, q, c0, s0 = y
     a1x, a1z, qd1 = k1
-    t, h, tol = tt
+    t, h, tol, vdz = tt
     V = ae[0]
     gusty, gs, flow, fl, ac = air
     K, inc = scratch
-    _xd, _zd, vdx, vdz = _door_at(t, V, ac, gs)
-    K[0, 0] = vx - vdx
+    K[0, 0] = vx - V
     K[1, 0] = vz - vdz
     K[2, 0] = a1x
     K[3, 0] = a1z
     K[4, 0] = q
     K[5, 0] = qd1
     y0 = (px, pz, vx, vz, q, c0, s0, t)
+    dz1 = 0.0
     p1x = p1z = v1x = v1z = th1 = q1 = dth = 0.0
     c1 = s1 = a7x = a7z = qd7 = 0.0
     f = 0
@@ -528,8 +539,9 @@ def _run_one_dp_step(y, k1, tt, ae, cmode, phys, air, scratch):
             ae, cmode, phys[0], phys[1], phys[2], gusty, gs, flow, fl,
         )  # fmt: skip
         f |= fs
-        _xd, _zd, vdx, vdz = _door_at(t + _DP_C[i] * h, V, ac, gs)
-        K[0, i] = vsx - vdx
+        if i < 6:  # (stage 7's time is stage 6's, t + h)
+            _xd, dz1, _vx, vdz = _door_at(t + _DP_C[i] * h, V, ac, gs)
+        K[0, i] = vsx - V
         K[1, i] = vsz - vdz
         K[2, i] = a_x
         K[3, i] = a_z
@@ -559,7 +571,7 @@ def _run_one_dp_step(y, k1, tt, ae, cmode, phys, air, scratch):
         (p1x, p1z, v1x, v1z, th1, q1),
         tol,
     )
-    return p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, (a7x, a7z, qd7), num, den, f
+    return p1x, p1z, v1x, v1z, th1, q1, c1, s1, dth, (a7x, a7z, qd7), num, den, f, (dz1, vdz)
 
 
 @njit(cache=True, error_model="numpy")
