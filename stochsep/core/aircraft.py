@@ -91,9 +91,9 @@ def _door_at(t, V, ac, gs):
     ``gs`` the gust source of :func:`stochsep.core.air._air_at` (its ring buffer is extended
     to the wing's cell when the wing is ahead of every point generated). Returns x, z, vx, vz.
     """
-    plunge, lag, xi0, d0, ab, na = ac
-    if not plunge:
+    if not ac[0]:  # (before the record's arrays are touched: the paths without the plunge)
         return _door(t, V)
+    _plunge, lag, xi0, d0, ab, na = ac
     dxg, row, bufs, nbuf, gust_table, rngs, gst, Z = gs
     k, f = _gust_pos(xi0 + V * t, dxg)
     if na[0] <= k + 1:

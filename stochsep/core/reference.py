@@ -436,7 +436,13 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
     skx = skz = sax = saz = sq = sqd = 0.0
     cs = c0
     ss = s0
-    vdm = dz1 = 0.0
+    # the door's vertical velocity at the stages' times t, t + h/2 (twice) and t + h (it does
+    # not depend on the store's state), and its plunge at t + h
+    vd0 = vdz
+    vdm = vd1 = dz1 = 0.0
+    if ac[0]:
+        vdm = _door_at(t + 0.5 * h, V, ac, gs)[3]
+        _xd, dz1, _vx, vd1 = _door_at(t + h, V, ac, gs)
     for s in range(4):
         ch = h if s == 3 else 0.5 * h
         if s == 0:
@@ -466,14 +472,7 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
                 phys[0],
             )  # fmt: skip
         flags |= f
-        # the door's velocity at the stage's time: (V, d'); d' at t given, at t + h/2 once
-        if s == 1:
-            vdm = _door_at(t + ch, V, ac, gs)[3]
-            vdz = vdm
-        elif s == 2:
-            vdz = vdm
-        elif s == 3:
-            _xd, dz1, _vx, vdz = _door_at(t + h, V, ac, gs)
+        vdz = vd0 if s == 0 else (vd1 if s == 3 else vdm)  # (the door's velocity (V, d'))
         kx = vsx - V
         kz = vsz - vdz
         skx = _rk4_acc(skx, s, kx)
@@ -493,7 +492,7 @@ def _run_one_rk4_step(y, tt, ae, modes, coefs, phys, air):
             s0 = math.sin(th1)
         q = q + h6 * sqd
     end = (px + h6 * skx, pz + h6 * skz, vx + h6 * sax, vz + h6 * saz)
-    return end[0], end[1], end[2], end[3], th1, q, c0, s0, flags, (dz1, vdz)
+    return end[0], end[1], end[2], end[3], th1, q, c0, s0, flags, (dz1, vd1)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
