@@ -257,6 +257,8 @@ def free_equations(
     cm_table: Callable[[float], float] | None = None,
     g: float = 9.80665,
     air: Callable[[float, float], tuple[float, float]] | None = None,
+    gust: Callable[[float], tuple[float, float]] | None = None,
+    plunge: tuple[float, float, float] | None = None,
 ) -> FreeEquations:
     """The equations of one release with the store's attitude free (theory §4.2), calm air.
 
@@ -291,6 +293,10 @@ def free_equations(
         The air's velocity (m/s, earth axes) at a door-relative earth position (m),
         ``air(x, z)``: the aircraft's flow field (theory §4.4); the relative wind, the angle
         of attack and the moment are then taken against it. None: calm air.
+    gust, plunge : optional
+        The frozen gust field ``gust(x_E)`` and the aircraft's plunge (tau, the wing's earth
+        x at release, its rate at release), as :func:`reference_trajectory`'s; with the plunge
+        the state has two more entries, the door's d and d'.
 
     Returns
     -------
@@ -309,11 +315,14 @@ def free_equations(
     def alpha(y: np.ndarray) -> float:
         return float(y[4] - math.atan2(y[3], y[2]))
 
-    def rhs(_t: float, y: np.ndarray) -> list[float]:
+    def rhs(t: float, y: np.ndarray) -> list[float]:
         vx, vz, q = y[2], y[3], y[5]
         if air is not None:
             ux, uz = air(y[0], y[1])
             vx, vz = vx - ux, vz - uz  # (the relative wind)
+        if gust is not None:
+            ug, wg = gust(y[0] + V * t)
+            vx, vz = vx - ug, vz - wg
         wn = math.hypot(vx, vz)
         al = float(y[4] - math.atan2(vz, vx))
         sa, ca = math.sin(al), math.cos(al)
@@ -327,9 +336,15 @@ def free_equations(
         cmq = -k * abs(sa) * (1.0 + 12.0 * d * d) / 3.0 if pitch_damping is None else pitch_damping
         qd = km * wn * wn * (cm + cmq * q * L / (2.0 * wn))
         acc = _translation(vx, vz, V, kk, cl, cd, g)
-        return [y[2] - V, y[3], acc[2], acc[3], q, qd]
+        if plunge is None:
+            return [y[2] - V, y[3], acc[2], acc[3], q, qd]
+        tau, xw0, _vd0 = plunge
+        _u, ww = gust(xw0 + V * t)  # type: ignore[misc]
+        return [y[2] - V, y[3] - y[7], acc[2], acc[3], q, qd, y[7], (ww - y[7]) / tau]
 
     y0 = [0.0, 0.0, V, 0.0, math.radians(theta_deg), math.radians(pitch_rate_deg)]
+    if plunge is not None:
+        y0 = [0.0, 0.0, V, plunge[2], y0[4], y0[5], 0.0, plunge[2]]
     return FreeEquations(rhs, y0, alpha)
 
 

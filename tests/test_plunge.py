@@ -195,6 +195,55 @@ def test_plunge_trajectories_agree_with_dop853(flow):
     assert moved >= n // 2  # (the door does move: a kernel that dropped d would miss DOP853)
 
 
+def _dop853_plunge(cfg, Z, i, V, pitch):
+    """The gust callable and the plunge (tau, xi0, dd(0)) of row i, rebuilt from its innovations."""
+    turb = cfg["turbulence"]
+    dx = float(turb["spacing"])
+    params = gust_parameters(turb["altitude"], "strong", dx)
+    p = dryden_parameters(turb["altitude"], "strong")
+    lag = float(lag_length(cfg, RHO))
+    u, w, s0 = _field(Z[i], params)
+    xg = dx * np.arange(u.size)
+
+    def gust(x):
+        return float(np.interp(x, xg, u)), float(np.interp(x, xg, w))
+
+    xi0 = float(wing_x0(cfg, np.array([pitch]))[0])
+    k1, k2, sc = stationary_start(np.array([lag]), p["L_w"], p["sigma_w"])
+    dd = float(k1[0] * s0[0] + k2[0] * s0[1] + sc[0] * Z[i, 0, 3])
+    tau = lag / V
+    pre = solve_ivp(
+        lambda t, y: [(gust(V * t)[1] - y[0]) / tau], (0.0, xi0 / V), [dd],
+        method="DOP853", rtol=1e-12, atol=1e-12,
+    )  # fmt: skip
+    return gust, (tau, xi0, float(pre.y[0, -1]))
+
+
+def test_free_attitude_plunge_trajectories_agree_with_dop853():
+    """The attitude free (rk45) in strong turbulence with the plunge, against DOP853."""
+    from stochsep.reference import free_releases_inputs, reference_free_trajectory
+
+    n = 8
+    base = _config()
+    cfg = stochsep.load_config({**base, "aero": {**base["aero"], "hold": "free"}})
+    rng = np.random.default_rng(23)
+    names = rng.choice(list(PAPER_STORES), n)
+    mld = np.array([PAPER_STORES[s] for s in names])
+    V = rng.uniform(50, 80, n)
+    A = rng.uniform(0, 90, n)
+    ds = make_samples(mld[:, 0], mld[:, 1], mld[:, 2], V, A, turbulence="strong", store=names)
+    Z = innovations(ds, cfg).values
+    ours = stochsep.evaluate(ds, cfg, innovations=Z)
+    for i, kw in enumerate(free_releases_inputs(cfg, ds)):
+        gust, pl = _dop853_plunge(cfg, Z, i, V[i], kw["pitch"])
+        assert abs(pl[2] - ours["aircraft_vz0"].values[i]) <= 1e-7
+        ref = reference_free_trajectory(**kw, gust=gust, plunge=pl)
+        diff = abs(ours["min_clearance"].values[i] - ref.min_clearance)
+        assert diff <= 2e-3, (i, diff)
+    # (0.53 mm at most here; a reference without the plunge misses by a median 0.36 m)
+    assert np.median(np.abs(ours["aircraft_dz_closest"].values)) > 0.05
+
+
 def test_calm_rows_and_none_are_today_s_outputs_bit_for_bit():
     ds = random_paper_samples(200, 4, ("none", "strong"))
     a = stochsep.evaluate(ds, _config())
