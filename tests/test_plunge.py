@@ -296,3 +296,19 @@ def test_bad_plunge_input_names_its_key():
     Z = innovations(ds, _config("none")).values
     with pytest.raises(InputError, match="z_a"):
         stochsep.evaluate(ds, cfg, innovations=Z)
+
+
+def test_subset_simulation_steers_the_plunge_and_agrees_with_monte_carlo():
+    """The release limit's estimators with the plunge: z_a steered with the gusts (one cell)."""
+    import dataclasses
+
+    from stochsep.release import Cell, _cell_config, estimate_cell, release_settings
+
+    cfg = _cell_config(_config())
+    s = dataclasses.replace(release_settings(cfg), targets=(1e-3,), budget=40_000, n_per_level=500)
+    cell = Cell("II", "strong", 5, 50.0)
+    mc = estimate_cell(cfg, dataclasses.replace(s, method="monte-carlo"), cell, threads=2)
+    ss = estimate_cell(cfg, dataclasses.replace(s, method="subset"), cell, threads=2)
+    assert mc["method"] == 0 and ss["method"] == 1
+    assert 5e-3 < mc["probability"] < 5e-2
+    assert ss["ci_lower"] <= mc["ci_upper"] and mc["ci_lower"] <= ss["ci_upper"]
