@@ -154,32 +154,11 @@ def test_plunge_trajectories_agree_with_dop853(flow):
     seeded = stochsep.evaluate(ds, cfg)
     for k in ("min_clearance", "aircraft_vz0", "aircraft_dz_closest"):
         np.testing.assert_array_equal(ours[k].values, seeded[k].values, err_msg=k)
-    turb = cfg["turbulence"]
-    dx = float(turb["spacing"])
-    params = gust_parameters(turb["altitude"], "strong", dx)
-    p = dryden_parameters(turb["altitude"], "strong")
-    lag = float(lag_length(cfg, RHO))
     tail = cfg["aircraft"]["tail"]
     moved = 0
     for i in range(n):
-        u, w, s0 = _field(Z[i], params)
-        xg = dx * np.arange(u.size)
-
-        def gust(x, u=u, w=w, xg=xg):
-            return float(np.interp(x, xg, u)), float(np.interp(x, xg, w))
-
-        trim = level_flight(np.array([V[i]]), cfg, RHO)
-        pitch = float(trim.pitch[0])
-        xi0 = float(wing_x0(cfg, np.array([pitch]))[0])
-        k1, k2, sc = stationary_start(np.array([lag]), p["L_w"], p["sigma_w"])
-        dd_start = float(k1[0] * s0[0] + k2[0] * s0[1] + sc[0] * Z[i, 0, 3])
-        tau = lag / V[i]
-        # the lag from the field's start to the wing's release point, on the same field
-        pre = solve_ivp(
-            lambda t, y, Vi=V[i], tau=tau, gust=gust: [(gust(Vi * t)[1] - y[0]) / tau],
-            (0.0, xi0 / V[i]), [dd_start], method="DOP853", rtol=1e-12, atol=1e-12,
-        )  # fmt: skip
-        vd0 = float(pre.y[0, -1])
+        pitch = float(level_flight(np.array([V[i]]), cfg, RHO).pitch[0])
+        gust, (tau, xi0, vd0) = _dop853_plunge(cfg, Z, i, V[i], pitch)
         assert abs(vd0 - ours["aircraft_vz0"].values[i]) <= 1e-7
         cl, cd = hoerner_coefficients(math.radians(A[i]))
         ref = reference_trajectory(
