@@ -143,14 +143,7 @@ def test_plunge_trajectories_agree_with_dop853(flow):
     cfg = stochsep.load_config(
         {**cfg, "aircraft": {**cfg["aircraft"], "flow_field": {"model": flow, "table": None}}}
     )
-    rng = np.random.default_rng(17)
-    names = rng.choice(list(PAPER_STORES), n)
-    mld = np.array([PAPER_STORES[s] for s in names])
-    V = rng.uniform(50, 80, n)
-    A = rng.uniform(0, 90, n)
-    ds = make_samples(mld[:, 0], mld[:, 1], mld[:, 2], V, A, turbulence="strong", store=names)
-    Z = innovations(ds, cfg).values
-    ours = stochsep.evaluate(ds, cfg, innovations=Z)
+    mld, V, A, ds, Z, ours = _strong_releases(cfg, n, 17)
     seeded = stochsep.evaluate(ds, cfg)
     for k in ("min_clearance", "aircraft_vz0", "aircraft_dz_closest"):
         np.testing.assert_array_equal(ours[k].values, seeded[k].values, err_msg=k)
@@ -172,6 +165,22 @@ def test_plunge_trajectories_agree_with_dop853(flow):
         assert diff <= 2e-3, (i, diff)
         moved += abs(ours["aircraft_dz_closest"].values[i]) > 0.05
     assert moved >= n // 2  # (the door does move: a kernel that dropped d would miss DOP853)
+
+
+def _strong_releases(cfg, n, seed):
+    """Random strong-turbulence releases (n) of the paper's stores, steered by their innovations.
+
+    Returns the stores' (m, L, D) rows, the airspeeds, the angles, the samples, the innovations
+    and the kernel's outputs on them.
+    """
+    rng = np.random.default_rng(seed)
+    names = rng.choice(list(PAPER_STORES), n)
+    mld = np.array([PAPER_STORES[s] for s in names])
+    V = rng.uniform(50, 80, n)
+    A = rng.uniform(0, 90, n)
+    ds = make_samples(mld[:, 0], mld[:, 1], mld[:, 2], V, A, turbulence="strong", store=names)
+    Z = innovations(ds, cfg).values
+    return mld, V, A, ds, Z, stochsep.evaluate(ds, cfg, innovations=Z)
 
 
 def _dop853_plunge(cfg, Z, i, V, pitch):
@@ -205,14 +214,7 @@ def test_free_attitude_plunge_trajectories_agree_with_dop853():
     n = 8
     base = _config()
     cfg = stochsep.load_config({**base, "aero": {**base["aero"], "hold": "free"}})
-    rng = np.random.default_rng(23)
-    names = rng.choice(list(PAPER_STORES), n)
-    mld = np.array([PAPER_STORES[s] for s in names])
-    V = rng.uniform(50, 80, n)
-    A = rng.uniform(0, 90, n)
-    ds = make_samples(mld[:, 0], mld[:, 1], mld[:, 2], V, A, turbulence="strong", store=names)
-    Z = innovations(ds, cfg).values
-    ours = stochsep.evaluate(ds, cfg, innovations=Z)
+    _mld, V, _A, ds, Z, ours = _strong_releases(cfg, n, 23)
     for i, kw in enumerate(free_releases_inputs(cfg, ds)):
         gust, pl = _dop853_plunge(cfg, Z, i, V[i], kw["pitch"])
         assert abs(pl[2] - ours["aircraft_vz0"].values[i]) <= 1e-7
