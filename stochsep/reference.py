@@ -139,6 +139,55 @@ def reference_trajectory(
     )
 
 
+def release_inputs(
+    cfg: Mapping[str, Any],
+    *,
+    mass: float,
+    length: float,
+    diameter: float,
+    airspeed: float,
+    alpha_deg: float,
+) -> dict[str, Any]:
+    """The keyword arguments of :func:`reference_trajectory` for one held-angle release of a config.
+
+    Hoerner's coefficients at the angle of attack (``aero.k``, ``cd0``, ``delta_cd0``), the
+    density (``atmosphere.density``, a number), the aircraft's level-flight attitude
+    (:func:`stochsep.engine.aircraft_pitch`) and the tail from ``cfg``; the flow, the gusts
+    and the plunge are the caller's to add.
+    """
+    from stochsep.aero import hoerner_coefficients
+
+    aero = cfg["aero"]
+    cl, cd = hoerner_coefficients(
+        math.radians(alpha_deg), k=aero["k"], cd0=aero["cd0"], delta_cd0=aero["delta_cd0"]
+    )
+    return dict(
+        mass=mass,
+        length=length,
+        diameter=diameter,
+        airspeed=airspeed,
+        alpha_deg=alpha_deg,
+        cl=float(cl),
+        cd=float(cd),
+        **_aircraft_inputs(cfg, airspeed),
+    )
+
+
+def _aircraft_inputs(cfg: Mapping[str, Any], airspeed: float) -> dict[str, Any]:
+    """The density, the aircraft's level-flight attitude and the tail of a config (reference kwargs)."""
+    from stochsep.engine import aircraft_pitch
+
+    rho = float(cfg["atmosphere"]["density"])
+    tail = cfg["aircraft"]["tail"]
+    return dict(
+        rho=rho,
+        pitch=float(aircraft_pitch(np.asarray([airspeed]), cfg, rho)[0]),
+        leading_edge=tuple(tail["leading_edge"]),
+        trailing_edge=tuple(tail["trailing_edge"]),
+        thickness=float(tail["thickness"]),
+    )
+
+
 def _earth_air(
     flow: Callable[[float, float], tuple[float, float]], pitch: float
 ) -> Callable[[float, float], tuple[float, float]]:
@@ -406,10 +455,9 @@ def free_release_inputs(
     (:func:`stochsep.engine.spheroid_added_mass`), both checked against closed forms on their
     own.
     """
-    from stochsep.engine import aircraft_pitch, spheroid_added_mass
+    from stochsep.engine import spheroid_added_mass
 
-    rho = float(cfg["atmosphere"]["density"])
-    tail, aero = cfg["aircraft"]["tail"], cfg["aero"]
+    aero = cfg["aero"]
     mom = aero["moment"]
     k1, k2 = spheroid_added_mass(length / diameter)
     return dict(
@@ -418,11 +466,7 @@ def free_release_inputs(
         diameter=diameter,
         airspeed=airspeed,
         theta_deg=alpha_deg,
-        rho=rho,
-        pitch=float(aircraft_pitch(np.asarray([airspeed]), cfg, rho)[0]),
-        leading_edge=tuple(tail["leading_edge"]),
-        trailing_edge=tuple(tail["trailing_edge"]),
-        thickness=float(tail["thickness"]),
+        **_aircraft_inputs(cfg, airspeed),
         k=float(aero["k"]),
         cd0=float(aero["cd0"] + aero["delta_cd0"]),
         added_mass_difference=float(k2 - k1),

@@ -15,11 +15,10 @@ import numpy as np
 import pytest
 
 import stochsep
-from stochsep.aero import hoerner_coefficients
 from stochsep.core import layout
 from stochsep.core.flow import flow_uw
 from stochsep.flowfield import FlowTable, with_flow, write_flow_table
-from stochsep.reference import reference_trajectory
+from stochsep.reference import reference_trajectory, release_inputs
 from stochsep.trim import aircraft_cl, level_flight
 from tests.conftest import PAPER_STORES, make_samples, random_paper_samples
 
@@ -63,22 +62,13 @@ def test_horseshoe_trajectories_agree_with_dop853():
     calm = stochsep.evaluate(make_samples(mld[:, 0], mld[:, 1], mld[:, 2], V, A))
     ref = np.empty(n)
     for i in range(n):
-        flow, pitch = _flow_of(cfg, V[i])
-        cl, cd = hoerner_coefficients(math.radians(A[i]))
-        ref[i] = reference_trajectory(
-            mass=mld[i, 0],
-            length=mld[i, 1],
-            diameter=mld[i, 2],
-            airspeed=V[i],
+        kw = release_inputs(
+            cfg, mass=mld[i, 0], length=mld[i, 1], diameter=mld[i, 2], airspeed=V[i],
             alpha_deg=A[i],
-            cl=cl,
-            cd=cd,
-            rho=RHO,
-            pitch=pitch,
-            leading_edge=tuple(cfg["aircraft"]["tail"]["leading_edge"]),
-            trailing_edge=tuple(cfg["aircraft"]["tail"]["trailing_edge"]),
-            thickness=cfg["aircraft"]["tail"]["thickness"],
-            flow=flow,
+        )  # fmt: skip
+        ref[i] = reference_trajectory(
+            **kw,
+            flow=_flow_of(cfg, V[i])[0],
         ).min_clearance
     diff = np.abs(ours["min_clearance"].values - ref)
     assert diff.max() <= 2e-3, diff.max()

@@ -15,12 +15,11 @@ import pytest
 from scipy.integrate import quad, solve_ivp
 
 import stochsep
-from stochsep.aero import hoerner_coefficients
 from stochsep.core import layout
 from stochsep.engine import innovations
 from stochsep.errors import ConfigError, InputError
 from stochsep.plunge import lag_length, stationary_start, wing_x0
-from stochsep.reference import reference_trajectory
+from stochsep.reference import reference_trajectory, release_inputs
 from stochsep.trim import level_flight
 from stochsep.turbulence import dryden_parameters, gust_parameters
 from tests.conftest import PAPER_STORES, make_samples, random_paper_samples
@@ -147,18 +146,17 @@ def test_plunge_trajectories_agree_with_dop853(flow):
     seeded = stochsep.evaluate(ds, cfg)
     for k in ("min_clearance", "aircraft_vz0", "aircraft_dz_closest"):
         np.testing.assert_array_equal(ours[k].values, seeded[k].values, err_msg=k)
-    tail = cfg["aircraft"]["tail"]
     moved = 0
     for i in range(n):
         pitch = float(level_flight(np.array([V[i]]), cfg, RHO).pitch[0])
         gust, (tau, xi0, vd0) = _dop853_plunge(cfg, Z, i, V[i], pitch)
         assert abs(vd0 - ours["aircraft_vz0"].values[i]) <= 1e-7
-        cl, cd = hoerner_coefficients(math.radians(A[i]))
+        kw = release_inputs(
+            cfg, mass=mld[i, 0], length=mld[i, 1], diameter=mld[i, 2], airspeed=V[i],
+            alpha_deg=A[i],
+        )  # fmt: skip
         ref = reference_trajectory(
-            mass=mld[i, 0], length=mld[i, 1], diameter=mld[i, 2], airspeed=V[i], alpha_deg=A[i],
-            cl=cl, cd=cd, rho=RHO, pitch=pitch,
-            leading_edge=tuple(tail["leading_edge"]), trailing_edge=tuple(tail["trailing_edge"]),
-            thickness=tail["thickness"], gust=gust, plunge=(tau, xi0, vd0),
+            **kw, gust=gust, plunge=(tau, xi0, vd0),
             flow=None if flow == "none" else _flow_of(cfg, V[i])[0],
         )  # fmt: skip
         diff = abs(ours["min_clearance"].values[i] - ref.min_clearance)
