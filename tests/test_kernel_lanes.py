@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import stochsep
-from stochsep.core import kernel
+from stochsep.core import kernel, layout, routing
 from stochsep.core.rng import init_stream, init_stream_into, seed_words
 from stochsep.engine import _build, _kernel_inputs
 from tests.conftest import random_paper_samples
@@ -28,17 +28,19 @@ def _samples(n: int, seed: int, levels: tuple[str, ...]):
     return random_paper_samples(n, seed, levels)
 
 
-def _config(hold: str, model: str = "hoerner"):
+def _config(hold: str, model: str = "hoerner", plunge: bool = False):
     cfg = dict(stochsep.load_config())
     cfg["aero"] = dict(cfg["aero"], hold=hold, model=model)
+    if plunge:
+        cfg["aircraft"] = dict(cfg["aircraft"], gust_response="plunge")
     if model == "tabulated":
         cfg["aero"]["table"] = str(Path(__file__).parent / "data" / "aero_table.csv")
     cfg["seed"] = 2024
     return cfg
 
 
-def _arrays(levels, hold, seed=5, n=N, model="hoerner"):
-    a = _build(_samples(n, seed, levels), _config(hold, model))
+def _arrays(levels, hold, seed=5, n=N, model="hoerner", plunge=False):
+    a = _build(_samples(n, seed, levels), _config(hold, model, plunge))
     return list(_kernel_inputs(a))
 
 
@@ -90,6 +92,24 @@ def test_lanes_equal_run_one_bitwise(levels, hold):
     assert 0 < (ref[1] & kernel.FLAG_IMPACT).astype(bool).mean() < 1  # both outcomes occur
     if hold == "pitch_attitude":
         assert np.all(args[1][0] == 1)
+    for threads in (1, 2):
+        _assert_bit_identical(_batch(args, threads), ref)
+
+
+@pytest.mark.parametrize("levels,hold", [CASES[4], CASES[5]])
+def test_the_plunge_s_lanes_equal_run_one_bitwise(levels, hold):
+    """The aircraft's plunge (theory §4.5): the turbulent lanes carry it, bit for bit.
+
+    With the attitude held the turbulent rows run on the reference kernel, the calm ones on the
+    general lanes: the batch is run_one's either way.
+    """
+    args = _arrays(levels, hold, seed=8, n=1500, plunge=True)
+    ref = _reference(args)
+    turbulent = args[1][layout.I_LEVEL] >= 0
+    assert np.all(ref[0][layout.O_VZA0][turbulent] != 0.0)
+    assert np.all(ref[0][layout.O_DZA][~turbulent] == 0.0)
+    r = routing.route(args[1].copy(), args[2], 0, args[0].shape[1])
+    assert (r["turb"].size > 0) == (hold == "angle_of_attack")
     for threads in (1, 2):
         _assert_bit_identical(_batch(args, threads), ref)
 
@@ -175,6 +195,11 @@ def test_turbulent_path_overrun_falls_back_to_the_general_path():
     fine = list(_kernel_inputs(_build(_samples(n, 31, ("weak", "strong")), cfg)))
     out = np.full((kernel.NOUT, n), np.nan)
     assert _turb_blocks(fine, out, fl, kernel._SLACK) > 0
+    _assert_bit_identical(_batch(fine, 2), _reference(fine))
+    # with the aircraft's plunge the general path has no plunge: those rows go to run_one
+    cfg["aircraft"] = dict(cfg["aircraft"], gust_response="plunge")
+    fine = list(_kernel_inputs(_build(_samples(n, 31, ("none", "strong")), cfg)))
+    assert _turb_blocks(fine, np.full((kernel.NOUT, n), np.nan), fl, kernel._SLACK) > 0
     _assert_bit_identical(_batch(fine, 2), _reference(fine))
 
 
@@ -365,11 +390,11 @@ def test_gust_plan_layout_and_points_hint():
     args = _arrays(("none", "strong"), "angle_of_attack", seed=41, n=200)
     P, ints, G, gust_table = args[0], args[1], args[2], args[6]
     lo, hi = 40, 40 + kernel.COLS
-    cap = kernel._gust_cap(P, ints, gust_table, lo, hi, G[1], kernel._SLACK)
+    cap = kernel._gust_cap(P, ints, gust_table, lo, hi, G[1], kernel._SLACK, False)
     kcol = np.zeros(kernel.COLS, np.int64)
     cols = np.zeros(kernel.COLS, np.int64)
     colof = np.zeros(kernel.COLS, np.int64)
-    kernel._gust_plan(P, ints, gust_table, lo, hi, G[1], cap, kcol, cols, colof)
+    kernel._gust_plan(P, ints, gust_table, lo, hi, G[1], cap, kcol, cols, colof, False)
     assert np.all(np.diff(kcol) <= 0)
     assert sorted(cols) == list(range(lo, hi))
     np.testing.assert_array_equal(colof[cols - lo], np.arange(kernel.COLS))
@@ -396,7 +421,7 @@ def test_gust_plan_layout_and_points_hint():
         )
         x_end = sol.y_events[0][0][0]
         # (int truncation of x_end / dx + 2; the series inversion is good to ~0.1 cell)
-        assert -0.15 <= x_end / dx + 2 - kernel._points_hint(P, i, dx, 60.0) < 1.15
+        assert -0.15 <= x_end / dx + 2 - kernel._points_hint(P, i, dx, 60.0, -1e300) < 1.15
 
 
 def test_the_calm_driver_equals_run_one_bit_for_bit():

@@ -30,8 +30,8 @@ WIDE = {
 #: (file, function): lines, for the functions still over the limit
 LONG = {
     ("reference.py", "run_one"): 209,
-    ("lanes.py", "_lanes_variant"): 319,
-    ("lanes.py", "_lanes"): 277,
+    ("lanes.py", "_lanes_variant"): 301,
+    ("lanes.py", "_lanes"): 259,
 }
 
 

@@ -2,9 +2,11 @@
 
 The truth here is written by hand from what each compiled variant implements (the module
 docstrings of :mod:`stochsep.core.lanes` and :mod:`stochsep.core.lane_steps`), not from the
-routing's own capability table: plain, mode 0 calm; turbulent, mode 0 calm or turbulent;
-general, modes 0 and 1, calm or turbulent; free, mode 3 calm without a C_m table; every lane a
-step to take and no flow field of the aircraft. Every other row runs on the reference kernel.
+routing's own capability table: plain, mode 0 calm; turbulent, mode 0 calm or turbulent, the
+aircraft's plunge included; general, modes 0 and 1, calm or turbulent, without the plunge;
+free, mode 3 calm without a C_m table; every lane a step to take and no flow field of the
+aircraft (but the plain lanes compiled with the horseshoe). Every other row runs on the
+reference kernel.
 """
 
 from __future__ import annotations
@@ -23,16 +25,23 @@ assert G0.size == layout.NG
 
 
 def can_run(
-    variant: str, mode: int, level: int, cm_table: bool, t_max: float, flow: bool = False
+    variant: str,
+    mode: int,
+    level: int,
+    cm_table: bool,
+    t_max: float,
+    flow: bool = False,
+    plunge: bool = False,
 ) -> bool:
     """What each variant implements (written from the kernel, independently of routing.py)."""
     if t_max <= 0.0:
         return False
     calm = level < 0
+    moves = plunge and not calm  # (the aircraft moves in turbulence only)
     return {
         "plain": mode == 0 and calm and not flow,
         "turb": mode == 0 and not flow,
-        "general": mode in (0, 1) and not flow,
+        "general": mode in (0, 1) and not flow and not moves,
         "free": mode == 3 and calm and not cm_table and not flow,
         "plain_flow": mode == 0 and calm,
     }[variant]
@@ -103,16 +112,18 @@ def test_mixed_blocks_never_send_a_row_where_it_cannot_run(seed):
     G = G0.copy()
     G[layout.G_CM_N] = 3.0 if seed % 3 == 2 else 0.0
     cm = bool(G[layout.G_CM_N] > 0)
+    plunge = seed >= 3  # (then a block with held and plunging rows sends some to the reference)
+    G[layout.G_PLUNGE] = 1.0 if plunge else 0.0
     lo = 2 if seed % 2 else 0  # (a batch may start inside the arrays)
     ints = _ints(modes, levels)
     where = _where(ints, G, lo, n)
     for i, w in zip(range(lo, n), where, strict=True):
         m, lev = int(modes[i]), int(levels[i])
-        if w == "columns":
+        if w == "columns" and not plunge:
             # the reference kernel only where no lane variant runs the row
             assert not any(can_run(v, m, lev, cm, 5.0) for v in FAMILY), (i, m, lev)
-        else:
-            assert can_run(w, m, lev, cm, 5.0), (i, w, m, lev)
+        elif w != "columns":
+            assert can_run(w, m, lev, cm, 5.0, plunge=plunge), (i, w, m, lev)
     assert routing.calm(ints, G) == bool(np.all(modes == 0) and np.all(levels < 0))
 
 
@@ -146,23 +157,63 @@ def test_a_flow_field_takes_calm_constant_rows_to_its_lanes_and_the_rest_to_the_
     assert "plain_flow" not in _where(ints, G0)  # (the same rows without it: no flow lanes)
 
 
-def test_the_plunge_takes_turbulent_rows_to_the_reference_and_leaves_calm_rows_on_lanes():
-    """The aircraft's plunge: no variant runs it, and in calm air the aircraft does not move."""
+def test_the_plunge_takes_turbulent_rows_of_mode_0_to_the_turbulent_lanes():
+    """The aircraft's plunge: the turbulent variant runs it, the general one does not.
+
+    A block of held-attitude rows and plunging rows (which no one variant runs) takes the
+    variant that runs most of its rows; the others go to the reference kernel.
+    """
     n = 4 * COLS + 3
     modes = np.resize([0, 1, 3, 0, 2], n)
     levels = np.resize([-1, 0, -1, 0, 1], n)
     ints = _ints(modes, levels)
     G = G0.copy()
     G[layout.G_PLUNGE] = 1.0
-    assert all(routing.FEAT_PLUNGE & v.features == 0 for v in routing.VARIANTS)
     feats = routing.row_features(ints, G, 0, n)
     np.testing.assert_array_equal((feats & routing.FEAT_PLUNGE) != 0, levels >= 0)
-    plain = _where(ints, G0)
-    for i, w in enumerate(_where(ints, G)):
-        # (a calm row keeps the lanes it had, perhaps a narrower variant of their family)
-        want = "columns" if levels[i] >= 0 else plain[i]
-        assert (w == "columns") == (want == "columns"), (i, modes[i], levels[i], w)
-        assert w == "columns" or can_run(w, modes[i], levels[i], False, 5.0)
+    where = _where(ints, G)
+    for i, w in enumerate(where):
+        assert w == "columns" or can_run(w, modes[i], levels[i], False, 5.0, plunge=True), (i, w)
+    # every turbulent row of mode 0 in a block of mode-0 rows only reaches the turbulent lanes
+    ints = _ints(np.zeros(n, np.int64), levels)
+    assert set(_where(ints, G)) == {"turb"}
+    # calm rows of mode 1 with plunging rows of mode 0: one block, two variants' rows
+    modes = np.resize([1, 0, 0], n)
+    ints = _ints(modes, np.where(modes == 1, -1, 0))
+    where = _where(ints, G)
+    for i, w in enumerate(where):
+        assert w == "columns" or can_run(
+            w, modes[i], ints[layout.I_LEVEL, i], False, 5.0, plunge=True
+        )
+    assert "turb" in where and "columns" in where  # (the majority's variant, the rest demoted)
+
+
+def test_a_block_the_turbulent_lanes_give_up_sends_its_plunge_rows_to_the_reference(
+    monkeypatch,
+):
+    """Bit for bit against run_serial, with every turbulent block made to give up."""
+    base = stochsep.load_config()
+    cfg = stochsep.load_config(
+        {**base, "aircraft": {**base["aircraft"], "gust_response": "plunge"}}
+    )
+    cfg = {**cfg, "seed": 5}
+    n = 2 * COLS + 5
+    args = list(_kernel_inputs(_build(random_paper_samples(n, 3, ("none", "strong")), cfg)))
+    ref = np.zeros((kernel.NOUT, n))
+    ref_flags = np.zeros(n, np.int64)
+    kernel.run_serial(*args, ref, ref_flags)
+
+    def give_up(*a):
+        a[-1][:] = 1  # (gave_up: every block)
+
+    monkeypatch.setattr(drivers, "_drive_turb", give_up)
+    out = np.full((kernel.NOUT, n), np.nan)
+    flags = np.full(n, -1, np.int64)
+    drivers.run_batch(*args, out, flags)
+    levels = args[1][layout.I_LEVEL]
+    assert np.all(args[1][layout.I_ROUTE][levels >= 0] == layout.ROUTE_COLUMNS)
+    np.testing.assert_array_equal(out.view(np.uint64), ref.view(np.uint64))
+    np.testing.assert_array_equal(flags, ref_flags)
 
 
 def _new_input(monkeypatch, rows):

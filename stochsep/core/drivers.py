@@ -307,8 +307,13 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
         if turb.size:
             gave_up = np.zeros(turb.size, np.int64)
             _drive_turb(*args, turb, hi, gave_up)
-            # (the rare bound overrun sends the block to the general path: same results)
-            general = np.sort(np.concatenate((general, turb[gave_up != 0])))
+            # (the rare bound overrun sends the block to the general path, its plunge rows to
+            # the reference kernel: same results)
+            back = turb[gave_up != 0]
+            demoted = routing.demote(I, G, back, hi, "general")
+            if demoted.size:
+                _drive_columns(*args, demoted, _NO_Z, _NO_NEED)
+            general = np.sort(np.concatenate((general, back)))
         if general.size:
             _drive_general(*args, general, hi)
 
@@ -379,7 +384,6 @@ def draw_innovations(I, gust_table, seed_words, Z):
     pool = np.zeros(4, np.uint64)
     rng = np.zeros(4, np.uint64)
     spawn_a = np.zeros(N_SPAWN + 1, np.uint32)
-    ip = np.zeros(I.shape[0], np.int64)
     for i in range(Z.shape[0]):
         level = I[I_LEVEL, i]
         for k in range(Z.shape[1]):
@@ -392,6 +396,6 @@ def draw_innovations(I, gust_table, seed_words, Z):
         init_stream_into(seed_words, spawn, pool, rng)
         draw_uw_innovations(rng, Z[i])
         if Z.shape[2] > 3 and Z.shape[1] > 0:
-            for r in range(I.shape[0]):
-                ip[r] = I[r, i]
-            Z[i, 0, 3] = _aircraft_deviate(ip, seed_words, spawn_a, pool, rng)
+            for q in range(N_SPAWN):
+                spawn_a[q] = np.uint32(I[I_SPAWN + q, i])
+            Z[i, 0, 3] = _aircraft_deviate(seed_words, spawn_a, pool, rng)

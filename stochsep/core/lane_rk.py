@@ -12,7 +12,6 @@ from __future__ import annotations
 from numba import njit
 
 from stochsep.core.air import _with_flow
-from stochsep.core.aircraft import _door
 from stochsep.core.integrators import (
     _dp_stage,
     _rk4_acc,
@@ -95,11 +94,14 @@ def _lane_stage(x0, v0, ch, k, a, gust, ar, gusty, win, flow, fl):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_step(y, t, h, V, coef, env, tab, gusty, win, flow, fl):
+def _lane_step(y, t, h, door, coef, env, tab, gusty, win, flow, fl):
     """One RK4 step of a constant-coefficient lane: :func:`run_one`'s stages, straight-line.
 
     ``y`` = (px, pz, vx, vz): the door-relative position (m) and earth velocity (m/s) at the
-    step's start t (s); h (s) the step; ``coef``, ``env``, ``tab`` as :func:`_rhs`. ``gusty``
+    step's start t (s); h (s) the step; ``door`` = (V, vd0, vdm, vd1): the door's velocity, V
+    forward and vertically vd0, vdm, vd1 at t, t + h/2 and t + h (m/s; the aircraft's plunge,
+    :func:`stochsep.core.aircraft._door_at`, zeros without it); ``coef``, ``env``, ``tab`` as
+    :func:`_rhs`. ``gusty``
     (a constant of the caller): the gusts from the lane's window ``win`` = (dxg, kb, f, u0..u7,
     w0..w7), stage 1 in window cell 0 at fraction f (:func:`_win_gust`); otherwise calm.
     ``flow``, ``fl``: the aircraft's flow field's model (a constant) and record
@@ -119,27 +121,28 @@ def _lane_step(y, t, h, V, coef, env, tab, gusty, win, flow, fl):
     a1x, a1z, _sa, _ca, _cl, _cd, _wn, _f = _rhs(
         vx, vz, ux, uz, coef, (False, 0.0, 0.0), MODE_HOERNER, env, tab
     )
+    V, vd0, vdm, vd1 = door
     x0 = (px, pz, t, V)
     v0 = (vx, vz)
-    _xd, _zd, vdx, vdz = _door(t, V)
+    vdx = V
     k1px = vx - vdx
-    k1pz = vz - vdz
+    k1pz = vz - vd0
     ch = 0.5 * h
     v2x, v2z, a2x, a2z, ug, wg, j2 = _lane_stage(
         x0, v0, ch, (k1px, k1pz), (a1x, a1z), (ug, wg), (coef, env, tab), gusty, win, flow, fl
     )
     k2px = v2x - vdx
-    k2pz = v2z - vdz
+    k2pz = v2z - vdm
     v3x, v3z, a3x, a3z, ug, wg, j3 = _lane_stage(
         x0, v0, ch, (k2px, k2pz), (a2x, a2z), (ug, wg), (coef, env, tab), gusty, win, flow, fl
     )
     k3px = v3x - vdx
-    k3pz = v3z - vdz
+    k3pz = v3z - vdm
     v4x, v4z, a4x, a4z, ug, wg, j4 = _lane_stage(
         x0, v0, h, (k3px, k3pz), (a3x, a3z), (ug, wg), (coef, env, tab), gusty, win, flow, fl
     )
     k4px = v4x - vdx
-    k4pz = v4z - vdz
+    k4pz = v4z - vd1
     return (
         _rk4_sum(px, h6, k1px, k2px, k3px, k4px),
         _rk4_sum(pz, h6, k1pz, k2pz, k3pz, k4pz),

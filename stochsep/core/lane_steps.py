@@ -19,11 +19,15 @@ from stochsep.core.air import (
     _gust_fill,
     _gust_pos,
 )
+from stochsep.core.aircraft import _plunge_cols
 from stochsep.core.clearance import (
     _seg_d2,
 )
 from stochsep.core.gusts import (
+    GC_LIVE,
     GC_U,
+    GC_W1,
+    GC_W2,
     gust_col_extend,
     gust_cols_fill,
     gust_cols_params,
@@ -74,6 +78,7 @@ from stochsep.core.layout import (
     P_VZ0,
     P_X0,
     P_XLIM,
+    P_XW0,
     P_Z0,
 )
 from stochsep.core.rng import COLS, streams_into_cols
@@ -135,8 +140,12 @@ _TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = _after(_IDX, 11)
 _OQ, _A1X, _A1Z, _QD1, _REJ = _after(_OH, 5)
 #: the aircraft's lift coefficient (P_CLA), for its flow field at the store
 (_CLA,) = _after(_REJ, 1)
+#: the aircraft's plunge (theory §4.5; :mod:`stochsep.core.lane_plunge`): the door's vertical
+#: velocity at the step's start, at t + h/2 and t + h, its plunge d at t + h and at the closest
+#: approach, dd(0); the wing's earth x at release, the lag V tau, D at release, whether it plunges
+_VD0, _VDM, _VD1, _DZ1, _BDZ, _VA0, _XW, _LAG, _D0, _PLG = _after(_CLA, 10)
 #: float rows of a lane
-_NF = _CLA + 1
+_NF = _PLG + 1
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 #: int rows of a lane
@@ -164,8 +173,8 @@ def _lane_h(F, l, G, dt):
 def _lane_finish(F, L, l, out, flags, P):
     i = L[_ROW * LANES + l]
     out[O_THETA, i] = P[P_THETA, i]
-    out[O_VZA0, i] = 0.0  # (no lane runs the aircraft's plunge: routing.FEAT_PLUNGE)
-    out[O_DZA, i] = 0.0
+    out[O_VZA0, i] = F[_VA0 * LANES + l]  # (0 without the plunge)
+    out[O_DZA, i] = F[_BDZ * LANES + l]
     best = math.sqrt(F[_BEST * LANES + l])
     reach = F[_REACH * LANES + l]
     ca = F[_CA * LANES + l]
@@ -257,6 +266,10 @@ def _lane_load(F, L, l, i, P, I, G, free):
     F[_UG * LANES + l] = 0.0
     F[_WG * LANES + l] = 0.0
     F[_GDX * LANES + l] = 1.0  # (a turbulent lane's spacing is set when its gusts start)
+    for k in (_VD0, _VDM, _VD1, _DZ1, _BDZ, _VA0, _D0, _PLG):  # (the door: straight and level)
+        F[k * LANES + l] = 0.0
+    F[_XW * LANES + l] = -1e300  # (no wing to bound the grid by)
+    F[_LAG * LANES + l] = 1.0
     if free:
         F[_TH * LANES + l] = P[P_THETA, i]
         F[_BTH * LANES + l] = P[P_THETA, i]
@@ -278,7 +291,7 @@ _K_MARGIN = 5
 
 
 @njit(cache=True, error_model="numpy")
-def _points_hint(P, i, dx, t_max):
+def _points_hint(P, i, dx, t_max, xw):
     """A cheap estimate of the gust grid points that row i (constant coefficients) reads.
 
     The earth x at which a drag-only store has drifted from its release point back to the
@@ -288,11 +301,13 @@ def _points_hint(P, i, dx, t_max):
     drift is ``V t - ln(1 + b V t) / b``; it reaches D = x0 - x_lim when s = b V t solves
     ``s - ln(1 + s) = b D``, at earth x ``s / b - D``. Only the work depends on it (more points
     are generated when a row needs them), never a result: on the paper stores it is within
-    -3.2 .. +2.4 points of the points read for 90 % of the rows.
+    -3.2 .. +2.4 points of the points read for 90 % of the rows. With the aircraft's plunge,
+    ``xw`` is its wing's earth x at release (m; -1e300 without), which reaches ``xw + s / b``
+    by then (the wing flies at V); the points are the farther of the two.
     """
     b = P[P_KK, i] * P[P_CD, i]
     d = max(P[P_X0, i] - P[P_XLIM, i], 1.0)
-    xmax = abs(P[P_X0, i]) + (abs(P[P_VX0, i]) + abs(P[P_VZ0, i])) * max(t_max, 0.0)
+    xmax = max(abs(P[P_X0, i]), xw) + (abs(P[P_VX0, i]) + abs(P[P_VZ0, i])) * max(t_max, 0.0)
     if not b > 0.0:
         return int(xmax / dx) + 2
     c = b * d
@@ -302,18 +317,18 @@ def _points_hint(P, i, dx, t_max):
         s = c + math.log1p(c)
         for _ in range(6):
             s = c + math.log1p(s)
-    return int(min(s / b - d, xmax) / dx) + 2
+    return int(min(max(s / b - d, xw + s / b), xmax) / dx) + 2
 
 
 @njit(cache=True, error_model="numpy")
-def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof):
+def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof, plunge):
     """The turbulent path's column block layout: initial grid points per row and column order.
 
     Each row's initial grid points are its :func:`_points_hint` + _K_MARGIN, at least _WIN; _WIN
     zero points for a row without turbulence, which reads cells 0 .. _WIN - 1. The column order
     puts rows with more points first (a counting sort), so that :func:`gust_cols_fill` loops
     over fewer columns at each later point. Writes kcol[c] (points of column c), cols[c] (its
-    row) and colof[i - lo].
+    row) and colof[i - lo]. With ``plunge`` a turbulent row's points reach its wing too.
     """
     n = hi - lo
     kmax = cap - _STEP_AHEAD - _WIN - 1
@@ -322,7 +337,8 @@ def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof):
     for i in range(lo, hi):
         k = _WIN
         if I[I_LEVEL, i] >= 0:
-            k = _points_hint(P, i, gust_table[I[I_LEVEL, i], 0], t_max) + _K_MARGIN
+            xw = P[P_XW0, i] if plunge else -1e300
+            k = _points_hint(P, i, gust_table[I[I_LEVEL, i], 0], t_max, xw) + _K_MARGIN
             k = min(max(k, _WIN), kmax)
         need[i - lo] = k
         cnt[k] += 1
@@ -340,8 +356,17 @@ def _gust_plan(P, I, gust_table, lo, hi, t_max, cap, kcol, cols, colof):
         colof[j] = c
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _w_start(Fv, n, w0s):
+    """The w filter's state at grid point 0 of columns 0 .. n - 1 into ``w0s`` (0 when not live)."""
+    for j in range(n):
+        live = Fv[GC_LIVE * COLS + j] != 0.0
+        w0s[2 * j] = Fv[GC_W1 * COLS + j] if live else 0.0
+        w0s[2 * j + 1] = Fv[GC_W2 * COLS + j] if live else 0.0
+
+
 @njit(cache=True, error_model="numpy")
-def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
+def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol, w0s):
     """Key the random streams of rows cols[0 .. n - 1] and generate their gust grid points.
 
     Points 0 .. kcol[c] - 1 go into a column block (row cols[c] in column c), SIMD across the
@@ -360,10 +385,19 @@ def _chunk_block(I, gust_table, seed_words, cols, n, U, Fv, cg, kcol):
     cg : numpy.ndarray
         ``float64[>= 2 * kcol[0] * COLS]``: grid point k of column c, u_g at ``2 (k COLS + c)``
         and w_g at the next index (m/s).
+    w0s : numpy.ndarray
+        ``float64[2 COLS]`` or empty: with room, receives the w filter's state at point 0 of
+        each column (the aircraft's plunge starts from it, :mod:`stochsep.core.lane_plunge`).
     """
     streams_into_cols(seed_words, I[I_SPAWN : I_SPAWN + N_SPAWN], cols, n, U)
     gust_cols_params(gust_table, I[I_LEVEL], cols, n, Fv)
-    gust_cols_fill(Fv, U, cg, kcol, n, 0, kcol[0] if n > 0 else 0)
+    k1 = kcol[0] if n > 0 else 0
+    if w0s.size > 0:
+        gust_cols_fill(Fv, U, cg, kcol, n, 0, min(k1, 1))
+        _w_start(Fv, n, w0s)
+        gust_cols_fill(Fv, U, cg, kcol, n, 1, k1)
+    else:
+        gust_cols_fill(Fv, U, cg, kcol, n, 0, k1)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -444,12 +478,13 @@ def _lanes_fill(F, L, gust_table, gbuf, nbuf, gst, rngs):
 
 
 @njit(cache=True, error_model="numpy")
-def _lanes_extend(F, L, Fv, U, cg, ncol):
+def _lanes_extend(F, L, Fv, U, cg, ncol, cp):
     """Generate points for the turbulent lanes whose row's points end at or before F[_GK].
 
     For every turbulent lane whose row's points end at or before the bound F[_GK], the points of
     its column up to F[_GK] + _STEP_AHEAD (out of line: rare, most trajectories end within the
-    points that :func:`_chunk_block` generated).
+    points that :func:`_chunk_block` generated), and on a lane with the aircraft's plunge the
+    plunge's points in ``cp`` too (:mod:`stochsep.core.lane_plunge`).
     """
     for l in range(LANES):
         if L[_TURB * LANES + l] != 0:
@@ -458,6 +493,9 @@ def _lanes_extend(F, L, Fv, U, cg, ncol):
                 j = L[_GROW * LANES + l]
                 k1 = kb + _STEP_AHEAD + 1
                 gust_col_extend(Fv, U, cg, j, ncol[j], k1)
+                if F[_PLG * LANES + l] != 0.0:
+                    cell = (F[_GDX * LANES + l], F[_LAG * LANES + l], F[_V * LANES + l])
+                    _plunge_cols(cp, cg, j, ncol[j], k1, cell)
                 ncol[j] = k1
                 F[_NBF * LANES + l] = k1
 
@@ -572,21 +610,24 @@ def _lane_tail(F, l):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _lane_close_step(F, l, y0, y1, t, h, V, t_max, dt, acc):
+def _lane_close_step(F, l, y0, y1, t, h, door, t_max, dt, acc):
     """End-point clearance and the refinement / termination tests of a step from y0 to y1.
 
     ``y0``, ``y1`` = (px, pz, vx, vz): the door-relative position (m) and earth velocity (m/s)
-    at the step's start and end, t (s) its start and h (s) its size. Also the size of the lane's
+    at the step's start and end, t (s) its start and h (s) its size; ``door`` = (V, vd0, vd1,
+    dz1): the door's velocity (V, vd0) at the start and (V, vd1) at the end (m/s), and its
+    plunge at the end (m; :func:`stochsep.core.aircraft._door_at`). Also the size of the lane's
     next step (as :func:`_lane_h`, dt the unclipped one). ``acc``: whether the step is taken
     (True but for a rejected adaptive step, which leaves the lane's state, time and step count
     as they were and only sets the next step's size).
     """
     px, pz, vx, vz = y0
     p1x, p1z, v1x, v1z = y1
+    V, vd0, vd1, dz1 = door
     q0x = vx - V
-    q0z = vz
+    q0z = vz - vd0
     q1x = v1x - V
-    q1z = v1z
+    q1z = v1z - vd1
     d1, n1x, n1z = _seg_d2(p1x, p1z, _lane_tail(F, l))
     best = F[_BEST * LANES + l]
     better = (d1 < best) & acc
@@ -595,6 +636,8 @@ def _lane_close_step(F, l, y0, y1, t, h, V, t_max, dt, acc):
     F[_TBEST * LANES + l] = tn if better else F[_TBEST * LANES + l]
     F[_BPX * LANES + l] = p1x if better else F[_BPX * LANES + l]
     F[_BPZ * LANES + l] = p1z if better else F[_BPZ * LANES + l]
+    F[_BDZ * LANES + l] = dz1 if better else F[_BDZ * LANES + l]
+    F[_VD0 * LANES + l] = vd1 if acc else vd0
     ref = (F[_N0X * LANES + l] * q0x + F[_N0Z * LANES + l] * q0z < 0.0) & (
         n1x * q1x + n1z * q1z > 0.0
     )
@@ -623,13 +666,13 @@ def _lane_close_step(F, l, y0, y1, t, h, V, t_max, dt, acc):
 
 
 @njit(cache=True, error_model="numpy")
-def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
+def _gust_cap(P, I, gust_table, lo, hi, t_max, slack, plunge):
     """Grid points per row of the turbulent path's column block.
 
     The points that the step bounds can ask for in t_max at the chunk's largest release speed
     (with room for a store that speeds up, 1.5 V + 30 m/s) and the finest spacing, with room for
     the window. A row that needs more makes the path give up (the general path has no such
-    limit).
+    limit). With ``plunge`` the span starts at the farther of the release point and the wing.
     """
     vmax = 0.0
     x0 = 0.0
@@ -638,6 +681,8 @@ def _gust_cap(P, I, gust_table, lo, hi, t_max, slack):
         if I[I_LEVEL, i] >= 0:
             vmax = max(vmax, abs(P[P_VX0, i]) + abs(P[P_VZ0, i]))
             x0 = max(x0, abs(P[P_X0, i]))
+            if plunge:
+                x0 = max(x0, P[P_XW0, i])
             dx = min(dx, gust_table[I[I_LEVEL, i], 0])
     if dx == 1e300:
         return _STEP_AHEAD + 3 * _WIN

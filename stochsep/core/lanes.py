@@ -16,10 +16,7 @@ from stochsep.core.air import (
     _NO_Z,
     GUST_BUF,
 )
-from stochsep.core.clearance import (
-    _hermite1,
-    _refine,
-)
+from stochsep.core.aircraft import _door_ends, _door_rk
 from stochsep.core.flow import _horseshoe_of
 from stochsep.core.gusts import (
     GC_NF,
@@ -31,9 +28,9 @@ from stochsep.core.integrators import (
     _dp_next,
     _free_dp_step,
 )
+from stochsep.core.lane_rare import _lane_refine, _lane_take
 from stochsep.core.lane_rk import (
     _general_stage,
-    _lane_free_rates,
     _lane_free_step,
     _lane_step,
 )
@@ -41,9 +38,6 @@ from stochsep.core.lane_steps import (
     _A1X,
     _A1Z,
     _ACTIVE,
-    _BEST,
-    _BPX,
-    _BPZ,
     _BTH,
     _CD,
     _CL,
@@ -53,12 +47,9 @@ from stochsep.core.lane_steps import (
     _DL,
     _DONE,
     _DTH,
+    _DZ1,
     _GDX,
-    _GF,
-    _GK,
-    _GROW,
     _H,
-    _IDX,
     _KB,
     _KK,
     _KM,
@@ -67,13 +58,7 @@ from stochsep.core.lane_steps import (
     _NBF,
     _NF,
     _NIL,
-    _OH,
-    _OPX,
-    _OPZ,
     _OQ,
-    _OQX,
-    _OQZ,
-    _OT,
     _OTH,
     _PX,
     _PZ,
@@ -86,35 +71,36 @@ from stochsep.core.lane_steps import (
     _SAZ,
     _SKX,
     _SKZ,
-    _STEP_AHEAD,
     _STH,
     _T,
     _TBEST,
     _TH,
     _V,
+    _VD0,
+    _VD1,
+    _VDM,
     _VX,
     _VZ,
     _WIN,
-    _WU,
-    _WW,
     LANES,
     _chunk_block,
     _gust_cap,
     _gust_plan,
-    _gust_pos_f,
     _lane_close_step,
-    _lane_cols_load,
     _lane_finish,
     _lane_flow,
     _lane_gusts,
-    _lane_gusts_load,
     _lane_idle,
-    _lane_load,
     _lane_next,
     _lane_state,
-    _lane_tail,
     _lane_window,
     _lanes_extend,
+)
+from stochsep.core.lane_turb import (
+    _lanes_door,
+    _lanes_window,
+    _plunge_block,
+    _turb_bounds,
 )
 from stochsep.core.layout import (
     FLOW_HORSESHOE,
@@ -125,8 +111,10 @@ from stochsep.core.layout import (
     G_HK,
     G_PITCH_DT,
     G_PITCH_TOL,
+    G_PLUNGE,
     G_TMAX,
     MODE_HOERNER,
+    N_SPAWN,
     O_THETA,
     ROUTE_FLOW,
     ROUTE_FREE,
@@ -196,28 +184,33 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
         cols = np.arange(lo, lo + COLS)  # the row of each column
         colof = np.arange(COLS)  # the column of each row
         cap = 1
+        # the aircraft's plunge (theory §4.5) on the turbulent path: its points beside the gusts'
+        plunge = TURB and G[G_PLUNGE] != 0.0
         if TURB:
-            cap = _gust_cap(P, I, gust_table, lo, hi, t_max, slack)
-            _gust_plan(P, I, gust_table, lo, hi, t_max, cap, ncol, cols, colof)
+            cap = _gust_cap(P, I, gust_table, lo, hi, t_max, slack, plunge)
+            _gust_plan(P, I, gust_table, lo, hi, t_max, cap, ncol, cols, colof, plunge)
+        cg = np.empty(2 * cap * COLS if GENERAL or TURB else 0)
+        cp = np.empty(2 * cap * COLS if plunge else 0)
+        w0s = np.empty(2 * COLS if plunge else 0)
         if GENERAL or TURB:
-            cg = np.empty(2 * cap * COLS)
-            _chunk_block(I, gust_table, seed_words, cols, hi - lo, U, Fv, cg, ncol)
-        else:
-            cg = np.empty(0)
+            _chunk_block(I, gust_table, seed_words, cols, hi - lo, U, Fv, cg, ncol, w0s)
+        if plunge:
+            _plunge_block(
+                P, I, seed_words, (cols, hi - lo, ncol, cg, cp), w0s, gust_table,
+                (np.zeros(N_SPAWN + 1, np.uint32), np.zeros(4, np.uint64), rngs[0]),
+            )  # fmt: skip
         capf = float(cap)
         nxt = _lane_next(I, lo, hi, ROUTE)
         nact = 0
+        src = (P, I, G, lo, gust_table)
+        blk = (U, Fv, cg, colof, ncol, cp)
+        lgs = (rngs, gst, gbuf, nbuf)
+        kind = (FREE, DP, GENERAL, TURB, plunge)
+        rates = ((g, hk, hcd0), (tb, tcl, tcd), calm_gs)
         for l in range(LANES):
             if nxt < hi:
-                _lane_load(F, L, l, nxt, P, I, G, FREE)
-                if FREE and DP:
-                    _lane_free_rates(F, l, (g, hk, hcd0), (tb, tcl, tcd), calm_gs)
-                if GENERAL:
-                    _lane_gusts_load(
-                        F, L, l, nxt, lo, I, gust_table, (U, Fv, cg, colof), (rngs, gst, gbuf, nbuf)
-                    )
-                if TURB:
-                    _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
+                if not _lane_take(F, L, l, nxt, src, blk, lgs, kind, rates):
+                    return 1  # (the wing beyond its column's points)
                 nxt = _lane_next(I, nxt + 1, hi, ROUTE)
             else:
                 _lane_idle(F, L, l)
@@ -228,32 +221,14 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
             steps += 1
             if TURB:
                 # gust points for the whole step, up to a bound on its earth-x advance
-                need = 0.0
-                over = 0.0
-                for l in range(nl):
-                    xe = F[_PX * LANES + l] + F[_V * LANES + l] * F[_T * LANES + l]
-                    dxg = F[_GDX * LANES + l]
-                    kf, f = _gust_pos_f(xe, dxg)  # (stage 1's cell and fraction)
-                    F[_KB * LANES + l] = kf
-                    F[_GF * LANES + l] = f
-                    xb = xe + F[_H * LANES + l] * (
-                        1.25 * abs(F[_VX * LANES + l]) + abs(F[_VZ * LANES + l]) + slack
-                    )
-                    kb = np.floor(max(xb, 0.0) * F[_IDX * LANES + l]) + 1.0
-                    F[_GK * LANES + l] = kb
-                    need += 1.0 if F[_NBF * LANES + l] <= kb else 0.0
-                    over += 1.0 if kb + (_STEP_AHEAD + _WIN) >= capf else 0.0
+                need, over = _turb_bounds(F, nl, slack, capf, plunge)
                 if over > 0.0:
                     return steps  # (a row would need points beyond the block)
                 if need > 0.0:
-                    _lanes_extend(F, L, Fv, U, cg, ncol)
-                for l in range(LANES):
-                    r = L[_GROW * LANES + l]
-                    k = int(F[_KB * LANES + l])
-                    for j in range(_WIN):
-                        q = 2 * ((k + j) * COLS + r)
-                        F[(_WU + j) * LANES + l] = cg[q]
-                        F[(_WW + j) * LANES + l] = cg[q + 1]
+                    _lanes_extend(F, L, Fv, U, cg, ncol, cp)
+                _lanes_window(F, L, cg)
+                if plunge:
+                    _lanes_door(F, L, nl, cg, cp)
                 miss = 0
                 for l in range(nl):
                     px, pz, vx, vz, t, V = _lane_state(F, l)
@@ -264,8 +239,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                     dxg = F[_GDX * LANES + l]
                     kb = F[_KB * LANES + l]
                     # stage 1 is in window cell 0 by the window's construction
+                    door = (V, F[_VD0 * LANES + l], F[_VDM * LANES + l], F[_VD1 * LANES + l])
                     p1x, p1z, v1x, v1z, jmin, jmax = _lane_step(
-                        (px, pz, vx, vz), t, h, V, (kk, cl, cd), (g, hk, hcd0),
+                        (px, pz, vx, vz), t, h, door, (kk, cl, cd), (g, hk, hcd0),
                         (tb, tcl, tcd), True, _lane_window(F, l, dxg, kb), FLOW_NONE, None,
                     )  # fmt: skip
                     miss += (
@@ -274,8 +250,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                         | (kb + jmax + 1.0 >= F[_NBF * LANES + l])
                     )
                     _lane_close_step(
-                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, dt, True
-                    )
+                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h,
+                        (V, door[1], door[3], F[_DZ1 * LANES + l]), t_max, dt, True,
+                    )  # fmt: skip
                 if miss > 0:
                     return steps
             elif FREE and DP:
@@ -310,7 +287,16 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                     F[_QD1 * LANES + l] = qd7 if acc else qd1
                     F[_REJ * LANES + l] = 0.0 if acc else 1.0
                     _lane_close_step(
-                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, hn, acc
+                        F,
+                        l,
+                        (px, pz, vx, vz),
+                        (p1x, p1z, v1x, v1z),
+                        t,
+                        h,
+                        _door_ends(t, h, V),
+                        t_max,
+                        hn,
+                        acc,
                     )
                     # the closest end point moved to this step's end exactly when its time did
                     tn = t + h
@@ -337,7 +323,16 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                     F[_STH * LANES + l] = s1
                     F[_DTH * LANES + l] = dth
                     _lane_close_step(
-                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, dt, True
+                        F,
+                        l,
+                        (px, pz, vx, vz),
+                        (p1x, p1z, v1x, v1z),
+                        t,
+                        h,
+                        _door_ends(t, h, V),
+                        t_max,
+                        dt,
+                        True,
                     )
                     # the closest end point moved to this step's end exactly when its time did
                     tn = t + h
@@ -352,13 +347,22 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                     h = F[_H * LANES + l]
                     fl = _lane_flow(F, l, hs, gf, G)  # (read only with a FLOW model)
                     p1x, p1z, v1x, v1z, _jmin, _jmax = _lane_step(
-                        (px, pz, vx, vz), t, h, V, (kk, cl, cd), (g, hk, hcd0),
+                        (px, pz, vx, vz), t, h, _door_rk(t, h, V), (kk, cl, cd), (g, hk, hcd0),
                         (tb, tcl, tcd), False,
                         (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), FLOW, fl,
                     )  # fmt: skip
                     _lane_close_step(
-                        F, l, (px, pz, vx, vz), (p1x, p1z, v1x, v1z), t, h, V, t_max, dt, True
+                        F,
+                        l,
+                        (px, pz, vx, vz),
+                        (p1x, p1z, v1x, v1z),
+                        t,
+                        h,
+                        _door_ends(t, h, V),
+                        t_max,
+                        dt,
+                        True,
                     )
             else:
                 # one lane loop per RK stage, the gust points generated stage by stage (the
@@ -381,7 +385,9 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                         F, l, (px, pz, vx, vz),
                         (px + h6 * F[_SKX * LANES + l], pz + h6 * F[_SKZ * LANES + l],
                          vx + h6 * F[_SAX * LANES + l], vz + h6 * F[_SAZ * LANES + l]),
-                        F[_T * LANES + l], F[_H * LANES + l], F[_V * LANES + l], t_max, dt, True,
+                        F[_T * LANES + l], F[_H * LANES + l],
+                        _door_ends(F[_T * LANES + l], F[_H * LANES + l], F[_V * LANES + l]),
+                        t_max, dt, True,
                     )  # fmt: skip
             # --- rare, scalar: refinement inside the step, end of trajectory, lane refill ---
             for l in range(LANES):
@@ -391,50 +397,14 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                     F[_CTH * LANES + l] = math.cos(F[_TH * LANES + l])
                     F[_STH * LANES + l] = math.sin(F[_TH * LANES + l])
                 if F[_REF * LANES + l] != 0.0:
-                    V = F[_V * LANES + l]
-                    dm, sm, x, z = _refine(
-                        (
-                            F[_OH * LANES + l],
-                            F[_OPX * LANES + l],
-                            F[_OPZ * LANES + l],
-                            F[_OQX * LANES + l],
-                            F[_OQZ * LANES + l],
-                            F[_PX * LANES + l],
-                            F[_PZ * LANES + l],
-                            F[_VX * LANES + l] - V,
-                            F[_VZ * LANES + l],
-                        ),
-                        _lane_tail(F, l),
-                    )
-                    if dm < F[_BEST * LANES + l]:
-                        F[_BEST * LANES + l] = dm
-                        F[_TBEST * LANES + l] = F[_OT * LANES + l] + sm * F[_OH * LANES + l]
-                        F[_BPX * LANES + l] = x
-                        F[_BPZ * LANES + l] = z
-                        if FREE:  # (cubic in the step, as run_one)
-                            F[_BTH * LANES + l] = _hermite1(
-                                sm,
-                                F[_OH * LANES + l],
-                                F[_OTH * LANES + l],
-                                F[_OQ * LANES + l],
-                                F[_TH * LANES + l],
-                                F[_Q * LANES + l],
-                            )
+                    _lane_refine(F, L, l, (FREE, plunge), cg, cp)
                 if F[_DONE * LANES + l] != 0.0:
                     _lane_finish(F, L, l, out, flags, P)
                     if FREE:
                         out[O_THETA, L[_ROW * LANES + l]] = F[_BTH * LANES + l]
                     if nxt < hi:
-                        _lane_load(F, L, l, nxt, P, I, G, FREE)
-                        if FREE and DP:
-                            _lane_free_rates(F, l, (g, hk, hcd0), (tb, tcl, tcd), calm_gs)
-                        if GENERAL:
-                            _lane_gusts_load(
-                                F, L, l, nxt, lo, I, gust_table,
-                                (U, Fv, cg, colof), (rngs, gst, gbuf, nbuf),
-                            )  # fmt: skip
-                        if TURB:
-                            _lane_cols_load(F, L, l, nxt, lo, I, gust_table, ncol, colof)
+                        if not _lane_take(F, L, l, nxt, src, blk, lgs, kind, rates):
+                            return steps
                         nxt = _lane_next(I, nxt + 1, hi, ROUTE)
                     else:
                         _lane_idle(F, L, l)

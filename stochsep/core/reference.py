@@ -71,6 +71,7 @@ from stochsep.core.layout import (
     G_TMAX,
     I_LEVEL,
     I_MODE,
+    I_SPAWN,
     MODE_FREE_HOERNER,
     N_SPAWN,
     NG,
@@ -633,7 +634,9 @@ def _plunge_start(p, ip, seed_words, plunge, gst, Z, aws, gs, pool):
     if Z.shape[0] > 0:
         za = Z[0, 3]
     else:
-        za = _aircraft_deviate(ip, seed_words, spawn_a, pool, rng_a)
+        for q in range(N_SPAWN):
+            spawn_a[q] = np.uint32(ip[I_SPAWN + q])
+        za = _aircraft_deviate(seed_words, spawn_a, pool, rng_a)
     ab[0, 0] = p[P_PK1] * gst[1] + p[P_PK2] * gst[2] + p[P_PL3] * za
     ab[0, 1] = 0.0
     na[0] = 1

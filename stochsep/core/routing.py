@@ -14,8 +14,10 @@ it, its rows run on the reference kernel. The aircraft's flow field (:data:`FEAT
 first: the horseshoe vortex's calm rows of mode 0 run on the plain lanes compiled with it
 (``plain_flow``, a family of its own), every other row with a flow field on the reference
 kernel (a surveyed table's rows all: :data:`FEAT_FLOW_TABLE`). The aircraft's plunge
-(:data:`FEAT_PLUNGE`) was the second: its turbulent rows run on the reference kernel (a calm
-row's aircraft does not move, so it keeps its lane).
+(:data:`FEAT_PLUNGE`) was the second: its turbulent rows of mode 0 run on the turbulent lanes,
+which carry it (a calm row's aircraft does not move, so it keeps its lane); the general
+variant does not, so a block that needs both, or a turbulent block that gives up, sends its
+plunge rows to the reference kernel (:func:`demote`).
 """
 
 from __future__ import annotations
@@ -90,18 +92,20 @@ class Variant(NamedTuple):
 
 
 #: the lane variants, each family's narrowest first (a block takes the first that holds its
-#: rows' features); the turbulent variant's fallback, the general one, holds all of its features
+#: rows' features); the turbulent variant's fallback, the general one, holds all of its
+#: features but the plunge
 VARIANTS: tuple[Variant, ...] = (
     Variant("plain", ROUTE_LANES, 0),
-    Variant("turb", ROUTE_LANES, FEAT_TURB),
+    Variant("turb", ROUTE_LANES, FEAT_TURB | FEAT_PLUNGE),
     Variant("general", ROUTE_LANES, FEAT_HELD_HOERNER | FEAT_TURB),
     Variant("free", ROUTE_FREE, FEAT_FREE),
     Variant("plain_flow", ROUTE_FLOW, FEAT_FLOW),
 )
 
-#: the widest variant of each lane family: a row goes to the first family whose widest holds it
-FAMILIES: tuple[tuple[int, int], ...] = tuple(
-    (route, max(v.features for v in VARIANTS if v.route == route))
+#: each lane family's route and its variants' feature sets: a row goes to the first family
+#: one of whose variants holds all its features
+FAMILIES: tuple[tuple[int, tuple[int, ...]], ...] = tuple(
+    (route, tuple(v.features for v in VARIANTS if v.route == route))
     for route in (ROUTE_LANES, ROUTE_FREE, ROUTE_FLOW)
 )
 
@@ -144,12 +148,17 @@ def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarra
         ``"columns"``: the rows (int64, absolute) for the reference kernel; for each variant of
         :data:`VARIANTS` by name, the starts (int64) of the column blocks of COLS rows from lo
         that it runs (a block of the held-attitude family takes the first variant holding every
-        feature of its rows of that family; a block without such rows, none).
+        feature of its rows of that family; a block without such rows, none). A block that no
+        variant holds takes the one that holds most of its rows, and the others go to the
+        reference kernel (:func:`demote`).
     """
     feats = row_features(I, G, lo, hi)
     routes = np.full(hi - lo, ROUTE_COLUMNS, np.int64)
-    for fam, held in reversed(FAMILIES):  # (the first family wins)
-        routes[(feats & ~held) == 0] = fam
+    for fam, sets in reversed(FAMILIES):  # (the first family wins)
+        held = np.zeros(hi - lo, bool)
+        for f in sets:
+            held |= (feats & ~f) == 0
+        routes[held] = fam
     I[I_ROUTE, lo:hi] = routes
     starts = np.arange(lo, hi, COLS, dtype=np.int64)
     first = starts - lo  # (each block's first row in the batch)
@@ -169,7 +178,42 @@ def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarra
             take = left & ((union & ~v.features) == 0)
             blocks[v.name] = starts[take]
             left &= ~take
+        for b in starts[left]:  # (rare: the block's rows need two variants)
+            e = min(hi, b + COLS)
+            fam_rows = feats[b - lo : e - lo][routes[b - lo : e - lo] == fam]
+            counts = [
+                np.count_nonzero((fam_rows & ~v.features) == 0) if v.route == fam else -1
+                for v in VARIANTS
+            ]
+            v = VARIANTS[int(np.argmax(counts))]
+            extra = demote(I, G, np.array([b], np.int64), hi, v.name)
+            blocks["columns"] = np.sort(np.concatenate((blocks["columns"], extra)))
+            blocks[v.name] = np.sort(np.append(blocks[v.name], b))
     return blocks
+
+
+def demote(I: np.ndarray, G: np.ndarray, starts: np.ndarray, hi: int, name: str) -> np.ndarray:
+    """Send the rows of the given blocks that variant ``name`` cannot run to the reference kernel.
+
+    The rows of the variant's family in the column blocks [starts[c], min(hi, starts[c] +
+    COLS)) that have a feature it lacks get ``I[I_ROUTE] = ROUTE_COLUMNS``, so that its lanes
+    skip them (a turbulent block that gave up, rerun on the general variant, sends its
+    plunge rows there).
+
+    Returns
+    -------
+    numpy.ndarray
+        The rows demoted (int64, absolute, ascending).
+    """
+    v = next(v for v in VARIANTS if v.name == name)
+    rows = []
+    for b in np.asarray(starts, np.int64):
+        e = min(hi, int(b) + COLS)
+        feats = row_features(I, G, int(b), e)
+        bad = (I[I_ROUTE, b:e] == v.route) & ((feats & ~v.features) != 0)
+        I[I_ROUTE, b:e][bad] = ROUTE_COLUMNS
+        rows.append(np.flatnonzero(bad) + b)
+    return np.concatenate(rows) if rows else np.zeros(0, np.int64)
 
 
 def calm(I: np.ndarray, G: np.ndarray) -> bool:
