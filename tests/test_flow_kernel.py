@@ -108,17 +108,27 @@ def test_flow_rows_differ_from_free_stream_rows_on_every_mode(hold):
     assert np.all(a != b)
 
 
-def test_the_flow_lanes_equal_the_reference_kernel_bit_for_bit():
-    """The plain lanes compiled with the flow field against run_one on every row, calm and not."""
+@pytest.mark.parametrize(
+    ("levels", "hold", "runs"),
+    [
+        (("none",), "angle_of_attack", "plain_flow"),
+        (("none", "none", "strong"), "angle_of_attack", "turb_flow"),
+        (("none", "strong"), "pitch_attitude", "columns"),
+    ],
+)
+def test_the_flow_lanes_equal_the_reference_kernel_bit_for_bit(levels, hold, runs):
+    """The plain and turbulent lanes compiled with the flow field against run_one, bit for bit."""
     from stochsep.core import kernel, routing
     from stochsep.engine import _build, _kernel_inputs
 
-    ds = random_paper_samples(3 * kernel.COLS + 5, 21, ("none", "none", "strong"))
-    args = list(_kernel_inputs(_build(ds, _config())))
+    ds = random_paper_samples(3 * kernel.COLS + 5, 21, levels)
+    cfg = _config()
+    cfg = stochsep.load_config({**cfg, "aero": {**cfg["aero"], "hold": hold}})
+    args = list(_kernel_inputs(_build(ds, cfg)))
     ints, G = args[1], args[2]
     n = ints.shape[1]
     blocks = routing.route(ints, G, 0, n)
-    assert blocks["plain_flow"].size > 0 and blocks["columns"].size > 0  # (both kinds run)
+    assert blocks[runs].size > 0
     ref = np.zeros((kernel.NOUT, n))
     ref_flags = np.zeros(n, np.int64)
     kernel.run_serial(*args, ref, ref_flags)

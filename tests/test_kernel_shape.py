@@ -24,7 +24,6 @@ MAX_FILE_LINES = 800
 #: variants' closure and two parallel drivers take the batch's arrays one by one)
 WIDE = {
     ("lanes.py", "_lanes"): 14,
-    ("drivers.py", "_drive_turb"): 13,
     ("drivers.py", "_drive_columns"): 13,
 }
 #: (file, function): lines, for the functions still over the limit

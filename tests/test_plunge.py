@@ -37,7 +37,7 @@ def _config(response="plunge", **over):
 
 def _door_curve(w, dd0, ts, V, lag, xi0, dxg=5.0):
     """The kernel's door (d, dd) at times ts over a given w grid (the ring buffer filled)."""
-    from stochsep.core.aircraft import _door_at
+    from stochsep.core.aircraft import _door_at, _plunge_cell_of
 
     n = layout.GUST_BUF
     bufs = np.zeros((1, n, 2))
@@ -48,9 +48,10 @@ def _door_curve(w, dd0, ts, V, lag, xi0, dxg=5.0):
     na = np.ones(1, np.int64)
     gs = (dxg, 0, bufs, nbuf, np.zeros((1, 33)), np.zeros((1, 4), np.uint64),
           np.zeros((1, 8)), np.zeros((0, 3)))  # fmt: skip
-    ac0 = (True, lag, xi0, 0.0, ab, na)
+    cell = _plunge_cell_of(dxg, lag, V)
+    ac0 = (True, cell, xi0, 0.0, ab, na)
     d0 = _door_at(0.0, V, ac0, gs)[1]
-    ac = (True, lag, xi0, d0, ab, na)
+    ac = (True, cell, xi0, d0, ab, na)
     out = np.array([_door_at(float(t), V, ac, gs) for t in ts])
     return out[:, 1], out[:, 3]
 

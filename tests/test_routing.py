@@ -5,8 +5,8 @@ docstrings of :mod:`stochsep.core.lanes` and :mod:`stochsep.core.lane_steps`), n
 routing's own capability table: plain, mode 0 calm; turbulent, mode 0 calm or turbulent, the
 aircraft's plunge included; general, modes 0 and 1, calm or turbulent, without the plunge;
 free, mode 3 calm without a C_m table; every lane a step to take and no flow field of the
-aircraft (but the plain lanes compiled with the horseshoe). Every other row runs on the
-reference kernel.
+aircraft, but the horseshoe on the plain and the turbulent lanes compiled with it (the plain,
+calm rows only). Every other row runs on the reference kernel.
 """
 
 from __future__ import annotations
@@ -43,7 +43,8 @@ def can_run(
         "turb": mode == 0 and not flow,
         "general": mode in (0, 1) and not flow and not moves,
         "free": mode == 3 and calm and not cm_table and not flow,
-        "plain_flow": mode == 0 and calm,
+        "plain_flow": mode == 0 and calm and flow,  # (``flow``: the horseshoe; a table: none)
+        "turb_flow": mode == 0 and flow,
     }[variant]
 
 
@@ -54,6 +55,7 @@ FAMILY = {
     "general": layout.ROUTE_LANES,
     "free": layout.ROUTE_FREE,
     "plain_flow": layout.ROUTE_FLOW,
+    "turb_flow": layout.ROUTE_FLOW,
 }
 
 
@@ -141,7 +143,11 @@ def test_calm_batch_is_false_for_any_feature():
 
 @pytest.mark.parametrize("model", [layout.FLOW_HORSESHOE, layout.FLOW_TABLE])
 def test_a_flow_field_takes_calm_constant_rows_to_its_lanes_and_the_rest_to_the_reference(model):
-    """The horseshoe's calm rows of mode 0 to its lanes; a table's rows all to the reference."""
+    """The horseshoe's rows of mode 0 to lanes; a table's rows all to the reference.
+
+    Its rows go to the plain or the turbulent lanes compiled with it, a block with turbulent
+    rows to the turbulent ones (its calm rows too).
+    """
     n = 4 * COLS + 3
     modes = np.resize([0, 1, 3, 0, 2], n)
     levels = np.resize([-1, -1, 0], n)
@@ -150,11 +156,16 @@ def test_a_flow_field_takes_calm_constant_rows_to_its_lanes_and_the_rest_to_the_
     G[layout.G_FLOW] = model
     assert not drivers.calm_batch(ints, G)
     for i, w in enumerate(_where(ints, G)):
-        lanes = model == layout.FLOW_HORSESHOE and modes[i] == 0 and levels[i] < 0
-        want = "plain_flow" if lanes else "columns"
+        lanes = model == layout.FLOW_HORSESHOE and modes[i] == 0
+        b = i - i % COLS  # (a block with a turbulent row of mode 0 takes the turbulent lanes)
+        turb_block = np.any((modes[b : b + COLS] == 0) & (levels[b : b + COLS] >= 0))
+        want = ("turb_flow" if turb_block else "plain_flow") if lanes else "columns"
         assert w == want, (i, modes[i], levels[i], w)
         assert w == "columns" or can_run(w, modes[i], levels[i], False, 5.0, flow=True)
-    assert "plain_flow" not in _where(ints, G0)  # (the same rows without it: no flow lanes)
+    assert "turb_flow" not in _where(ints, G0)  # (the same rows without it: no flow lanes)
+    calm = _ints(modes, np.full(n, -1))
+    want = ["plain_flow" if model == layout.FLOW_HORSESHOE and m == 0 else "columns" for m in modes]
+    assert _where(calm, G) == want
 
 
 def test_the_plunge_takes_turbulent_rows_of_mode_0_to_the_turbulent_lanes():

@@ -18,7 +18,7 @@ wing's quarter chord, which flies at earth x ``xi = xi0 + V t``::
 
 a first-order filter in space of the same frozen field the store flies through. On the gust
 grid the field is the kernel's linear interpolant, on which this filter is solved exactly,
-cell by cell (:func:`_plunge_fill`, :func:`_plunge_cell`): the rate dd and its integral
+cell by cell (:func:`_plunge_fill`, :func:`_plunge_point`): the rate dd and its integral
 D = (1/V) int dd dxi at the grid points go into a ring buffer beside the gusts', and
 d(t) = D(xi(t)) - D(xi0).
 """
@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from stochsep.core.air import _GUST_MASK, _gust_fill_one, _gust_pos
+from stochsep.core.air import _GUST_MASK, _gust_fill_one
 from stochsep.core.layout import A_STREAM_WORD, GUST_AHEAD, N_SPAWN
 from stochsep.core.rng import COLS, init_stream_into, next_normal
 
@@ -63,109 +63,175 @@ def _door_ends(t, h, V):
 
 
 @njit(cache=True, error_model="numpy")
-def _plunge_fill(ab, na, kmax, wb, dxg, lag, V):
+def _plunge_fill(ab, na, kmax, wb, cell):
     """The plunge's grid points ``na[0] .. kmax`` into its ring buffer ``ab`` (out of line).
 
     ``ab`` (``float64[GUST_BUF, 2]``): column 0 the plunge rate dd (m/s) when the wing is at
     grid point k, column 1 its integral D (m); ``wb`` the gust ring buffer (column 1 w_g, m/s);
-    ``dxg`` the grid step (m), ``lag`` = V tau (m), ``V`` the airspeed (m/s); each point from
-    the one before by :func:`_plunge_point`.
+    ``cell`` (:func:`_plunge_cell_of`); each point from the one before by :func:`_plunge_point`.
     """
-    om, g2, g3 = _plunge_consts(dxg, lag)
+    wts = _lag_weights(1.0, cell[1])
     for k in range(na[0], kmax + 1):
         i0 = (k - 1) & _GUST_MASK
         i1 = k & _GUST_MASK
         ab[i1, 0], ab[i1, 1] = _plunge_point(
-            (ab[i0, 0], ab[i0, 1]), wb[i0, 1], wb[i1, 1], (dxg, lag, V), (om, g2, g3)
+            (ab[i0, 0], ab[i0, 1]), wb[i0, 1], wb[i1, 1], wts, cell[2]
         )
     if kmax + 1 > na[0]:
         na[0] = kmax + 1
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _plunge_consts(dxg, lag):
-    """A grid cell's constants of the exact lag: om = 1 - exp(-dxg / lag), g2 and g3.
+def _plunge_cell_of(dxg, lag, V):
+    """The plunge's record of a grid cell: (1 / dxg, r, dxg / V), r = dxg / lag its length in lags.
 
-    ``g2 = dxg - lag om`` and ``g3 = dxg^2/2 - lag dxg + lag^2 om`` (m, m^2), for
-    :func:`_plunge_point`; ``dxg`` the grid step and ``lag`` = V tau (m).
+    ``dxg`` the grid step (m), ``lag`` = V tau (m), ``V`` the airspeed (m/s).
     """
-    om = -math.expm1(-dxg / lag)
-    return om, dxg - lag * om, 0.5 * dxg * dxg - lag * dxg + lag * lag * om
+    return 1.0 / dxg, dxg / lag, dxg / V
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _plunge_point(yD, w0, w1, cell, cs):
-    """The plunge (dd, D) at a grid point from the point before it: one cell of the exact lag.
+def _wing_pos(xw, idx):
+    """The wing's grid cell k and fraction f at earth x ``xw`` (m; < 0 clamps to 0).
 
-    ``yD`` = (dd, D) at the point before (m/s, m); ``w0``, ``w1`` the vertical gust (m/s) at
-    the cell's ends; ``cell`` = (dxg, lag, V) (m, m, m/s); ``cs`` = (om, g2, g3) of
-    :func:`_plunge_consts` for the cell's whole length. Over the cell the linear gust
-    a + b s drives the lag exactly: ``dd1 = dd0 + (a - dd0) om + b g2`` and
-    ``V (D1 - D0) = dd0 lag om + a g2 + b g3``. The one formula of the ring buffer
-    (:func:`_plunge_fill`), the lanes' column block and, a part of a cell long,
-    :func:`_plunge_cell`.
+    By the product with ``idx`` = 1 / dxg (1/m), not :func:`~stochsep.core.air._gust_pos`'s
+    quotient: the wing's cell is looked up twice a step on every lane.
+    """
+    s = max(xw, 0.0) * idx
+    k = int(s)
+    return k, s - k
+
+
+#: the lag's weights (:func:`_lag_weights`) are power series up to x = X_POLY, libm beyond
+X_POLY = 0.125
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _psi_series(x):
+    """psi_k(x) = sum_n (-x)^n / (n + k)!, k = 1, 2, 3, for 0 <= x <= X_POLY (to n = 9, Horner).
+
+    psi_1 = (1 - e^-x) / x, psi_2 = (x - 1 + e^-x) / x^2, psi_3 = (x^2/2 - x + 1 - e^-x) / x^3,
+    without their cancellation; the truncation is below 3e-17 of each at X_POLY. No libm call
+    and no loop, so that the lanes' loop over them vectorises.
+    """
+    p1 = 1.0 / 3628800.0
+    p1 = 1.0 / 362880.0 - x * p1
+    p1 = 1.0 / 40320.0 - x * p1
+    p1 = 1.0 / 5040.0 - x * p1
+    p1 = 1.0 / 720.0 - x * p1
+    p1 = 1.0 / 120.0 - x * p1
+    p1 = 1.0 / 24.0 - x * p1
+    p1 = 1.0 / 6.0 - x * p1
+    p1 = 1.0 / 2.0 - x * p1
+    p1 = 1.0 / 1.0 - x * p1
+    p2 = 1.0 / 39916800.0
+    p2 = 1.0 / 3628800.0 - x * p2
+    p2 = 1.0 / 362880.0 - x * p2
+    p2 = 1.0 / 40320.0 - x * p2
+    p2 = 1.0 / 5040.0 - x * p2
+    p2 = 1.0 / 720.0 - x * p2
+    p2 = 1.0 / 120.0 - x * p2
+    p2 = 1.0 / 24.0 - x * p2
+    p2 = 1.0 / 6.0 - x * p2
+    p2 = 1.0 / 2.0 - x * p2
+    p3 = 1.0 / 479001600.0
+    p3 = 1.0 / 39916800.0 - x * p3
+    p3 = 1.0 / 3628800.0 - x * p3
+    p3 = 1.0 / 362880.0 - x * p3
+    p3 = 1.0 / 40320.0 - x * p3
+    p3 = 1.0 / 5040.0 - x * p3
+    p3 = 1.0 / 720.0 - x * p3
+    p3 = 1.0 / 120.0 - x * p3
+    p3 = 1.0 / 24.0 - x * p3
+    p3 = 1.0 / 6.0 - x * p3
+    return p1, p2, p3
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _psi_libm(x):
+    """psi_1, psi_2, psi_3 of :func:`_psi_series` from expm1, for x > X_POLY."""
+    e = math.expm1(-x)
+    return -e / x, (x + e) / (x * x), (0.5 * x * x - x - e) / (x * x * x)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _weights_of(f, r, psi):
+    """:func:`_lag_weights` from psi = (psi_1, psi_2, psi_3) at x = f r."""
+    p1, p2, p3 = psi
+    x = f * r
+    return x * p1, f * p1, f * x * p2, f * f * f * r * p3
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lag_weights(f, r):
+    """The exact lag's weights over a fraction f of a grid cell r lags long (x = f r).
+
+    (om, a, g2, g3) = (1 - e^-x, om / r, f x psi_2(x), f^3 r psi_3(x)) (:func:`_psi_series`,
+    or :func:`_psi_libm` for x > X_POLY), for :func:`_plunge_point`.
+    """
+    x = f * r
+    return _weights_of(f, r, _psi_series(x) if x <= X_POLY else _psi_libm(x))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _plunge_point(yD, w0, w1, wts, dxv):
+    """The plunge (dd, D) a fraction f of a grid cell on from (dd, D) at its start.
+
+    ``yD`` = (dd, D) at the cell's start (m/s, m); ``w0``, ``w1`` the vertical gust (m/s) at
+    the cell's ends; ``wts`` = (om, a, g2, g3), :func:`_lag_weights` of f; ``dxv`` = dxg / V
+    (s). Over the cell the linear gust w0 + (w1 - w0) s / dxg drives the lag exactly:
+    ``dd = dd0 + (w0 - dd0) om + (w1 - w0) g2`` and
+    ``D = D0 + (dxg / V) (dd0 a + w0 g2 + (w1 - w0) g3)``. The one formula of the ring buffer
+    (:func:`_plunge_fill`, f = 1), the lanes' column block (:func:`_plunge_cols`) and the door
+    inside a cell (:func:`_door_at`, :func:`stochsep.core.lane_turb._lanes_door`).
     """
     y, D = yD
-    dxg, lag, V = cell
-    om, g2, g3 = cs
-    b = (w1 - w0) / dxg
-    return y + (w0 - y) * om + b * g2, D + (y * lag * om + w0 * g2 + b * g3) / V
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _plunge_cell(ab, wb, k, s, dxg, lag, V):
-    """The plunge rate dd (m/s) and its integral D (m) a distance s (m) into grid cell k."""
-    i0 = k & _GUST_MASK
-    return _plunge_in_cell((ab[i0, 0], ab[i0, 1]), wb[i0, 1], wb[(k + 1) & _GUST_MASK, 1], s,
-                           (dxg, lag, V))  # fmt: skip
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _plunge_in_cell(yD, w0, w1, s, cell):
-    """(dd, D) a distance s (m) into a grid cell from (dd, D) at its start (:func:`_plunge_point`)."""
-    dxg, lag, V = cell
-    om = -math.expm1(-s / lag)
-    g2 = s - lag * om
-    y, D = yD
-    b = (w1 - w0) / dxg
-    dd = y + (w0 - y) * om + b * g2
-    dD = (y * lag * om + w0 * g2 + b * (0.5 * s * s - lag * s + lag * lag * om)) / V
-    return dd, D + dD
+    om, a, g2, g3 = wts
+    dw = w1 - w0
+    return y + (w0 - y) * om + dw * g2, D + dxv * (y * a + w0 * g2 + dw * g3)
 
 
 @njit(cache=True, error_model="numpy")
 def _plunge_cols(cp, cg, j, k0, k1, cell):
     """The plunge's grid points ``k0 .. k1 - 1`` (``k0 >= 1``) of column j, from point k0 - 1.
 
-    ``cp``, ``cg``: the plunge's and the gusts' column blocks (:mod:`stochsep.core.lane_plunge`);
-    ``cell`` = (dxg, lag, V): the grid step (m), the lag V tau (m) and the airspeed (m/s).
+    ``cp``, ``cg``: the plunge's and the gusts' column blocks (:mod:`stochsep.core.lane_turb`);
+    ``cell`` (:func:`_plunge_cell_of`).
     """
-    cs = _plunge_consts(cell[0], cell[1])
+    wts = _lag_weights(1.0, cell[1])
     for k in range(k0, k1):
         q0 = 2 * ((k - 1) * COLS + j)
         q1 = 2 * (k * COLS + j)
-        cp[q1], cp[q1 + 1] = _plunge_point((cp[q0], cp[q0 + 1]), cg[q0 + 1], cg[q1 + 1], cell, cs)
+        cp[q1], cp[q1 + 1] = _plunge_point(
+            (cp[q0], cp[q0 + 1]), cg[q0 + 1], cg[q1 + 1], wts, cell[2]
+        )
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _door_at(t, V, ac, gs):
     """:func:`_door` with the aircraft's plunge: (V t, d(t)) and (V, dd(t)).
 
-    ``ac`` = (plunge, lag, xi0, D0, ab, na): whether the aircraft plunges, its lag V tau (m),
-    the wing's earth x at release (m), D at release (m), the plunge's ring buffer and count;
-    ``gs`` the gust source of :func:`stochsep.core.air._air_at` (its ring buffer is extended
-    to the wing's cell when the wing is ahead of every point generated). Returns x, z, vx, vz.
+    ``ac`` = (plunge, cell, xi0, D0, ab, na): whether the aircraft plunges, its grid cell's
+    record (:func:`_plunge_cell_of`), the wing's earth x at release (m), D at release (m), the
+    plunge's ring buffer and count; ``gs`` the gust source of
+    :func:`stochsep.core.air._air_at` (its ring buffer is extended to the wing's cell when the
+    wing is ahead of every point generated). Returns x, z, vx, vz.
     """
     if not ac[0]:  # (before the record's arrays are touched: the paths without the plunge)
         return _door(t, V)
-    _plunge, lag, xi0, d0, ab, na = ac
-    dxg, row, bufs, nbuf, gust_table, rngs, gst, Z = gs
-    k, f = _gust_pos(xi0 + V * t, dxg)
+    _plunge, cell, xi0, d0, ab, na = ac
+    _dxg, row, bufs, nbuf, gust_table, rngs, gst, Z = gs
+    k, f = _wing_pos(xi0 + V * t, cell[0])
     if na[0] <= k + 1:
         if nbuf[0] <= k + 1:
             _gust_fill_one(bufs, nbuf, k + 1 + GUST_AHEAD, gust_table, row, rngs, gst, Z)
-        _plunge_fill(ab, na, nbuf[0] - 1, bufs[0], dxg, lag, V)
-    dd, D = _plunge_cell(ab, bufs[0], k, f * dxg, dxg, lag, V)
+        _plunge_fill(ab, na, nbuf[0] - 1, bufs[0], cell)
+    i0 = k & _GUST_MASK
+    wb = bufs[0]
+    dd, D = _plunge_point(
+        (ab[i0, 0], ab[i0, 1]), wb[i0, 1], wb[(k + 1) & _GUST_MASK, 1], _lag_weights(f, cell[1]),
+        cell[2],
+    )  # fmt: skip
     return V * t, D - d0, V, dd
 
 

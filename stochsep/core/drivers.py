@@ -34,6 +34,7 @@ from stochsep.core.lanes import (
     _lanes_plain,
     _lanes_plain_flow,
     _lanes_turb,
+    _lanes_turb_flow,
 )
 from stochsep.core.layout import (
     C_HALF_T,
@@ -73,6 +74,7 @@ from stochsep.core.layout import (
     P_X0,
     P_XLIM,
     P_Z0,
+    ROUTE_FLOW,
     ROUTE_LANES,
 )
 from stochsep.core.physics import (
@@ -186,15 +188,32 @@ def _drive_plain_flow(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags,
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _drive_turb(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, starts, hi, gave_up):
+def _drive_turb(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, blocks, gave_up):
     """The turbulent lane variant on column blocks (see :func:`_drive_plain`).
 
-    ``gave_up[c]`` (int64) is set to the step at which block c's turbulent path gave up, or 0:
-    such a block must be run again on the general path.
+    ``blocks`` = (starts, hi); ``gave_up[c]`` (int64) is set to the step at which block c's
+    turbulent path gave up, or 0: such a block must be run again on the general path. (An
+    array written in a prange loop must be an argument of its own: written through a tuple
+    argument, numba 0.68 drops the writes.)
     """
+    starts, hi = blocks
     for c in prange(starts.size):
         b, e, nl = _block(starts, c, hi)
         gave_up[c] = _lanes_turb(
+            P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, _SLACK
+        )
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _drive_turb_flow(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, blocks, gave_up):
+    """The turbulent lane variant with the aircraft's flow field (see :func:`_drive_turb`).
+
+    A block that gives up (``gave_up[c]`` != 0) must be run again on the reference kernel.
+    """
+    starts, hi = blocks
+    for c in prange(starts.size):
+        b, e, nl = _block(starts, c, hi)
+        gave_up[c] = _lanes_turb_flow(
             P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, b, e, nl, _SLACK
         )
 
@@ -296,6 +315,13 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
     with numba.parallel_chunksize(1):
         if r["plain_flow"].size:
             _drive_plain_flow(*args, r["plain_flow"], hi)
+        if r["turb_flow"].size:
+            gave_up = np.zeros(r["turb_flow"].size, np.int64)
+            _drive_turb_flow(*args, (r["turb_flow"], hi), gave_up)
+            # (the rare bound overrun: the block's rows to the reference kernel, before it runs)
+            off = np.sort(np.concatenate((
+                off, routing.demote(I, G, r["turb_flow"][gave_up != 0], hi, None, ROUTE_FLOW)
+            )))  # fmt: skip
         if off.size:
             _drive_columns(*args, off, _NO_Z, _NO_NEED)
         if free.size and G[G_PITCH_TOL] > 0.0:
@@ -306,7 +332,7 @@ def run_batch(P, I, G, tb, tcl, tcd, gust_table, seed_words, out, flags, lo=0, h
             _drive_plain(*args, plain, hi)
         if turb.size:
             gave_up = np.zeros(turb.size, np.int64)
-            _drive_turb(*args, turb, hi, gave_up)
+            _drive_turb(*args, (turb, hi), gave_up)
             # (the rare bound overrun sends the block to the general path, its plunge rows to
             # the reference kernel: same results)
             back = turb[gave_up != 0]

@@ -140,12 +140,16 @@ _TH, _OTH, _BTH, _Q, _KM, _DL, _MUNK, _CMQ, _CSD, _LH, _DTH = _after(_IDX, 11)
 _OQ, _A1X, _A1Z, _QD1, _REJ = _after(_OH, 5)
 #: the aircraft's lift coefficient (P_CLA), for its flow field at the store
 (_CLA,) = _after(_REJ, 1)
-#: the aircraft's plunge (theory §4.5; :mod:`stochsep.core.lane_plunge`): the door's vertical
+#: the aircraft's plunge (theory §4.5; :mod:`stochsep.core.lane_turb`): the door's vertical
 #: velocity at the step's start, at t + h/2 and t + h, its plunge d at t + h and at the closest
-#: approach, dd(0); the wing's earth x at release, the lag V tau, D at release, whether it plunges
-_VD0, _VDM, _VD1, _DZ1, _BDZ, _VA0, _XW, _LAG, _D0, _PLG = _after(_CLA, 10)
+#: approach, dd(0); the wing's earth x at release, the grid cell's length in lags and
+#: dxg / V (:func:`stochsep.core.aircraft._plunge_cell_of`), D at release, whether it plunges
+_VD0, _VDM, _VD1, _DZ1, _BDZ, _VA0, _XW, _RLAG, _DXV, _D0, _PLG = _after(_CLA, 11)
+#: the wing's cells at t + h/2 and t + h: for each, the plunge (dd, D) at the cell's start, the
+#: gust w at its ends and the fraction (rows _WING + 5 m + 0 .. 4, m = 0, 1)
+_WING = _PLG + 1
 #: float rows of a lane
-_NF = _PLG + 1
+_NF = _WING + 10
 # int lane rows
 _ROW, _ACTIVE, _MODE, _TURB, _GLEV, _FLG, _GROW = range(7)
 #: int rows of a lane
@@ -269,7 +273,8 @@ def _lane_load(F, L, l, i, P, I, G, free):
     for k in (_VD0, _VDM, _VD1, _DZ1, _BDZ, _VA0, _D0, _PLG):  # (the door: straight and level)
         F[k * LANES + l] = 0.0
     F[_XW * LANES + l] = -1e300  # (no wing to bound the grid by)
-    F[_LAG * LANES + l] = 1.0
+    F[_RLAG * LANES + l] = 1.0
+    F[_DXV * LANES + l] = 1.0
     if free:
         F[_TH * LANES + l] = P[P_THETA, i]
         F[_BTH * LANES + l] = P[P_THETA, i]
@@ -494,7 +499,7 @@ def _lanes_extend(F, L, Fv, U, cg, ncol, cp):
                 k1 = kb + _STEP_AHEAD + 1
                 gust_col_extend(Fv, U, cg, j, ncol[j], k1)
                 if F[_PLG * LANES + l] != 0.0:
-                    cell = (F[_GDX * LANES + l], F[_LAG * LANES + l], F[_V * LANES + l])
+                    cell = (F[_IDX * LANES + l], F[_RLAG * LANES + l], F[_DXV * LANES + l])
                     _plunge_cols(cp, cg, j, ncol[j], k1, cell)
                 ncol[j] = k1
                 F[_NBF * LANES + l] = k1

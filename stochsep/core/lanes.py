@@ -241,8 +241,8 @@ def _lanes_variant(TURB, GENERAL, FREE=False, DP=False, FLOW=FLOW_NONE):
                     # stage 1 is in window cell 0 by the window's construction
                     door = (V, F[_VD0 * LANES + l], F[_VDM * LANES + l], F[_VD1 * LANES + l])
                     p1x, p1z, v1x, v1z, jmin, jmax = _lane_step(
-                        (px, pz, vx, vz), t, h, door, (kk, cl, cd), (g, hk, hcd0),
-                        (tb, tcl, tcd), True, _lane_window(F, l, dxg, kb), FLOW_NONE, None,
+                        (px, pz, vx, vz), t, h, door, (kk, cl, cd), (g, hk, hcd0), (tb, tcl, tcd),
+                        True, _lane_window(F, l, dxg, kb), FLOW, _lane_flow(F, l, hs, gf, G),
                     )  # fmt: skip
                     miss += (
                         (jmin < 0.0)
@@ -432,6 +432,8 @@ _lanes_plain = _lanes_variant(False, False)
 _lanes_plain_flow = _lanes_variant(False, False, FLOW=FLOW_HORSESHOE)
 #: rows [lo, hi) when every row is mode 0, turbulent or not
 _lanes_turb = _lanes_variant(True, False)
+#: the same with the aircraft's flow field, the horseshoe vortex
+_lanes_turb_flow = _lanes_variant(True, False, FLOW=FLOW_HORSESHOE)
 #: rows [lo, hi) with modes 0/1 and turbulence per lane
 _lanes_general = _lanes_variant(False, True)
 #: calm rows [lo, hi) of Hoerner's model with the attitude free, on adaptive steps

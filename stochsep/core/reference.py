@@ -36,7 +36,7 @@ from stochsep.core.air import (
     _start_gusts,
     _start_gusts_given,
 )
-from stochsep.core.aircraft import _aircraft_deviate, _door, _door_at
+from stochsep.core.aircraft import _aircraft_deviate, _door, _door_at, _plunge_cell_of
 from stochsep.core.clearance import (
     _hermite1,
     _refine,
@@ -630,7 +630,7 @@ def _plunge_start(p, ip, seed_words, plunge, gst, Z, aws, gs, pool):
     """
     ab, na, spawn_a, rng_a = aws
     if not plunge:
-        return (False, 1.0, 0.0, 0.0, ab, na), 0.0
+        return (False, (1.0, 1.0, 1.0), 0.0, 0.0, ab, na), 0.0
     if Z.shape[0] > 0:
         za = Z[0, 3]
     else:
@@ -640,6 +640,7 @@ def _plunge_start(p, ip, seed_words, plunge, gst, Z, aws, gs, pool):
     ab[0, 0] = p[P_PK1] * gst[1] + p[P_PK2] * gst[2] + p[P_PL3] * za
     ab[0, 1] = 0.0
     na[0] = 1
-    ac0 = (True, p[P_LAG], p[P_XW0], 0.0, ab, na)
+    cell = _plunge_cell_of(gs[0], p[P_LAG], p[P_V])
+    ac0 = (True, cell, p[P_XW0], 0.0, ab, na)
     _x, d0, _vx, vd = _door_at(0.0, p[P_V], ac0, gs)
-    return (True, p[P_LAG], p[P_XW0], d0, ab, na), vd
+    return (True, cell, p[P_XW0], d0, ab, na), vd

@@ -12,8 +12,10 @@ the rows of their own route, so a row can reach no variant that lacks one of its
 A new per-row input is a new feature bit set in :func:`row_features`: until a variant declares
 it, its rows run on the reference kernel. The aircraft's flow field (:data:`FEAT_FLOW`) was the
 first: the horseshoe vortex's calm rows of mode 0 run on the plain lanes compiled with it
-(``plain_flow``, a family of its own), every other row with a flow field on the reference
-kernel (a surveyed table's rows all: :data:`FEAT_FLOW_TABLE`). The aircraft's plunge
+(``plain_flow``, a family of its own, which needs it), a block with its turbulent rows of
+mode 0 on the turbulent lanes compiled with it (``turb_flow``, the same family), every other
+row with a flow field on the reference kernel (a surveyed table's rows all:
+:data:`FEAT_FLOW_TABLE`). The aircraft's plunge
 (:data:`FEAT_PLUNGE`) was the second: its turbulent rows of mode 0 run on the turbulent lanes,
 which carry it (a calm row's aircraft does not move, so it keeps its lane); the general
 variant does not, so a block that needs both, or a turbulent block that gives up, sends its
@@ -84,29 +86,39 @@ _MODE_LUT = np.array([MODE_FEATURES[m] for m in range(len(MODE_FEATURES))], np.i
 
 
 class Variant(NamedTuple):
-    """A compiled lane variant: its name, its route (family) and the features it runs."""
+    """A compiled lane variant: its name, its route (family), the features it runs.
+
+    ``needs``: the features a row must have for it (a variant compiled for one input alone,
+    the horseshoe's plain lanes).
+    """
 
     name: str
     route: int
     features: int
+    needs: int = 0
+
+    def holds(self, feats: np.ndarray) -> np.ndarray:
+        """Whether it runs rows of these features (bool, the shape of ``feats``)."""
+        return ((feats & ~self.features) == 0) & ((feats & self.needs) == self.needs)
 
 
 #: the lane variants, each family's narrowest first (a block takes the first that holds its
 #: rows' features); the turbulent variant's fallback, the general one, holds all of its
 #: features but the plunge
 VARIANTS: tuple[Variant, ...] = (
+    Variant("plain_flow", ROUTE_FLOW, FEAT_FLOW, needs=FEAT_FLOW),
+    Variant("turb_flow", ROUTE_FLOW, FEAT_FLOW | FEAT_TURB | FEAT_PLUNGE, needs=FEAT_FLOW),
     Variant("plain", ROUTE_LANES, 0),
     Variant("turb", ROUTE_LANES, FEAT_TURB | FEAT_PLUNGE),
     Variant("general", ROUTE_LANES, FEAT_HELD_HOERNER | FEAT_TURB),
     Variant("free", ROUTE_FREE, FEAT_FREE),
-    Variant("plain_flow", ROUTE_FLOW, FEAT_FLOW),
 )
 
-#: each lane family's route and its variants' feature sets: a row goes to the first family
-#: one of whose variants holds all its features
-FAMILIES: tuple[tuple[int, tuple[int, ...]], ...] = tuple(
-    (route, tuple(v.features for v in VARIANTS if v.route == route))
-    for route in (ROUTE_LANES, ROUTE_FREE, ROUTE_FLOW)
+#: each lane family's route and its variants: a row goes to the first family one of whose
+#: variants holds it (the horseshoe's calm rows to its plain lanes before the turbulent ones)
+FAMILIES: tuple[tuple[int, tuple[Variant, ...]], ...] = tuple(
+    (route, tuple(v for v in VARIANTS if v.route == route))
+    for route in (ROUTE_FLOW, ROUTE_LANES, ROUTE_FREE)
 )
 
 
@@ -154,10 +166,10 @@ def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarra
     """
     feats = row_features(I, G, lo, hi)
     routes = np.full(hi - lo, ROUTE_COLUMNS, np.int64)
-    for fam, sets in reversed(FAMILIES):  # (the first family wins)
+    for fam, variants in reversed(FAMILIES):  # (the first family wins)
         held = np.zeros(hi - lo, bool)
-        for f in sets:
-            held |= (feats & ~f) == 0
+        for v in variants:
+            held |= v.holds(feats)
         routes[held] = fam
     I[I_ROUTE, lo:hi] = routes
     starts = np.arange(lo, hi, COLS, dtype=np.int64)
@@ -175,15 +187,14 @@ def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarra
         for v in VARIANTS:
             if v.route != fam:
                 continue
-            take = left & ((union & ~v.features) == 0)
+            take = left & ((union & ~v.features) == 0)  # (a family's rows have its needs)
             blocks[v.name] = starts[take]
             left &= ~take
         for b in starts[left]:  # (rare: the block's rows need two variants)
             e = min(hi, b + COLS)
             fam_rows = feats[b - lo : e - lo][routes[b - lo : e - lo] == fam]
             counts = [
-                np.count_nonzero((fam_rows & ~v.features) == 0) if v.route == fam else -1
-                for v in VARIANTS
+                np.count_nonzero(v.holds(fam_rows)) if v.route == fam else -1 for v in VARIANTS
             ]
             v = VARIANTS[int(np.argmax(counts))]
             extra = demote(I, G, np.array([b], np.int64), hi, v.name)
@@ -192,25 +203,30 @@ def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarra
     return blocks
 
 
-def demote(I: np.ndarray, G: np.ndarray, starts: np.ndarray, hi: int, name: str) -> np.ndarray:
+def demote(
+    I: np.ndarray, G: np.ndarray, starts: np.ndarray, hi: int, name: str | None, family: int = -1
+) -> np.ndarray:
     """Send the rows of the given blocks that variant ``name`` cannot run to the reference kernel.
 
     The rows of the variant's family in the column blocks [starts[c], min(hi, starts[c] +
     COLS)) that have a feature it lacks get ``I[I_ROUTE] = ROUTE_COLUMNS``, so that its lanes
     skip them (a turbulent block that gave up, rerun on the general variant, sends its
-    plunge rows there).
+    plunge rows there). With ``name`` None, every row of route ``family`` in the blocks (the
+    horseshoe's turbulent blocks that gave up: no other lane variant runs them).
 
     Returns
     -------
     numpy.ndarray
         The rows demoted (int64, absolute, ascending).
     """
-    v = next(v for v in VARIANTS if v.name == name)
+    v = next((v for v in VARIANTS if v.name == name), None)
     rows = []
     for b in np.asarray(starts, np.int64):
         e = min(hi, int(b) + COLS)
-        feats = row_features(I, G, int(b), e)
-        bad = (I[I_ROUTE, b:e] == v.route) & ((feats & ~v.features) != 0)
+        if v is None:
+            bad = I[I_ROUTE, b:e] == family
+        else:
+            bad = (I[I_ROUTE, b:e] == v.route) & ~v.holds(row_features(I, G, int(b), e))
         I[I_ROUTE, b:e][bad] = ROUTE_COLUMNS
         rows.append(np.flatnonzero(bad) + b)
     return np.concatenate(rows) if rows else np.zeros(0, np.int64)
