@@ -31,8 +31,8 @@ then shows the import and cache load.
 With ``--flow`` it prints only the cost of the aircraft's flow field (theory §4.4): the rate of
 ``stochsep.evaluate`` on the same calm samples without it, with the horseshoe vortex and with a
 surveyed table (``config/flow_table_example.csv``), and on strong-turbulence samples without it
-and with the horseshoe (whose turbulent rows run on the reference kernel), with the aircraft's
-plunge (theory §4.5; on the reference kernel too) and with both, alternating in one process,
+and with the horseshoe (on the turbulent lanes compiled with it), with the aircraft's plunge
+(theory §4.5; on the turbulent lanes too) and with both, alternating in one process,
 each the best of ``--rounds`` rounds of 3 calls, and the ratios to the rate without them.
 
 With ``--compile-profile`` it prints only where the compile time of every kernel path goes

@@ -1364,9 +1364,10 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
     reference kernel; ``steered``: the reference kernel's parallel driver, which runs
     :func:`evaluate` with ``innovations`` and the rows no lane takes (tabulated aerodynamics,
     a free attitude in turbulence); ``free``: the free-attitude lane variant (calm rows with
-    ``aero.hold: free``, the free-pitch stage); ``flow``: the plain lane variant with the
-    aircraft's flow field (calm constant-angle rows with ``aircraft.flow_field.model:
-    horseshoe``; its other rows run on the reference kernel). Each path compiles only
+    ``aero.hold: free``, the free-pitch stage); ``flow``: the plain and the turbulent lane
+    variants with the aircraft's flow field (constant-angle rows with
+    ``aircraft.flow_field.model: horseshoe``; its other rows run on the reference kernel; the
+    aircraft's plunge runs on the turbulent variants). Each path compiles only
     what it links, so that two processes can warm disjoint sets at once (the pipeline's compile
     step). Returns the wall seconds per path, in the order given.
     """
@@ -1400,6 +1401,7 @@ def warm(paths: tuple[str, ...] | list[str] = KERNEL_PATHS) -> dict[str, float]:
             evaluate(samples("none"), free)
         elif path == "flow":
             evaluate(samples("none"), flow)
+            evaluate(samples("strong"), flow)
         elif path == "trajectory":
             trajectory(cfg, mass=33.0, length=0.9, diameter=0.3, airspeed=60.0, alpha=40.0)
         else:
