@@ -172,6 +172,20 @@ def _lane_plunge_load(F, L, l, i, P, cg, cp, ncol):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _gathered(F, o, l):
+    """(dd, D) of lane l from a wing cell gathered at ``F[o:]`` (rows o, o + LANES, ...).
+
+    :func:`stochsep.core.aircraft._plunge_point` with the weights by their series.
+    """
+    r = F[_RLAG * LANES + l]
+    f = F[o + 4 * LANES]
+    return _plunge_point(
+        (F[o], F[o + LANES]), F[o + 2 * LANES], F[o + 3 * LANES],
+        _weights_of(f, r, _psi_series(f * r)), F[_DXV * LANES + l],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _lanes_door(F, L, nl, cg, cp):
     """The door's vertical velocity at t + h/2 and t + h, and its plunge at t + h, of each lane.
 
@@ -198,21 +212,8 @@ def _lanes_door(F, L, nl, cg, cp):
             F[o + 4 * LANES] = f
             nbig += f * F[_RLAG * LANES + l] > X_POLY
     for l in range(nl):
-        r = F[_RLAG * LANES + l]
-        dxv = F[_DXV * LANES + l]
-        o = _WING * LANES + l
-        f = F[o + 4 * LANES]
-        dd, _D = _plunge_point(
-            (F[o], F[o + LANES]), F[o + 2 * LANES], F[o + 3 * LANES],
-            _weights_of(f, r, _psi_series(f * r)), dxv,
-        )  # fmt: skip
-        F[_VDM * LANES + l] = dd
-        o += 5 * LANES
-        f = F[o + 4 * LANES]
-        dd, D = _plunge_point(
-            (F[o], F[o + LANES]), F[o + 2 * LANES], F[o + 3 * LANES],
-            _weights_of(f, r, _psi_series(f * r)), dxv,
-        )  # fmt: skip
+        F[_VDM * LANES + l] = _gathered(F, _WING * LANES + l, l)[0]
+        dd, D = _gathered(F, (_WING + 5) * LANES + l, l)
         F[_VD1 * LANES + l] = dd
         F[_DZ1 * LANES + l] = D - F[_D0 * LANES + l]
     if nbig > 0:

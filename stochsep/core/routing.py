@@ -194,9 +194,9 @@ def route(I: np.ndarray, G: np.ndarray, lo: int, hi: int) -> dict[str, np.ndarra
             e = min(hi, b + COLS)
             fam_rows = feats[b - lo : e - lo][routes[b - lo : e - lo] == fam]
             counts = [
-                np.count_nonzero(v.holds(fam_rows)) if v.route == fam else -1 for v in VARIANTS
+                int(np.count_nonzero(v.holds(fam_rows))) if v.route == fam else -1 for v in VARIANTS
             ]
-            v = VARIANTS[int(np.argmax(counts))]
+            v = VARIANTS[counts.index(max(counts))]
             extra = demote(I, G, np.array([b], np.int64), hi, v.name)
             blocks["columns"] = np.sort(np.concatenate((blocks["columns"], extra)))
             blocks[v.name] = np.sort(np.append(blocks[v.name], b))
