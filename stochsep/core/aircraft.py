@@ -106,45 +106,38 @@ def _wing_pos(xw, idx):
 X_POLY = 0.125
 
 
+#: the coefficients 1 / (n + k)! of psi_k (k = 1, 2, 3), the highest n (9) first
+_PSI_C = tuple(tuple(1.0 / math.factorial(n + k) for n in range(9, -1, -1)) for k in (1, 2, 3))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _alt_series(x, c):
+    """sum_n c_n (-x)^n by Horner's rule, ``c`` the ten coefficients highest first.
+
+    Each coefficient taken by a constant index (folded: no loop, so that a lane loop around it
+    vectorises).
+    """
+    p = c[0]
+    p = c[1] - x * p
+    p = c[2] - x * p
+    p = c[3] - x * p
+    p = c[4] - x * p
+    p = c[5] - x * p
+    p = c[6] - x * p
+    p = c[7] - x * p
+    p = c[8] - x * p
+    return c[9] - x * p
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def _psi_series(x):
     """psi_k(x) = sum_n (-x)^n / (n + k)!, k = 1, 2, 3, for 0 <= x <= X_POLY (to n = 9, Horner).
 
     psi_1 = (1 - e^-x) / x, psi_2 = (x - 1 + e^-x) / x^2, psi_3 = (x^2/2 - x + 1 - e^-x) / x^3,
-    without their cancellation; the truncation is below 3e-17 of each at X_POLY. No libm call
-    and no loop, so that the lanes' loop over them vectorises.
+    without their cancellation; the truncation is below 3e-17 of each at X_POLY. No libm call,
+    so that the lanes' loop over them vectorises.
     """
-    p1 = 1.0 / 3628800.0
-    p1 = 1.0 / 362880.0 - x * p1
-    p1 = 1.0 / 40320.0 - x * p1
-    p1 = 1.0 / 5040.0 - x * p1
-    p1 = 1.0 / 720.0 - x * p1
-    p1 = 1.0 / 120.0 - x * p1
-    p1 = 1.0 / 24.0 - x * p1
-    p1 = 1.0 / 6.0 - x * p1
-    p1 = 1.0 / 2.0 - x * p1
-    p1 = 1.0 / 1.0 - x * p1
-    p2 = 1.0 / 39916800.0
-    p2 = 1.0 / 3628800.0 - x * p2
-    p2 = 1.0 / 362880.0 - x * p2
-    p2 = 1.0 / 40320.0 - x * p2
-    p2 = 1.0 / 5040.0 - x * p2
-    p2 = 1.0 / 720.0 - x * p2
-    p2 = 1.0 / 120.0 - x * p2
-    p2 = 1.0 / 24.0 - x * p2
-    p2 = 1.0 / 6.0 - x * p2
-    p2 = 1.0 / 2.0 - x * p2
-    p3 = 1.0 / 479001600.0
-    p3 = 1.0 / 39916800.0 - x * p3
-    p3 = 1.0 / 3628800.0 - x * p3
-    p3 = 1.0 / 362880.0 - x * p3
-    p3 = 1.0 / 40320.0 - x * p3
-    p3 = 1.0 / 5040.0 - x * p3
-    p3 = 1.0 / 720.0 - x * p3
-    p3 = 1.0 / 120.0 - x * p3
-    p3 = 1.0 / 24.0 - x * p3
-    p3 = 1.0 / 6.0 - x * p3
-    return p1, p2, p3
+    return _alt_series(x, _PSI_C[0]), _alt_series(x, _PSI_C[1]), _alt_series(x, _PSI_C[2])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
